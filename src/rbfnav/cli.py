@@ -1,0 +1,256 @@
+"""The command line: a thin shell over the library.
+
+Exit status: 0 on success, 2 for a usage or input error (one line on
+stderr, no traceback, no partial output), 130 on Ctrl-C, 1 for an internal
+error (one line, plus the path of a full traceback log).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import math
+import sys
+import tempfile
+import traceback
+from dataclasses import fields
+from pathlib import Path
+
+from . import __version__
+from .config import BYPASS_MODES, INIT_MODES, Config, field_docs, from_mapping, load_config
+from .errors import ConfigError, RbfnavError
+
+#: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
+_SPECIAL = {"gradual_r0", "gradual_dr"}
+_CHOICES = {"bypass": BYPASS_MODES, "init": INIT_MODES}
+EPISODE_COLUMNS = (
+    "episode", "start_x", "start_y", "steps", "path_length", "success", "learning_steps",
+    "reflexes", "bypasses", "escapes", "start_radius",
+)  # fmt: skip
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _pair(text: str) -> tuple[float, float]:
+    try:
+        a, b = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers as X,Y, got {text!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return a, b
+
+
+def _add_config_flags(p: argparse.ArgumentParser) -> None:
+    docs = field_docs()
+    g = p.add_argument_group("learning parameters (defaults: the paper's, see docs/algorithm.md)")
+    for f in fields(Config):
+        if f.name in _SPECIAL:
+            continue
+        kind = {"float": float, "int": int, "str": str}[f.type.split(" ")[0]]
+        g.add_argument(
+            "--" + f.name.replace("_", "-"), dest=f.name, type=kind, default=None,
+            choices=_CHOICES.get(f.name), metavar=None if f.name in _CHOICES else f.name.upper(),
+            help=f"{docs.get(f.name, '')} (default: {f.default})".replace("%", "%%"),
+        )  # fmt: skip
+    g.add_argument("--gradual", type=_pair, metavar="R0,DR", default=None,
+                   help="gradual learning (section 4.3): start-disc radius R0 in the first episode, "
+                        "growing by DR metres per episode")  # fmt: skip
+
+
+def _config_from_args(args: argparse.Namespace) -> Config:
+    base = load_config(args.config) if args.config else Config()
+    given = {f.name: getattr(args, f.name) for f in fields(Config) if f.name not in _SPECIAL}
+    given = {k: v for k, v in given.items() if v is not None}
+    if args.gradual is not None:
+        given["gradual_r0"], given["gradual_dr"] = args.gradual
+    return from_mapping(given, base, source="command line")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``rbfnav`` argument parser."""
+    p = _Parser(prog="rbfnav", description="Reinforcement learning of mobile-robot navigation "
+                "with a probabilistic RBF value function (Plucinski).")  # fmt: skip
+    p.add_argument("--version", action="version", version=f"rbfnav {__version__}")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    sub.add_parser("maps", help="list the built-in maps, one per line")
+
+    t = sub.add_parser("train", help="train the PRBF learner on a map")
+    t.add_argument("map", help="a built-in map name or a map file (our YAML or a ROS map YAML)")
+    t.add_argument(
+        "--out", required=True, type=Path, help="output folder (model.npz, episodes.csv)"
+    )
+    t.add_argument("--episodes", type=int, default=100, help="episodes to train (default: 100)")
+    t.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
+    t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
+    t.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    _add_config_flags(t)
+
+    e = sub.add_parser("evaluate", help="greedy rollouts of a trained model, learning off")
+    e.add_argument("model", type=Path, help="a model.npz written by train")
+    e.add_argument("--starts", type=int, default=100, help="number of seeded starts (default: 100)")
+    e.add_argument("--seed", type=int, default=0, help="seed of the starts (default: 0)")
+    e.add_argument("--json", action="store_true", help="print one JSON object on one line")
+    e.add_argument(
+        "--trajectories", type=Path, metavar="FILE.json", help="write every rollout's path"
+    )
+
+    pl = sub.add_parser("plot", help="map, trajectories and the learned V(x) of a model")
+    pl.add_argument("model", type=Path)
+    pl.add_argument("--out", required=True, type=Path, metavar="FIG.png")
+    pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
+    pl.add_argument("--seed", type=int, default=0)
+
+    d = sub.add_parser("draw", help="a picture of a map")
+    d.add_argument("map")
+    d.add_argument("--out", required=True, type=Path, metavar="FIG.png")
+    d.add_argument("--target", type=_pair, metavar="X,Y")
+    return p
+
+
+def _check_out_file(path: Path, what: str) -> None:
+    if path.exists() and path.is_dir():
+        raise ConfigError(f"{what} is a folder", source=str(path))
+    if not path.parent.exists():
+        raise ConfigError(f"folder {path.parent} does not exist", source=str(path))
+
+
+def _positive(n: int, name: str) -> None:
+    if n < 1:
+        raise ConfigError(f"must be >= 1, got {n}", source="command line", field=name)
+
+
+def cmd_maps(args) -> int:
+    from .maps import builtin_names
+
+    for name in builtin_names():
+        print(name)
+    return 0
+
+
+def cmd_train(args) -> int:
+    from .learner import TDLearner
+    from .maps import load_map
+    from .model import Model, atomic_write, save_model
+
+    _positive(args.episodes, "--episodes")
+    config = _config_from_args(args)
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(args.out))
+    world = load_map(args.map, target=args.target)
+    learner = TDLearner(world, config, seed=args.seed)
+    records = learner.learn(args.episodes, progress_bar=not args.quiet and sys.stderr.isatty())
+
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(EPISODE_COLUMNS)
+    for r in records:
+        row = r.as_row()
+        row["success"] = int(row["success"])
+        writer.writerow([row[c] for c in EPISODE_COLUMNS])
+    meta = {"episodes": learner.episodes_done, "seed": args.seed, "map": str(args.map),
+            "rbfnav": __version__}  # fmt: skip
+    args.out.mkdir(parents=True, exist_ok=True)
+    save_model(Model(world, config, learner.prbf, meta), args.out / "model.npz")
+    atomic_write(args.out / "episodes.csv", lambda f: f.write(buf.getvalue().encode()))
+    if not args.quiet:
+        wins = sum(r.success for r in records)
+        last = records[-min(20, len(records)) :]
+        print(f"trained {len(records)} episodes on {world.name}: {wins} reached the target "
+              f"({sum(r.success for r in last)}/{len(last)} of the last {len(last)}); "
+              f"wrote {args.out / 'model.npz'} and {args.out / 'episodes.csv'}")  # fmt: skip
+    return 0
+
+
+def cmd_evaluate(args) -> int:
+    from .evaluation import evaluate
+    from .model import atomic_write, load_model
+
+    _positive(args.starts, "--starts")
+    if args.trajectories is not None:
+        _check_out_file(args.trajectories, "--trajectories")
+    model = load_model(args.model)
+    ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed,
+                  progress_bar=not args.json and sys.stderr.isatty())  # fmt: skip
+    if args.trajectories is not None:
+        text = json.dumps(ev.trajectories())
+        atomic_write(args.trajectories, lambda f: f.write(text.encode()))
+    s = ev.summary()
+    if args.json:
+        print(json.dumps(s))
+    else:
+
+        def fmt(v):
+            return "n/a" if v is None else f"{v:.3f}"
+
+        print(f"map {model.world.name}, {s['n_starts']} starts (seed {args.seed})")
+        print(f"  success rate       {fmt(s['success_rate'])}")
+        print(f"  path ratio median  {fmt(s['path_ratio_median'])}")
+        print(f"  path ratio mean    {fmt(s['path_ratio_mean'])}")
+        print(
+            f"  min clearance      {fmt(s['min_clearance'])} m (robot radius {model.config.robot_radius})"
+        )
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from .evaluation import evaluate
+    from .model import load_model
+    from .plotting import model_figure, save_figure
+
+    _positive(args.starts, "--starts")
+    _check_out_file(args.out, "--out")
+    model = load_model(args.model)
+    ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed)
+    title = f"{model.world.name}: {model.meta.get('episodes', '?')} episodes, success {ev.success_rate:.2f}"
+    fig = model_figure(model, ev.paths, [r.success for r in ev.rollouts], title)
+    save_figure(fig, args.out)
+    return 0
+
+
+def cmd_draw(args) -> int:
+    from .maps import load_map
+    from .plotting import map_figure, save_figure
+
+    _check_out_file(args.out, "--out")
+    world = load_map(args.map, target=args.target)
+    save_figure(map_figure(world), args.out)
+    return 0
+
+
+COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot,
+            "draw": cmd_draw}  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``rbfnav`` command."""
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except RbfnavError as exc:
+        print(f"rbfnav: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rbfnav: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # an internal error: one line, and the traceback in a log
+        with tempfile.NamedTemporaryFile(
+            "w", prefix="rbfnav-crash-", suffix=".log", delete=False
+        ) as f:
+            traceback.print_exc(file=f)
+        print(f"rbfnav: internal error: {type(exc).__name__}: {exc} (traceback in {f.name})",
+              file=sys.stderr)  # fmt: skip
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

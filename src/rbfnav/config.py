@@ -1,0 +1,230 @@
+"""The learner's configuration: one flat dataclass, one docstring per field.
+
+Every parameter the paper names is here under the paper's name, with its
+symbol; every choice the paper leaves open is documented in
+``docs/algorithm.md``. The defaults are the paper's where it gives them
+(section 4: r = 10, eta = 0.1, gamma = 0.9, a learning step every tenth
+simulation step) and ours, documented, where it does not.
+"""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import itertools
+import math
+import textwrap
+from dataclasses import asdict, dataclass, fields, replace
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import ConfigError
+
+INIT_MODES = ("target", "constant", "random")
+BYPASS_MODES = ("off", "random", "fixed")
+
+
+@dataclass(frozen=True)
+class Config:
+    """Parameters of the robot, the PRBF value function, TD learning and the paper's improvements."""
+
+    # --- robot and simulation (section 3) ---------------------------------
+    speed: float = 0.02
+    """v: distance the robot travels in one simulation step t_s, in metres."""
+    robot_radius: float = 0.1
+    """Radius of the robot's round body, in metres; its centre never comes closer to an obstacle."""
+    sensor_range: float = 0.1
+    """Forward range sensor: an obstacle this close (metres, body to obstacle) on the way triggers the reflex."""
+    reflex_steps: int = 20
+    """After the 135-degree turn the robot goes straight this many simulation steps."""
+    learning_interval: int = 10
+    """Simulation steps per learning step t (the paper: every tenth step)."""
+    n_candidates: int = 36
+    """K: directions tested on the circle of reachable points in the greedy search (Fig. 2)."""
+    max_steps: int = 20000
+    """Step cap: an episode that has not reached the target after this many simulation steps fails."""
+
+    # --- PRBF value function ----------------------------------------------
+    grid_spacing: float = 0.5
+    """Distance between neighbouring RBF centres on the uniform grid, in metres."""
+    sigma: float = 0.5
+    """Width of every Gaussian RBF neuron (standard deviation, metres)."""
+    init: str = "target"
+    """Initial weights: 'target' (a maximum at the target, falling as gamma per learning step of distance), 'constant' or 'random'."""
+    init_scale: float = 1.0
+    """Weight value for init='constant'; upper bound of the uniform draw for init='random'."""
+
+    # --- TD learning (equation 6) -------------------------------------------
+    reward: float = 10.0
+    """r: reinforcement for reaching the target."""
+    eta: float = 0.1
+    """eta: step-size parameter of the TD update, in (0, 1]."""
+    gamma: float = 0.9
+    """gamma: discount rate, in (0, 1]."""
+
+    # --- 4.1 negative reinforcement and the stuck check --------------------
+    negative_reward: float = 0.0
+    """Magnitude of the negative reinforcement when the robot senses an obstacle (paper: 0.0001); 0 = off."""
+    stuck_check: int = 0
+    """Learning steps between stuck checks (paper: 500); 0 = off."""
+    stuck_threshold: float = 1.0
+    """A displacement below this (metres) between two stuck checks means the robot is stuck."""
+    stuck_escape_steps: int = 250
+    """Simulation steps of random-direction movement, without learning, after a stuck check fires."""
+
+    # --- 4.2 heuristic bypass ----------------------------------------------
+    bypass: str = "off"
+    """Obstacle behaviour: 'off' (the 135-degree reflex), 'random' or 'fixed' (follow the obstacle's boundary)."""
+    bypass_steps: int = 200
+    """Simulation steps of boundary following for bypass='fixed'."""
+    bypass_min_steps: int = 50
+    """Shortest boundary following for bypass='random' (simulation steps)."""
+    bypass_max_steps: int = 400
+    """Longest boundary following for bypass='random' (simulation steps)."""
+
+    # --- 4.3 gradual learning ----------------------------------------------
+    gradual_r0: float | None = None
+    """Gradual learning: radius (metres) of the start disc around the target in the first episode; None = off."""
+    gradual_dr: float = 0.05
+    """Gradual learning: growth of the start-disc radius per episode, in metres."""
+
+    @property
+    def step_length(self) -> float:
+        """Distance travelled in one learning step: the radius of the greedy search circle."""
+        return self.speed * self.learning_interval
+
+    def to_dict(self) -> dict[str, Any]:
+        """The configuration as plain data (JSON and YAML safe)."""
+        return asdict(self)
+
+    def replace(self, **changes: Any) -> Config:
+        """A copy with some fields changed, validated."""
+        return validate(replace(self, **changes))
+
+
+@cache
+def field_docs() -> dict[str, str]:
+    """Each field's docstring, read from this module's source (the help text of the CLI)."""
+    tree = ast.parse(textwrap.dedent(inspect.getsource(Config)))
+    body = tree.body[0].body  # type: ignore[attr-defined]
+    docs: dict[str, str] = {}
+    for node, nxt in itertools.pairwise(body):
+        if (
+            isinstance(node, ast.AnnAssign)
+            and isinstance(node.target, ast.Name)
+            and isinstance(nxt, ast.Expr)
+            and isinstance(nxt.value, ast.Constant)
+            and isinstance(nxt.value.value, str)
+        ):
+            docs[node.target.id] = nxt.value.value.strip()
+    return docs
+
+
+_FIELD_TYPES = {f.name: f.type for f in fields(Config)}
+
+
+def _coerce(name: str, value: Any, source: str) -> Any:
+    """Check one raw value against the field's declared type; ints are accepted for floats."""
+    kind = _FIELD_TYPES[name]
+    if value is None and "None" in kind:
+        return None
+    if kind.startswith("float"):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"expected a number, got {value!r}", source=source, field=name)
+        value = float(value)
+        if not math.isfinite(value):
+            raise ConfigError(f"must be finite, got {value}", source=source, field=name)
+        return value
+    if kind == "int":
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"expected an integer, got {value!r}", source=source, field=name)
+        return value
+    if kind == "str":
+        if not isinstance(value, str):
+            raise ConfigError(f"expected a string, got {value!r}", source=source, field=name)
+        return value
+    raise AssertionError(f"unhandled field type {kind}")  # pragma: no cover
+
+
+def _check(ok: bool, name: str, message: str, source: str) -> None:
+    if not ok:
+        raise ConfigError(message, source=source, field=name)
+
+
+def validate(config: Config, source: str = "config") -> Config:
+    """Return ``config`` if every field is in range, else raise :class:`ConfigError`."""
+    c = config
+    for f in fields(Config):
+        _coerce(f.name, getattr(c, f.name), source)
+    positive = (
+        "speed", "robot_radius", "sensor_range", "grid_spacing", "sigma",
+        "reward", "stuck_threshold", "init_scale",
+    )  # fmt: skip
+    for name in positive:
+        _check(getattr(c, name) > 0, name, f"must be > 0, got {getattr(c, name)}", source)
+    counts = (
+        "reflex_steps", "learning_interval", "n_candidates", "max_steps",
+        "stuck_escape_steps", "bypass_steps", "bypass_min_steps",
+    )  # fmt: skip
+    for name in counts:
+        _check(getattr(c, name) >= 1, name, f"must be >= 1, got {getattr(c, name)}", source)
+    _check(0 < c.eta <= 1, "eta", f"must lie in (0, 1], got {c.eta}", source)
+    _check(0 < c.gamma <= 1, "gamma", f"must lie in (0, 1], got {c.gamma}", source)
+    _check(c.negative_reward >= 0, "negative_reward",
+           f"is a magnitude and must be >= 0, got {c.negative_reward}", source)  # fmt: skip
+    _check(c.stuck_check >= 0, "stuck_check", f"must be >= 0, got {c.stuck_check}", source)
+    _check(c.n_candidates >= 3, "n_candidates", f"must be >= 3, got {c.n_candidates}", source)
+    _check(c.init in INIT_MODES, "init", f"must be one of {', '.join(INIT_MODES)}", source)
+    _check(c.bypass in BYPASS_MODES, "bypass", f"must be one of {', '.join(BYPASS_MODES)}", source)
+    _check(c.bypass_max_steps >= c.bypass_min_steps, "bypass_max_steps",
+           f"must be >= bypass_min_steps ({c.bypass_min_steps})", source)  # fmt: skip
+    _check(c.sensor_range >= c.speed, "sensor_range",
+           f"must be >= speed ({c.speed}) so that an obstacle is sensed before it is reached",
+           source)  # fmt: skip
+    if c.gradual_r0 is not None:
+        _check(c.gradual_r0 > 0, "gradual_r0", f"must be > 0, got {c.gradual_r0}", source)
+    _check(c.gradual_dr >= 0, "gradual_dr", f"must be >= 0, got {c.gradual_dr}", source)
+    _check(c.sigma <= 20 * c.grid_spacing and c.sigma >= 0.05 * c.grid_spacing, "sigma",
+           "must lie within [0.05, 20] x grid_spacing, or the network degenerates", source)  # fmt: skip
+    return c
+
+
+def from_mapping(data: Any, base: Config | None = None, source: str = "config") -> Config:
+    """Build a validated :class:`Config` from a mapping of field names to values."""
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError("expected a mapping of parameter names to values", source=source)
+    unknown = sorted(set(map(str, data)) - set(_FIELD_TYPES))
+    if unknown:
+        raise ConfigError(f"unknown parameter(s): {', '.join(unknown)}", source=source)
+    values = {k: _coerce(k, v, source) for k, v in data.items()}
+    return validate(replace(base or Config(), **values), source)
+
+
+def load_config(path: str | Path, base: Config | None = None) -> Config:
+    """Read a YAML file of parameters (flat keys named as the fields of :class:`Config`)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror or exc}", source=str(path)) from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"malformed YAML: {_yaml_problem(exc)}", source=str(path)) from None
+    return from_mapping(data, base, source=str(path))
+
+
+def _yaml_problem(exc: yaml.YAMLError) -> str:
+    """A one-line description of a YAML syntax error."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    if mark is not None:
+        return f"{problem} (line {mark.line + 1}, column {mark.column + 1})"
+    return str(problem)

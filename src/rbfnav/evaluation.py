@@ -1,0 +1,179 @@
+"""Greedy evaluation: rollouts with learning off, and the metrics that judge a policy.
+
+Per rollout: success, steps, path length, the path ratio (path length over
+the geodesic shortest path from the start to the target disc), and the
+minimum clearance. The geodesic is computed by fast marching (scikit-fmm) on
+the world's fine raster (2 cm or finer) of the *point* robot's free space,
+not inflated by the robot's radius.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import skfmm
+from scipy import ndimage
+from tqdm.auto import tqdm
+
+from .config import Config
+from .learner import simulate
+from .prbf import PRBF
+from .starts import FreeSpace
+from .world import World
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """One greedy rollout."""
+
+    start: tuple[float, float]
+    success: bool
+    steps: int
+    path_length: float
+    geodesic: float
+    """Shortest collision-free path length from the start to the target disc (point robot)."""
+    path_ratio: float
+    """path_length / geodesic for a successful rollout; NaN for a failed one."""
+    min_clearance: float
+    """Smallest distance from the robot's centre to an obstacle surface along the path."""
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Rollouts from ``n_starts`` seeded starts and their summary."""
+
+    rollouts: list[Rollout]
+    paths: list[np.ndarray]
+
+    @property
+    def n_starts(self) -> int:
+        return len(self.rollouts)
+
+    @property
+    def success_rate(self) -> float:
+        return float(np.mean([r.success for r in self.rollouts])) if self.rollouts else math.nan
+
+    def _ratios(self) -> np.ndarray:
+        return np.array([r.path_ratio for r in self.rollouts if r.success], dtype=np.float64)
+
+    @property
+    def path_ratio_median(self) -> float:
+        """Median path ratio over successful rollouts (NaN if none succeeded)."""
+        r = self._ratios()
+        return float(np.median(r)) if r.size else math.nan
+
+    @property
+    def path_ratio_mean(self) -> float:
+        r = self._ratios()
+        return float(np.mean(r)) if r.size else math.nan
+
+    @property
+    def min_clearance(self) -> float:
+        """Smallest clearance over all rollouts."""
+        return float(min(r.min_clearance for r in self.rollouts)) if self.rollouts else math.nan
+
+    def summary(self) -> dict:
+        """The headline figures as plain data (NaN as None, for JSON)."""
+
+        def clean(v: float) -> float | None:
+            return None if not math.isfinite(v) else float(v)
+
+        return {
+            "success_rate": clean(self.success_rate),
+            "path_ratio_median": clean(self.path_ratio_median),
+            "path_ratio_mean": clean(self.path_ratio_mean),
+            "min_clearance": clean(self.min_clearance),
+            "n_starts": self.n_starts,
+            "mean_steps": clean(float(np.mean([r.steps for r in self.rollouts]))),
+        }
+
+    def trajectories(self) -> list[dict]:
+        """Each rollout as ``{"start", "success", "path"}`` (the path at every simulation step)."""
+        return [
+            {"start": list(r.start), "success": r.success, "path": p.tolist()}
+            for r, p in zip(self.rollouts, self.paths, strict=True)
+        ]
+
+    def records(self) -> list[dict]:
+        return [asdict(r) for r in self.rollouts]
+
+
+class Geodesic:
+    """Shortest-path distance to the target disc over the point robot's free space (fast marching)."""
+
+    def __init__(self, world: World):
+        r = world.raster
+        xs, ys = r.centres()
+        tx, ty = world.target
+        phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
+        d = skfmm.distance(np.ma.MaskedArray(phi, r.occupied), dx=[r.hy, r.hx])
+        dist = np.ma.filled(d.astype(np.float64), np.nan)
+        self.distance = np.maximum(dist, 0.0)
+        self.raster = r
+
+    def __call__(self, x: float, y: float) -> float:
+        """Geodesic distance from (x, y), bilinear between cell centres (NaN where unreachable)."""
+        r = self.raster
+        fi = (x - r.x0) / r.hx - 0.5
+        fj = (y - r.y0) / r.hy - 0.5
+        v = ndimage.map_coordinates(self.distance, [[fj], [fi]], order=1, mode="nearest")[0]
+        if not math.isfinite(v):  # a masked neighbour: take the nearest cell
+            ny, nx = r.shape
+            i = min(max(round(fi), 0), nx - 1)
+            j = min(max(round(fj), 0), ny - 1)
+            v = self.distance[j, i]
+        return float(v)
+
+
+_GEODESICS: weakref.WeakKeyDictionary[World, Geodesic] = weakref.WeakKeyDictionary()
+
+
+def geodesic(world: World) -> Geodesic:
+    """The world's :class:`Geodesic`, computed once per world."""
+    if world not in _GEODESICS:
+        _GEODESICS[world] = Geodesic(world)
+    return _GEODESICS[world]
+
+
+def eval_starts(world: World, config: Config, n: int, seed: int) -> list[tuple[float, float]]:
+    """The ``n`` evaluation starts for ``seed``: the same starts for the same seed and map."""
+    rng = np.random.default_rng([seed, 0x5EED])
+    free = FreeSpace(world, config.robot_radius)
+    return [free.sample(rng) for _ in range(n)]
+
+
+def evaluate(
+    world: World,
+    prbf: PRBF,
+    config: Config,
+    n_starts: int = 100,
+    seed: int = 0,
+    *,
+    starts: list[tuple[float, float]] | None = None,
+    progress_bar: bool = False,
+) -> Evaluation:
+    """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training."""
+    if starts is None:
+        starts = eval_starts(world, config, n_starts, seed)
+    geo = geodesic(world)
+    buf = np.empty((config.max_steps + 1, 2))
+    rollouts, paths = [], []
+    for k, start in enumerate(
+        tqdm(starts, desc="evaluating", unit="start", disable=not progress_bar)
+    ):
+        rng = np.random.default_rng([seed, k])
+        heading = 2.0 * math.pi * rng.random()
+        steps, length, success, _, path = simulate(
+            world, prbf, config, start, heading, rng, learn=False, path=buf
+        )
+        g = geo(*start)
+        ratio = length / g if success and g > 0 else math.nan
+        clear = float(world.clearance(path[:, 0], path[:, 1]).min())
+        rollouts.append(
+            Rollout((float(start[0]), float(start[1])), success, steps, length, g, ratio, clear)
+        )
+        paths.append(path.copy())
+    return Evaluation(rollouts, paths)

@@ -1,0 +1,134 @@
+"""TD learning over episodes (section 3), with the paper's improvements (section 4) as options.
+
+One learner owns one ``numpy.random.Generator``: it draws the initial
+weights (for init='random'), every start point and initial heading, and every
+random choice of the robot inside an episode. The same seed therefore gives
+the same weights and records, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from . import kernels, robot
+from .config import Config, validate
+from .prbf import PRBF
+from .starts import FreeSpace, sampler
+from .world import World
+
+
+@dataclass(frozen=True)
+class Episode:
+    """What one episode did."""
+
+    episode: int
+    """0-based index of the episode in training."""
+    start_x: float
+    start_y: float
+    steps: int
+    """Simulation steps t_s taken."""
+    path_length: float
+    """Metres travelled."""
+    success: bool
+    """True when the robot reached the target disc within the step cap."""
+    learning_steps: int
+    reflexes: int
+    bypasses: int
+    escapes: int
+    """Stuck checks that fired (section 4.1)."""
+    start_radius: float
+    """Radius of the start disc (gradual learning), inf for uniform starts."""
+
+    def as_row(self) -> dict:
+        return asdict(self)
+
+
+def simulate(
+    world: World,
+    prbf: PRBF,
+    config: Config,
+    start: tuple[float, float],
+    heading: float,
+    rng: np.random.Generator,
+    *,
+    learn: bool,
+    path: np.ndarray | None = None,
+) -> tuple[int, float, bool, np.ndarray, np.ndarray]:
+    """Run one episode in the compiled kernel; returns steps, length, success, counters and the path."""
+    if path is None or path.shape[0] < config.max_steps + 1:
+        path = np.empty((config.max_steps + 1, 2))
+    steps, length, success, counters = kernels.run_episode(
+        float(start[0]), float(start[1]), float(heading), prbf.weights, prbf.net,
+        world.segments, world.circles, robot.params(world, config), learn, rng, path,
+    )  # fmt: skip
+    return int(steps), float(length), bool(success), counters, path[: steps + 1]
+
+
+class TDLearner:
+    """The paper's learner: a PRBF value function trained by TD (eq. 6) while the robot steers greedily.
+
+    ``TDLearner(world, config, seed).learn(200)`` runs 200 episodes; each
+    starts at a random free point (or in the growing disc of gradual
+    learning) and ends at the target or at the step cap.
+    """
+
+    def __init__(self, world: World, config: Config | None = None, seed: int | None = None):
+        self.world = world
+        self.config = validate(config or Config())
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.prbf = PRBF.for_world(world, self.config, self.rng)
+        self.free = FreeSpace(world, self.config.robot_radius)
+        self.free.mask  # noqa: B018 - fail early if the target cannot be reached
+        self.starts = sampler(world, self.config, self.free)
+        self.episodes_done = 0
+        self.history: list[Episode] = []
+        self._path = np.empty((self.config.max_steps + 1, 2))
+
+    def episode(
+        self, start: tuple[float, float] | None = None, *, learn: bool = True
+    ) -> tuple[Episode, np.ndarray]:
+        """Run the next episode (drawing its start unless given); returns its record and path."""
+        k = self.episodes_done
+        radius = self.starts.radius(k)
+        if start is None:
+            start = self.starts(k, self.rng)
+        heading = 2.0 * math.pi * self.rng.random()
+        steps, length, success, c, path = simulate(
+            self.world, self.prbf, self.config, start, heading, self.rng,
+            learn=learn, path=self._path,
+        )  # fmt: skip
+        record = Episode(
+            k, float(start[0]), float(start[1]), steps, length, success,
+            int(c[0]), int(c[1]), int(c[2]), int(c[3]), radius,
+        )  # fmt: skip
+        if learn:
+            self.episodes_done += 1
+            self.history.append(record)
+        return record, path.copy()
+
+    def learn(
+        self,
+        episodes: int,
+        *,
+        progress_bar: bool = False,
+        callback: Callable[[Episode, np.ndarray], bool | None] | None = None,
+    ) -> list[Episode]:
+        """Train for ``episodes`` more episodes; ``callback(record, path)`` returning False stops early."""
+        records = []
+        bar = tqdm(range(episodes), desc="training", unit="ep", disable=not progress_bar)
+        wins = 0
+        for _ in bar:
+            record, path = self.episode()
+            records.append(record)
+            wins += record.success
+            bar.set_postfix(success=f"{wins / len(records):.2f}", steps=record.steps, refresh=False)
+            if callback is not None and callback(record, path) is False:
+                break
+        bar.close()
+        return records

@@ -1,0 +1,114 @@
+"""Model files: the learned weights with the configuration and the map, as one ``.npz`` of plain data.
+
+A model file holds only arrays and JSON text (no pickle), so loading one
+never runs code. It carries a format version.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .config import Config, from_mapping
+from .errors import ModelError, RbfnavError
+from .prbf import PRBF
+from .world import World
+
+FORMAT = "rbfnav-model"
+FORMAT_VERSION = 1
+
+
+@dataclass
+class Model:
+    """A trained value function with everything needed to evaluate and plot it."""
+
+    world: World
+    config: Config
+    prbf: PRBF
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+def atomic_write(path: str | Path, write) -> None:
+    """Write a file through ``write(file_object)`` to a temporary name, then rename it into place."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_model(model: Model, path: str | Path) -> None:
+    """Write ``model`` to ``path`` atomically."""
+    header = {"format": FORMAT, "version": FORMAT_VERSION, "meta": model.meta}
+    arrays = {
+        "header_json": np.array(json.dumps(header)),
+        "config_json": np.array(json.dumps(model.config.to_dict())),
+        "map_json": np.array(json.dumps(model.world.to_dict())),
+        "weights": model.prbf.weights,
+        "centers": model.prbf.centers,
+        "grid": np.array(model.prbf.grid, dtype=np.float64),
+        "sigma": np.array(model.prbf.sigma),
+    }
+    grid = model.world.grid_array()
+    if grid is not None:
+        arrays["map_grid"] = grid
+    atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+
+
+def load_model(path: str | Path) -> Model:
+    """Read a model written by :func:`save_model`; any other file raises :class:`ModelError`."""
+    path = Path(path)
+    src = str(path)
+    if not path.is_file():
+        raise ModelError("no such model file", source=src)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
+        raise ModelError(f"not a readable model file ({type(exc).__name__})", source=src) from None
+    try:
+        header = json.loads(str(data["header_json"]))
+        if header.get("format") != FORMAT:
+            raise ModelError("not an rbfnav model file", source=src)
+        if header.get("version") != FORMAT_VERSION:
+            raise ModelError(
+                f"model format version {header.get('version')} is not supported "
+                f"(this rbfnav reads version {FORMAT_VERSION})",
+                source=src,
+            )
+        config = from_mapping(json.loads(str(data["config_json"])), source=src)
+        world = World.from_dict(json.loads(str(data["map_json"])), data.get("map_grid"))
+        g = data["grid"]
+        grid = (float(g[0]), float(g[1]), float(g[2]), float(g[3]), int(g[4]), int(g[5]))
+        weights, centers = data["weights"], data["centers"]
+        if (
+            weights.ndim != 1
+            or centers.shape != (weights.shape[0], 2)
+            or grid[4] * grid[5] + 1 != weights.shape[0]
+        ):
+            raise ModelError("weights and centres do not match", source=src)
+        if not np.isfinite(weights).all():
+            raise ModelError("weights are not finite", source=src)
+        prbf = PRBF(centers, weights, float(data["sigma"]), grid)
+    except ModelError:
+        raise
+    except RbfnavError as exc:
+        raise ModelError(f"invalid contents: {exc}", source=src) from None
+    except (KeyError, ValueError, TypeError, IndexError, json.JSONDecodeError) as exc:
+        raise ModelError(
+            f"corrupt or incomplete model file ({type(exc).__name__}: {exc})", source=src
+        ) from None
+    return Model(world, config, prbf, header.get("meta", {}))

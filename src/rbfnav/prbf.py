@@ -1,0 +1,101 @@
+"""The value function V(x): a normalised ("probabilistic") RBF network.
+
+    V(x) = sum_p y_p phi_p(x) / sum_p phi_p(x),   phi_p(x) = exp(-|x - c_p|^2 / (2 sigma^2))
+
+The centres c_p are fixed: a uniform grid over the whole world plus one
+neuron at the target (section 3, Fig. 1). Only the output weights y_p are
+learned, by equation (6) in :mod:`rbfnav.kernels`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import kernels
+from .config import Config
+from .errors import ConfigError
+from .world import World
+
+#: Largest network the project will build (neurons); a finer grid is refused.
+MAX_NEURONS = 2_000_000
+
+
+class PRBF:
+    """A PRBF network: ``centers (P, 2)`` and ``weights (P,)``; the last neuron sits at the target."""
+
+    def __init__(self, centers: np.ndarray, weights: np.ndarray, sigma: float, grid: tuple):
+        self.centers = np.ascontiguousarray(centers, dtype=np.float64)
+        self.weights = np.ascontiguousarray(weights, dtype=np.float64)
+        self.sigma = float(sigma)
+        #: ``(x0, y0, hx, hy, nx, ny)`` of the grid part, for O(1) nearest-neuron look-ups.
+        self.grid = tuple(grid)
+
+    @classmethod
+    def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
+        """Centres on a grid of ``config.grid_spacing`` over ``world``, weights initialised per ``config.init``."""
+        xmin, ymin, xmax, ymax = world.bounds
+        nx = max(2, math.floor((xmax - xmin) / config.grid_spacing + 1e-9) + 1)
+        ny = max(2, math.floor((ymax - ymin) / config.grid_spacing + 1e-9) + 1)
+        if nx * ny + 1 > MAX_NEURONS:
+            raise ConfigError(
+                f"grid_spacing {config.grid_spacing} gives {nx} x {ny} neurons "
+                f"(limit {MAX_NEURONS}); choose a coarser grid",
+                field="grid_spacing",
+            )
+        xs = np.linspace(xmin, xmax, nx)
+        ys = np.linspace(ymin, ymax, ny)
+        X, Y = np.meshgrid(xs, ys)
+        centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
+        weights = initial_weights(centers, world, config, rng)
+        grid = (xmin, ymin, xs[1] - xs[0], ys[1] - ys[0], nx, ny)
+        return cls(centers, weights, config.sigma, grid)
+
+    @property
+    def net(self) -> kernels.Net:
+        """The network's fixed part, as the compiled kernels take it."""
+        x0, y0, hx, hy, nx, ny = self.grid
+        inv = 1.0 / (2.0 * self.sigma**2)
+        return kernels.Net(
+            self.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny)
+        )
+
+    def __call__(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """V at points (x, y), any matching shapes."""
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        shape = np.broadcast(x, y).shape
+        xs = np.ascontiguousarray(np.broadcast_to(x, shape).ravel())
+        ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
+        inv = 1.0 / (2.0 * self.sigma**2)
+        return kernels.values(xs, ys, self.weights, self.centers, inv).reshape(shape)
+
+    def nearest(self, x: float, y: float) -> int:
+        """Index of the neuron closest to (x, y): the one equation (6) updates."""
+        x0, y0, hx, hy, nx, ny = self.grid
+        return int(kernels.nearest_neuron(x, y, self.centers, x0, y0, hx, hy, nx, ny))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(ny, nx) of the grid part."""
+        return int(self.grid[5]), int(self.grid[4])
+
+
+def initial_weights(
+    centers: np.ndarray, world: World, config: Config, rng: np.random.Generator
+) -> np.ndarray:
+    """Initial y_p (section 3): 'target' puts V's maximum at the target, so greedy moves head for it.
+
+    'target' sets y_p = r * gamma ** (n_p), with n_p the learning steps a
+    straight, unobstructed run from c_p to the target disc would take: the
+    value the robot would have if no obstacle were in the way. It is an
+    optimistic estimate, so that obstacles can only lower it.
+    """
+    if config.init == "target":
+        d = np.hypot(centers[:, 0] - world.target[0], centers[:, 1] - world.target[1])
+        n = np.maximum(0.0, d - world.target_radius) / config.step_length
+        return config.reward * config.gamma**n
+    if config.init == "constant":
+        return np.full(len(centers), config.init_scale)
+    return rng.uniform(0.0, config.init_scale, size=len(centers))

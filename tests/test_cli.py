@@ -1,0 +1,131 @@
+"""End-to-end runs of the command line, and its handling of bad input."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from rbfnav.cli import EPISODE_COLUMNS, main
+
+ROS_EXTRA = "target: [2.5, 2.0]\n"
+
+
+def run(*args, check=True):
+    """``rbfnav ARGS`` in a subprocess, as a user would run it."""
+    proc = subprocess.run([sys.executable, "-m", "rbfnav.cli", *map(str, args)],
+                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    if check and proc.returncode != 0:
+        raise AssertionError(f"exit {proc.returncode}: {proc.stderr}")
+    return proc
+
+
+def test_maps_lists_the_builtins(capsys):
+    assert main(["maps"]) == 0
+    assert capsys.readouterr().out.split() == [
+        "paper-fig3",
+        "paper-fig4",
+        "paper-fig5",
+        "paper-fig6",
+    ]
+
+
+@pytest.mark.slow
+def test_train_evaluate_plot(tmp_path):
+    out = tmp_path / "run"
+    run("train", "paper-fig3", "--out", out, "--episodes", 12, "--seed", 3, "--bypass", "random",
+        "--max-steps", 4000)  # fmt: skip
+    assert (out / "model.npz").is_file()
+    lines = (out / "episodes.csv").read_text().splitlines()
+    assert lines[0].split(",") == list(EPISODE_COLUMNS) and len(lines) == 13
+    proc = run(
+        "evaluate",
+        out / "model.npz",
+        "--starts",
+        10,
+        "--json",
+        "--trajectories",
+        tmp_path / "t.json",
+    )
+    summary = json.loads(proc.stdout)
+    assert proc.stdout.count("\n") == 1 and summary["n_starts"] == 10
+    traj = json.loads((tmp_path / "t.json").read_text())
+    assert len(traj) == 10 and set(traj[0]) == {"start", "success", "path"}
+    assert sum(t["success"] for t in traj) == round(summary["success_rate"] * 10)
+    run("plot", out / "model.npz", "--out", tmp_path / "fig.png", "--starts", 3)
+    assert (tmp_path / "fig.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_train_is_deterministic(tmp_path):
+    for name in "ab":
+        assert main(["train", "paper-fig5", "--out", str(tmp_path / name), "--episodes", "4",
+                     "--seed", "9", "--quiet", "--max-steps", "2000"]) == 0  # fmt: skip
+    assert (tmp_path / "a" / "episodes.csv").read_text() == (
+        tmp_path / "b" / "episodes.csv"
+    ).read_text()
+
+
+def test_ros_map_with_target_flag(tmp_path):
+    from tests.maps.test_ros import make_map
+
+    m = make_map(tmp_path, extra="")
+    assert main(["train", str(m), "--out", str(tmp_path / "r"), "--episodes", "3", "--quiet",
+                 "--target", "2.5,2.0", "--max-steps", "1500"]) == 0  # fmt: skip
+    assert main(["evaluate", str(tmp_path / "r" / "model.npz"), "--starts", "3", "--json"]) == 0
+
+
+BAD_INPUTS = {
+    "unknown map": (["train", "no-such-map"], "no such map file"),
+    "gamma out of range": (["train", "paper-fig3", "--gamma", "1.5"], "gamma"),
+    "eta zero": (["train", "paper-fig3", "--eta", "0"], "eta"),
+    "nan speed": (["train", "paper-fig3", "--speed", "nan"], "finite"),
+    "bad bypass": (["train", "paper-fig3", "--bypass", "maybe"], "invalid choice"),
+    "bad gradual": (["train", "paper-fig3", "--gradual", "1"], "X,Y"),
+    "zero episodes": (["train", "paper-fig3", "--episodes", "0"], "episodes"),
+    "unknown flag": (["train", "paper-fig3", "--colour", "red"], "unrecognized"),
+    "ros map without target": (["train", "ROS"], "no target"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_INPUTS))
+def test_bad_input_exits_2_with_one_line_and_no_output(tmp_path, case):
+    from tests.maps.test_ros import make_map
+
+    args, match = BAD_INPUTS[case]
+    args = [str(make_map(tmp_path, extra="")) if a == "ROS" else a for a in args]
+    out = tmp_path / "out"
+    proc = run(*args, "--out", out, check=False)
+    assert proc.returncode == 2
+    assert match in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert not out.exists()
+
+
+def test_bad_config_file_and_existing_folder_untouched(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("eta: 0.1\nlambda: 0.9\n")
+    out = tmp_path / "existing"
+    out.mkdir()
+    (out / "keep.txt").write_text("precious")
+    proc = run("train", "paper-fig3", "--out", out, "--config", cfg, check=False)
+    assert proc.returncode == 2 and "lambda" in proc.stderr and str(cfg) in proc.stderr
+    assert sorted(os.listdir(out)) == ["keep.txt"] and (out / "keep.txt").read_text() == "precious"
+
+
+def test_bad_map_file_names_the_file(tmp_path):
+    m = tmp_path / "m.yaml"
+    m.write_text(
+        "size: [4, 3]\ntarget: [1, 1]\nobstacles:\n  - {type: polygon, points: [[2, 1], [3, 2], [3, 1], [2, 2]]}\n"
+    )
+    proc = run("train", m, "--out", tmp_path / "o", check=False)
+    assert proc.returncode == 2 and str(m) in proc.stderr and "self-intersecting" in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_evaluate_a_corrupt_model(tmp_path):
+    bad = tmp_path / "model.npz"
+    bad.write_bytes(b"PK\x03\x04 truncated")
+    proc = run("evaluate", bad, "--json", check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr and str(bad) in proc.stderr
+    assert proc.stdout == ""

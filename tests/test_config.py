@@ -1,0 +1,61 @@
+from dataclasses import fields
+
+import pytest
+
+from rbfnav.config import Config, field_docs, from_mapping, load_config
+from rbfnav.errors import ConfigError
+
+
+def test_defaults_are_the_papers():
+    c = Config()
+    assert (c.reward, c.eta, c.gamma, c.learning_interval) == (10.0, 0.1, 0.9, 10)
+    assert c.step_length == pytest.approx(c.speed * 10)
+
+
+def test_every_field_has_a_docstring():
+    docs = field_docs()
+    assert {f.name for f in fields(Config)} == set(docs)
+    assert all(len(d) > 10 for d in docs.values())
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"gamma": 0.0}, {"gamma": 1.5}, {"eta": 0.0}, {"eta": 1.01}, {"speed": -1.0},
+        {"robot_radius": 0.0}, {"sigma": float("nan")}, {"reward": float("inf")},
+        {"negative_reward": -0.1}, {"n_candidates": 2}, {"bypass": "sideways"},
+        {"init": "zeros"}, {"bypass_min_steps": 10, "bypass_max_steps": 5},
+        {"sensor_range": 0.01}, {"gradual_r0": -1.0}, {"learning_interval": 0},
+        {"max_steps": 1.5}, {"eta": True}, {"bypass": 3},
+    ],
+)  # fmt: skip
+def test_out_of_range_parameters_are_refused(changes):
+    with pytest.raises(ConfigError):
+        from_mapping(changes)
+
+
+def test_gamma_one_and_eta_one_are_allowed():
+    c = from_mapping({"gamma": 1, "eta": 1})
+    assert c.gamma == 1.0 and isinstance(c.gamma, float)
+
+
+def test_unknown_key_is_named(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("eta: 0.2\netaa: 0.3\n")
+    with pytest.raises(ConfigError, match="etaa") as exc:
+        load_config(p)
+    assert str(p) in str(exc.value)
+
+
+def test_yaml_config_loads(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("eta: 0.2\nbypass: fixed\ngradual_r0: 1.5\n")
+    c = load_config(p)
+    assert (c.eta, c.bypass, c.gradual_r0) == (0.2, "fixed", 1.5)
+
+
+def test_malformed_yaml_config(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("eta: [0.2\n")
+    with pytest.raises(ConfigError, match="malformed YAML"):
+        load_config(p)

@@ -1,0 +1,88 @@
+"""The compiled geometry and value function against direct, independent formulas."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from rbfnav import kernels
+
+
+def brute_cast(px, py, psi, rho, shape, max_t=5.0, n=20001):
+    """First t where the disc at p + t u touches ``shape``, by dense sampling."""
+    ts = np.linspace(0.0, max_t, n)
+    pts = shapely.points(px + ts * math.cos(psi), py + ts * math.sin(psi))
+    hit = np.flatnonzero(shapely.distance(shape, pts) <= rho)
+    return ts[hit[0]] if hit.size else math.inf
+
+
+def test_cast_disc_matches_sampling(wall_world):
+    w = wall_world
+    shapes = shapely.union_all(
+        [ob.geometry() for ob in w.obstacles] + [shapely.box(*w.bounds).exterior]
+    )
+    rng = np.random.default_rng(3)
+    checked = 0
+    while checked < 150:
+        px, py = rng.uniform(0.2, 9.8, 2)
+        rho = rng.uniform(0.02, 0.3)
+        if w.clearance(px, py)[0] <= rho + 1e-3:
+            continue
+        psi = rng.uniform(0, 2 * math.pi)
+        t = kernels.cast_disc(px, py, math.cos(psi), math.sin(psi), rho, w.segments, w.circles)
+        ref = brute_cast(px, py, psi, rho, shapes)
+        if math.isinf(ref):
+            assert t > 5.0 - 1e-3
+        else:
+            # sampling step 2.5e-4; circles are 64-gons in shapely (error < 1e-3 m)
+            assert t == pytest.approx(ref, abs=2e-3)
+        checked += 1
+
+
+def test_cast_head_on_and_tangent():
+    segs = np.array([[2.0, -1.0, 2.0, 1.0]])
+    none = np.zeros((0, 3))
+    assert kernels.cast_disc(0.0, 0.0, 1.0, 0.0, 0.5, segs, none) == pytest.approx(1.5)
+    # grazing past the end point, and moving away
+    assert kernels.cast_disc(0.0, 1.6, 1.0, 0.0, 0.5, segs, none) == math.inf
+    assert kernels.cast_disc(0.0, 0.0, -1.0, 0.0, 0.5, segs, none) == math.inf
+    # towards the end point's rounded cap
+    t = kernels.cast_disc(2.0, 3.0, 0.0, -1.0, 0.5, segs, none)
+    assert t == pytest.approx(1.5)
+    circ = np.array([[5.0, 0.0, 1.0]])
+    assert kernels.cast_disc(0.0, 0.0, 1.0, 0.0, 0.5, np.zeros((0, 4)), circ) == pytest.approx(3.5)
+
+
+def direct_value(x, y, w, c, sigma):
+    phi = np.exp(-((x - c[:, 0]) ** 2 + (y - c[:, 1]) ** 2) / (2 * sigma**2))
+    return (w * phi).sum() / phi.sum()
+
+
+def test_prbf_value_matches_the_direct_formula():
+    rng = np.random.default_rng(1)
+    c = rng.uniform(0, 5, size=(60, 2))
+    w = rng.normal(size=60)
+    sigma = 0.7
+    for x, y in rng.uniform(0, 5, size=(50, 2)):
+        v = kernels.value(x, y, w, c, 1 / (2 * sigma**2))
+        assert v == pytest.approx(direct_value(x, y, w, c, sigma), rel=1e-12, abs=1e-12)
+
+
+def test_prbf_value_is_stable_far_from_every_centre():
+    c = np.array([[0.0, 0.0], [1.0, 0.0]])
+    w = np.array([2.0, 4.0])
+    # exp(-d^2/2s^2) underflows for every neuron here; the stabilised sum does not
+    v = kernels.value(100.0, 0.0, w, c, 1 / (2 * 0.1**2))
+    assert v == pytest.approx(4.0)
+
+
+def test_nearest_neuron_by_grid_arithmetic():
+    xs, ys = np.linspace(0, 4, 9), np.linspace(0, 3, 7)
+    X, Y = np.meshgrid(xs, ys)
+    c = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [[2.2, 1.3]]])
+    rng = np.random.default_rng(0)
+    for x, y in rng.uniform(-0.5, 4.5, size=(300, 2)):
+        k = kernels.nearest_neuron(x, y, c, 0.0, 0.0, 0.5, 0.5, 9, 7)
+        d = np.hypot(c[:, 0] - x, c[:, 1] - y)
+        assert d[k] == pytest.approx(d.min())

@@ -1,0 +1,76 @@
+import io
+import json
+import pickle
+import zipfile
+
+import numpy as np
+import pytest
+
+from rbfnav import Config, Model, ModelError, TDLearner, load_map, load_model, save_model
+
+
+def trained(world, **cfg):
+    learner = TDLearner(world, Config(max_steps=2000, **cfg), seed=0)
+    learner.learn(3)
+    return Model(world, learner.config, learner.prbf, {"episodes": 3})
+
+
+def test_round_trip(tmp_path, wall_world):
+    m = trained(wall_world, bypass="fixed", eta=0.2)
+    save_model(m, tmp_path / "m.npz")
+    again = load_model(tmp_path / "m.npz")
+    np.testing.assert_array_equal(again.prbf.weights, m.prbf.weights)
+    np.testing.assert_array_equal(again.prbf.centers, m.prbf.centers)
+    assert again.config == m.config and again.meta == {"episodes": 3}
+    np.testing.assert_array_equal(again.world.segments, wall_world.segments)
+
+
+def test_round_trip_of_a_grid_world(tmp_path):
+    from tests.maps.test_ros import make_map
+
+    w = load_map(make_map(tmp_path))
+    m = trained(w)
+    save_model(m, tmp_path / "g.npz")
+    again = load_model(tmp_path / "g.npz")
+    np.testing.assert_array_equal(again.world.grid.occupied, w.grid.occupied)
+    np.testing.assert_array_equal(again.world.segments, w.segments)
+
+
+def test_bad_files_are_model_errors(tmp_path, wall_world):
+    save_model(trained(wall_world), tmp_path / "m.npz")
+    data = (tmp_path / "m.npz").read_bytes()
+    (tmp_path / "trunc.npz").write_bytes(data[: len(data) // 2])
+    (tmp_path / "text.npz").write_text("not a model")
+    np.savez(tmp_path / "foreign.npz", a=np.arange(3))
+    for name in ["trunc.npz", "text.npz", "foreign.npz", "missing.npz"]:
+        with pytest.raises(ModelError):
+            load_model(tmp_path / name)
+
+
+def test_wrong_version_is_refused(tmp_path, wall_world):
+    save_model(trained(wall_world), tmp_path / "m.npz")
+    with np.load(tmp_path / "m.npz") as z:
+        arrays = {k: z[k] for k in z.files}
+    header = json.loads(str(arrays["header_json"]))
+    header["version"] = 99
+    arrays["header_json"] = np.array(json.dumps(header))
+    np.savez(tmp_path / "v99.npz", **arrays)
+    with pytest.raises(ModelError, match="version 99"):
+        load_model(tmp_path / "v99.npz")
+
+
+class Boom:
+    def __reduce__(self):
+        return (exec, ("raise SystemExit('pickle ran')",))
+
+
+def test_pickle_payload_is_refused(tmp_path):
+    """An object array (pickled) inside the .npz is never unpickled."""
+    buf = io.BytesIO()
+    np.save(buf, np.array([Boom()], dtype=object), allow_pickle=True)
+    with zipfile.ZipFile(tmp_path / "evil.npz", "w") as z:
+        z.writestr("header_json.npy", buf.getvalue())
+        z.writestr("weights.npy", buf.getvalue())
+    with pytest.raises(ModelError):
+        load_model(tmp_path / "evil.npz")
+    assert pickle  # the payload above is a real pickle

@@ -1,0 +1,73 @@
+"""The sensor, the 135-degree reflex and collision safety."""
+
+import math
+
+import numpy as np
+import shapely
+
+from rbfnav import Config, Polygon, Rectangle, TDLearner, World, robot
+from rbfnav.learner import simulate
+from rbfnav.prbf import PRBF
+
+
+def test_sensor_reads_the_free_distance(empty_world):
+    c = Config()
+    # 6 m wide world, robot radius 0.1: from x = 1 heading east the body meets the wall at x = 5.9
+    assert robot.sense(empty_world, c, 1.0, 2.0, 0.0) == 4.9
+    assert not robot.blocked(empty_world, c, 1.0, 2.0, 0.0)
+    assert robot.blocked(empty_world, c, 5.85, 2.0, 0.0)
+
+
+def test_reflex_turns_by_135_degrees():
+    """A robot driven straight at a wall stops at it and leaves at +-135 degrees."""
+    w = World((0.0, 0.0, 4.0, 4.0), (0.5, 3.5), 0.2, [Rectangle((2.0, 0.0), (2.1, 3.0))])
+    c = Config(max_steps=60, reflex_steps=20, init="constant")  # flat V: greedy keeps heading
+    prbf = PRBF.for_world(w, c, np.random.default_rng(0))
+    turns = set()
+    for seed in range(12):
+        _, _, _, counters, path = simulate(
+            w, prbf, c, (1.0, 1.0), 0.0, np.random.default_rng(seed), learn=False
+        )
+        assert counters[1] >= 1
+        d = np.diff(path, axis=0)
+        moving = np.hypot(d[:, 0], d[:, 1]) > 0
+        headings = np.arctan2(d[moving, 1], d[moving, 0])
+        before = headings[0]
+        after = headings[np.argmax(np.abs(headings - before) > 1e-9)]
+        turn = math.degrees((after - before + math.pi) % (2 * math.pi) - math.pi)
+        turns.add(round(turn, 6))
+        # it stopped within sensor range of the wall (body at <= 0.1 m)
+        assert 2.0 - 0.1 - c.sensor_range - c.speed <= path[:, 0].max() <= 2.0 - 0.1
+    assert turns == {135.0, -135.0}
+
+
+def _assert_never_inside(world: World, config: Config, path: np.ndarray) -> None:
+    shapes = [ob.geometry() for ob in world.obstacles] + [shapely.box(*world.bounds).exterior]
+    union = shapely.union_all(shapes)
+    moves = shapely.linestrings(np.stack([path[:-1], path[1:]], axis=1))
+    moved = shapely.length(moves) > 0
+    # the swept body never overlaps an obstacle (1e-7 m of floating-point slack)
+    assert shapely.distance(union, moves[moved]).min() >= config.robot_radius - 1e-7
+    inside = shapely.contains_xy(shapely.box(*world.bounds), path[:, 0], path[:, 1])
+    assert inside.all()
+
+
+def test_never_passes_through_thin_walls_or_polygon_corners(wall_world):
+    """Erratic motion (random weights, all behaviours) against thin walls and sharp corners."""
+    for extra in [{}, {"bypass": "random"}, {"negative_reward": 0.001, "stuck_check": 20}]:
+        c = Config(init="random", max_steps=4000, **extra)
+        learner = TDLearner(wall_world, c, seed=5)
+        for _ in range(6):
+            _, path = learner.episode()
+            _assert_never_inside(wall_world, c, path)
+
+
+def test_corridor_of_zero_thickness_walls():
+    """Walls as thin as a polygon sliver, approached at grazing angles."""
+    sliver = Polygon(((3.0, 0.5), (3.001, 0.5), (3.0005, 5.5)))
+    w = World((0.0, 0.0, 6.0, 6.0), (5.0, 3.0), 0.3, [sliver, Rectangle((1.0, 4.0), (5.0, 4.0005))])
+    c = Config(init="random", max_steps=5000)
+    learner = TDLearner(w, c, seed=2)
+    for _ in range(5):
+        _, path = learner.episode()
+        _assert_never_inside(w, c, path)
