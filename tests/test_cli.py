@@ -129,3 +129,13 @@ def test_evaluate_a_corrupt_model(tmp_path):
     proc = run("evaluate", bad, "--json", check=False)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr and str(bad) in proc.stderr
     assert proc.stdout == ""
+
+
+@pytest.mark.parametrize("name", ["paper-fig3", "paper-fig4", "paper-fig5", "paper-fig6"])
+def test_train_then_evaluate_on_every_builtin_map(tmp_path, name, capsys):
+    out = tmp_path / name
+    assert main(["train", name, "--out", str(out), "--episodes", "3", "--quiet",
+                 "--max-steps", "1500"]) == 0  # fmt: skip
+    assert main(["evaluate", str(out / "model.npz"), "--starts", "4", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["n_starts"] == 4 and 0.0 <= summary["success_rate"] <= 1.0

@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
-from tests.test_kernels import direct_value
 
 from rbfnav import Config, Rectangle, TDLearner, World
 from rbfnav.learner import simulate
 from rbfnav.prbf import PRBF
+from tests.test_kernels import direct_value
 
 
 def test_equation_6_on_a_hand_computed_case(empty_world):
