@@ -7,6 +7,7 @@ import pytest
 import shapely
 
 from rbfnav import kernels
+from rbfnav.prbf import PRBF, TRUNCATION_TOLERANCE, truncation_bound
 
 
 def brute_cast(px, py, psi, rho, shape, max_t=5.0, n=20001):
@@ -65,7 +66,7 @@ def test_prbf_value_matches_the_direct_formula():
     w = rng.normal(size=60)
     sigma = 0.7
     for x, y in rng.uniform(0, 5, size=(50, 2)):
-        v = kernels.value(x, y, w, c, 1 / (2 * sigma**2))
+        v = kernels.value_full(x, y, w, c, 1 / (2 * sigma**2))
         assert v == pytest.approx(direct_value(x, y, w, c, sigma), rel=1e-12, abs=1e-12)
 
 
@@ -73,16 +74,63 @@ def test_prbf_value_is_stable_far_from_every_centre():
     c = np.array([[0.0, 0.0], [1.0, 0.0]])
     w = np.array([2.0, 4.0])
     # exp(-d^2/2s^2) underflows for every neuron here; the stabilised sum does not
-    v = kernels.value(100.0, 0.0, w, c, 1 / (2 * 0.1**2))
+    v = kernels.value_full(100.0, 0.0, w, c, 1 / (2 * 0.1**2))
     assert v == pytest.approx(4.0)
 
 
-def test_nearest_neuron_by_grid_arithmetic():
-    xs, ys = np.linspace(0, 4, 9), np.linspace(0, 3, 7)
+def grid_net(nx=9, ny=7, h=0.5, sigma=0.5, target=(2.2, 1.3)):
+    xs, ys = np.arange(nx) * h, np.arange(ny) * h
     X, Y = np.meshgrid(xs, ys)
-    c = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [[2.2, 1.3]]])
+    c = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [target]])
+    return PRBF(c, np.zeros(len(c)), sigma, (0.0, 0.0, h, h, nx, ny))
+
+
+def test_nearest_neuron_by_grid_arithmetic():
+    net = grid_net()
+    c = net.centers
     rng = np.random.default_rng(0)
     for x, y in rng.uniform(-0.5, 4.5, size=(300, 2)):
-        k = kernels.nearest_neuron(x, y, c, 0.0, 0.0, 0.5, 0.5, 9, 7)
+        k = net.nearest(x, y)
         d = np.hypot(c[:, 0] - x, c[:, 1] - y)
         assert d[k] == pytest.approx(d.min())
+
+
+@pytest.mark.parametrize("h, sigma", [(0.5, 0.5), (0.5, 0.25), (0.5, 1.5), (0.1, 0.3), (1.0, 0.2)])
+def test_windowed_value_is_within_the_stated_bound_of_the_full_formula(h, sigma):
+    net = grid_net(nx=61, ny=47, h=h, sigma=sigma, target=(h * 30.3, h * 20.7))
+    rng = np.random.default_rng(2)
+    net.weights[:] = rng.uniform(-3.0, 10.0, size=net.weights.size)
+    bound = truncation_bound(h, sigma, net.window) * np.ptp(net.weights)
+    assert bound <= TRUNCATION_TOLERANCE * np.ptp(net.weights)
+    worst = 0.0
+    for x, y in rng.uniform(0, [60 * h, 46 * h], size=(300, 2)):
+        full = direct_value(x, y, net.weights, net.centers, sigma)
+        worst = max(worst, abs(net(x, y) - full))
+    assert worst <= bound + 1e-12
+    # and the window really is a truncation: a window of 1 cell is measurably worse
+    small = PRBF(net.centers, net.weights, sigma, net.grid, window=1)
+    errs = [abs(kernels.value(x, y, small.weights, small.net) - direct_value(x, y, net.weights, net.centers, sigma))
+            for x, y in rng.uniform(0, [60 * h, 46 * h], size=(50, 2))]  # fmt: skip
+    assert max(errs) > 1e3 * max(worst, 1e-15) or sigma < 0.3 * h
+
+
+def test_index_cast_agrees_with_the_full_cast_within_reach(wall_world):
+    w = wall_world
+    reach = 0.45
+    geo = w.geometry(reach)
+    rng = np.random.default_rng(8)
+    n = 0
+    while n < 2000:
+        px, py = rng.uniform(0.05, 9.95, 2)
+        rho = rng.uniform(0.05, 0.2)
+        if w.clearance(px, py)[0] <= rho:
+            continue
+        psi = rng.uniform(0, 2 * math.pi)
+        ux, uy = math.cos(psi), math.sin(psi)
+        full = kernels.cast_disc(px, py, ux, uy, rho, w.segments, w.circles)
+        near = kernels.cast_near(px, py, ux, uy, rho, reach, geo)
+        if full <= reach - rho:
+            assert near == full
+        else:
+            assert near > reach - rho
+        n += 1

@@ -32,6 +32,10 @@ NORMAL, REFLEX, BYPASS, ESCAPE = 0, 1, 2, 3
 BYPASS_OFF, BYPASS_RANDOM, BYPASS_FIXED = 0, 1, 2
 #: Angular step (radians) of the boundary-following scan.
 FOLLOW_SCAN_STEP = math.radians(10.0)
+#: exp(-30) < 1e-13: a target neuron this far (in units of 2 sigma^2) adds nothing to V.
+TARGET_CUTOFF = 30.0
+#: Candidates whose values differ by less than this fraction count as tied in the greedy search.
+TIE_TOLERANCE = 1e-12
 
 
 class Params(NamedTuple):
@@ -75,6 +79,32 @@ class Net(NamedTuple):
     ghy: float
     gnx: int
     gny: int
+    window: int
+    """Half-width m, in grid cells, of the window of neurons summed around x."""
+    qx: np.ndarray
+    """exp(-j^2 hx^2 / (2 sigma^2)) for j = -m..m."""
+    qy: np.ndarray
+    """exp(-j^2 hy^2 / (2 sigma^2)) for j = -m..m."""
+
+
+class Geometry(NamedTuple):
+    """Obstacles as segments and circles, with a uniform-grid index of which lie in which cell.
+
+    Cell ``c`` holds segments ``seg_ids[seg_start[c]:seg_start[c + 1]]`` (and
+    likewise circles): every primitive whose bounding box overlaps the cell.
+    """
+
+    segs: np.ndarray
+    circles: np.ndarray
+    seg_start: np.ndarray
+    seg_ids: np.ndarray
+    circ_start: np.ndarray
+    circ_ids: np.ndarray
+    x0: float
+    y0: float
+    cell: float
+    nx: int
+    ny: int
 
 
 # --- geometry -------------------------------------------------------------------
@@ -143,6 +173,39 @@ def cast_disc(px, py, ux, uy, rho, segs, circles):
 
 
 @njit(cache=True)
+def cast_near(px, py, ux, uy, rho, reach, geo):
+    """:func:`cast_disc` against the obstacles within ``reach`` of (px, py) only, via the index.
+
+    Exact wherever the free distance is at most ``reach - rho``; beyond that it
+    may report any larger value (infinity included). Cost: O(1) in the size
+    of the map.
+    """
+    i0 = min(max(int(math.floor((px - reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    i1 = min(max(int(math.floor((px + reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    j0 = min(max(int(math.floor((py - reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    j1 = min(max(int(math.floor((py + reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    segs = geo.segs
+    circles = geo.circles
+    best = INF
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * geo.nx + i
+            for q in range(geo.seg_start[c], geo.seg_start[c + 1]):
+                k = geo.seg_ids[q]
+                t = _cast_segment(
+                    px, py, ux, uy, rho, segs[k, 0], segs[k, 1], segs[k, 2], segs[k, 3]
+                )
+                if t < best:
+                    best = t
+            for q in range(geo.circ_start[c], geo.circ_start[c + 1]):
+                k = geo.circ_ids[q]
+                t = _cast_circle(px, py, ux, uy, circles[k, 0], circles[k, 1], circles[k, 2] + rho)
+                if t < best:
+                    best = t
+    return best
+
+
+@njit(cache=True)
 def clearance(px, py, segs, circles):
     """Distance from (px, py) to the nearest segment or circle surface."""
     best = INF
@@ -179,8 +242,11 @@ def clearance_many(xs, ys, segs, circles):
 
 
 @njit(cache=True)
-def value(x, y, weights, centers, inv_two_sigma2):
-    """V(x) = sum_p y_p phi_p(x) / sum_p phi_p(x), Gaussian phi (log-sum-exp stabilised)."""
+def value_full(x, y, weights, centers, inv_two_sigma2):
+    """V(x) = sum_p y_p phi_p(x) / sum_p phi_p(x) over every neuron (log-sum-exp stabilised).
+
+    O(P): the oracle for :func:`value`, not used in the hot loop.
+    """
     n = centers.shape[0]
     dmin = INF
     for p in range(n):
@@ -201,23 +267,96 @@ def value(x, y, weights, centers, inv_two_sigma2):
 
 
 @njit(cache=True)
-def values(xs, ys, weights, centers, inv_two_sigma2):
+def _axis_weights(x, x0, h, n, m, a, q, out):
+    """Gaussian factors exp(-(d_i^2 - d_near^2) a) of the grid lines within m of the nearest.
+
+    With d_i = d_near - j h for the line j steps from the nearest, the factor is
+    F^j q_j, F = exp(2 d_near h a), q_j = exp(-j^2 h^2 a) (precomputed): one
+    exponential per axis. Returns the first line's index, the count, and
+    d_near^2.
+    """
+    near = min(max(int(math.floor((x - x0) / h + 0.5)), 0), n - 1)
+    lo = max(near - m, 0)
+    hi = min(near + m, n - 1)
+    dn = x - (x0 + near * h)
+    f = math.exp(2.0 * dn * h * a)
+    p = 1.0
+    inv_f = 1.0 / f
+    for _ in range(near - lo):
+        p *= inv_f
+    for k in range(hi - lo + 1):
+        out[k] = p * q[lo - near + m + k]
+        p *= f
+    return lo, hi - lo + 1, dn * dn
+
+
+@njit(cache=True)
+def value(x, y, weights, net):
+    """V(x) of the PRBF network from the neurons near x (see :func:`value_into`)."""
+    scratch = np.empty((2, 2 * net.window + 1))
+    return value_into(x, y, weights, net, scratch)
+
+
+@njit(cache=True)
+def value_into(x, y, weights, net, scratch):
+    """V(x) of the PRBF network from the neurons near x (section 3, Fig. 1).
+
+    The grid's Gaussians are separable, phi_ij(x) = ex_i(x) ey_j(y), so only
+    the (2m+1)^2 neurons of the window around the nearest one are summed,
+    with 2(2m+1) one-dimensional factors; the target neuron is always
+    included. The neglected neurons change V by at most
+    ``truncation_bound * (max y - min y)`` (see :mod:`rbfnav.prbf`).
+    Cost: O(m^2), independent of the number of neurons. ``scratch`` is a
+    (2, 2m + 1) work array, so that the hot loop allocates nothing.
+    """
+    ex = scratch[0]
+    ey = scratch[1]
+    a = net.inv_two_sigma2
+    i0, nxw, sx = _axis_weights(x, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, ex)
+    j0, nyw, sy = _axis_weights(y, net.gy0, net.ghy, net.gny, net.window, a, net.qy, ey)
+    num = 0.0
+    sum_x = 0.0
+    for i in range(nxw):
+        sum_x += ex[i]
+    sum_y = 0.0
+    for jj in range(nyw):
+        row = (j0 + jj) * net.gnx + i0
+        acc = 0.0
+        for i in range(nxw):
+            acc += ex[i] * weights[row + i]
+        num += ey[jj] * acc
+        sum_y += ey[jj]
+    den = sum_x * sum_y
+    t = net.centers.shape[0] - 1
+    dx = x - net.centers[t, 0]
+    dy = y - net.centers[t, 1]
+    z = (dx * dx + dy * dy - sx - sy) * a
+    if z > TARGET_CUTOFF:  # the target neuron's share is below 1e-13: skip its exponential
+        return num / den
+    phi_t = math.exp(-z)
+    return (num + weights[t] * phi_t) / (den + phi_t)
+
+
+@njit(cache=True)
+def values(xs, ys, weights, net):
     """:func:`value` at many points."""
     out = np.empty(xs.shape[0])
+    scratch = np.empty((2, 2 * net.window + 1))
     for k in range(xs.shape[0]):
-        out[k] = value(xs[k], ys[k], weights, centers, inv_two_sigma2)
+        out[k] = value_into(xs[k], ys[k], weights, net, scratch)
     return out
 
 
 @njit(cache=True)
-def nearest_neuron(x, y, centers, gx0, gy0, ghx, ghy, gnx, gny):
+def nearest_neuron(x, y, net):
     """Index of the neuron closest to (x, y): grid arithmetic, then the target neuron."""
-    i = min(max(int(math.floor((x - gx0) / ghx + 0.5)), 0), gnx - 1)
-    j = min(max(int(math.floor((y - gy0) / ghy + 0.5)), 0), gny - 1)
-    k = j * gnx + i
-    t = centers.shape[0] - 1
-    dg = (x - centers[k, 0]) ** 2 + (y - centers[k, 1]) ** 2
-    dt = (x - centers[t, 0]) ** 2 + (y - centers[t, 1]) ** 2
+    i = min(max(int(math.floor((x - net.gx0) / net.ghx + 0.5)), 0), net.gnx - 1)
+    j = min(max(int(math.floor((y - net.gy0) / net.ghy + 0.5)), 0), net.gny - 1)
+    k = j * net.gnx + i
+    c = net.centers
+    t = c.shape[0] - 1
+    dg = (x - c[k, 0]) ** 2 + (y - c[k, 1]) ** 2
+    dt = (x - c[t, 0]) ** 2 + (y - c[t, 1]) ** 2
     return t if dt < dg else k
 
 
@@ -225,14 +364,24 @@ def nearest_neuron(x, y, centers, gx0, gy0, ghx, ghy, gnx, gny):
 
 
 @njit(cache=True)
-def greedy_heading(x, y, psi, weights, net, prm):
+def follow_reach(prm):
+    """Look-ahead of the boundary follower, and the reach the geometry index must cover."""
+    look = max(2.0 * prm.speed, prm.sensor_range)
+    return look, prm.robot_radius + prm.sensor_range + look
+
+
+@njit(cache=True)
+def greedy_heading(x, y, psi, weights, net, prm, scratch):
     """Point 1 of section 3 (Fig. 2): the heading to the best of K points on the reachable circle.
 
-    Candidates start at the current heading, so ties keep the robot going
-    straight; candidates outside the world's outer rectangle are skipped.
+    Candidates start at the current heading, and a later candidate wins only
+    if it beats the best so far by more than ``TIE_TOLERANCE`` (relative), so
+    ties keep the robot going straight whatever the rounding of V; candidates
+    outside the world's outer rectangle are skipped.
     """
     radius = prm.speed * prm.learning_interval
-    best_v = -INF
+    best_v = 0.0
+    found = False
     best = psi
     for k in range(prm.n_candidates):
         a = psi + 2.0 * math.pi * k / prm.n_candidates
@@ -240,15 +389,16 @@ def greedy_heading(x, y, psi, weights, net, prm):
         cy = y + radius * math.sin(a)
         if cx <= prm.xmin or cx >= prm.xmax or cy <= prm.ymin or cy >= prm.ymax:
             continue
-        v = value(cx, cy, weights, net.centers, net.inv_two_sigma2)
-        if v > best_v:
+        v = value_into(cx, cy, weights, net, scratch)
+        if not found or v > best_v + TIE_TOLERANCE * abs(best_v):
             best_v = v
             best = a
+            found = True
     return best
 
 
 @njit(cache=True)
-def follow_heading(x, y, psi, side, segs, circles, prm):
+def follow_heading(x, y, psi, side, geo, prm):
     """Heuristic bypass (section 4.2): a heading that follows the obstacle's boundary.
 
     ``side`` = +1 keeps the obstacle on the robot's right, -1 on its left. The
@@ -258,14 +408,14 @@ def follow_heading(x, y, psi, side, segs, circles, prm):
     keeps about ``sensor_range`` between body and boundary.
     """
     rho = prm.robot_radius + prm.sensor_range
-    look = max(2.0 * prm.speed, prm.sensor_range)
+    look, reach = follow_reach(prm)
     a0 = psi - side * 0.5 * math.pi
     n = int(math.floor(1.5 * math.pi / FOLLOW_SCAN_STEP + 0.5)) + 1
     best_t = -1.0
     best = psi
     for k in range(n):
         a = a0 + side * k * FOLLOW_SCAN_STEP
-        t = cast_disc(x, y, math.cos(a), math.sin(a), rho, segs, circles)
+        t = cast_near(x, y, math.cos(a), math.sin(a), rho, reach, geo)
         if t >= look:
             return a
         if t > best_t:
@@ -275,13 +425,37 @@ def follow_heading(x, y, psi, side, segs, circles, prm):
 
 
 @njit(cache=True)
-def _td_update(weights, k, target, eta):
+def td_update(weights, k, target, eta):
     """Equation (6): y*_p <- (1 - eta) y*_p + eta (r + gamma max V)."""
     weights[k] = (1.0 - eta) * weights[k] + eta * target
 
 
 @njit(cache=True)
-def run_episode(x, y, psi, weights, net, segs, circles, prm, learn, rng, path):
+def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
+    """One learning step t at (x, y): eq. (6) for the previous state's neuron, then the greedy search.
+
+    ``prev_k`` < 0 means there is no previous state (the episode's first
+    step). Returns the new heading and the neuron nearest to (x, y).
+    """
+    if learn and prev_k >= 0:
+        v = value_into(x, y, weights, net, scratch)
+        td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
+    return greedy_heading(x, y, psi, weights, net, prm, scratch), nearest_neuron(x, y, net)
+
+
+@njit(cache=True)
+def time_learning_steps(xs, ys, weights, net, prm):
+    """Run a learning step at each (xs[k], ys[k]) and return the last heading (for benchmarks)."""
+    scratch = np.empty((2, 2 * net.window + 1))
+    psi = 0.0
+    k = 0
+    for i in range(xs.shape[0]):
+        psi, k = learning_step(xs[i], ys[i], psi, weights, net, prm, True, k, 0.0, scratch)
+    return psi
+
+
+@njit(cache=True)
+def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     """One episode from (x, y) with heading psi; returns (steps, path length, success, counters).
 
     Every simulation step t_s the robot reads its forward sensor; an obstacle
@@ -296,14 +470,15 @@ def run_episode(x, y, psi, weights, net, segs, circles, prm, learn, rng, path):
     The counters are [learning steps, reflexes, bypasses, stuck escapes].
     """
     counters = np.zeros(4, dtype=np.int64)
+    scratch = np.empty((2, 2 * net.window + 1))
     rho = prm.robot_radius
+    _, reach = follow_reach(prm)
     tr2 = prm.target_radius * prm.target_radius
     mode = NORMAL
     remaining = 0
     side = 1.0
     since = prm.learning_interval  # a learning step comes first
-    have_prev = False
-    prev_k = 0
+    prev_k = -1
     penalised = False
     ref_x = x
     ref_y = y
@@ -316,15 +491,8 @@ def run_episode(x, y, psi, weights, net, segs, circles, prm, learn, rng, path):
         steps = step
         if mode == NORMAL and since >= prm.learning_interval:
             # --- a learning step t (points 1-4 of section 3) ---
-            if learn and have_prev:
-                r = -prm.negative_reward if penalised else 0.0
-                v_now = value(x, y, weights, net.centers, net.inv_two_sigma2)
-                _td_update(weights, prev_k, r + prm.gamma * v_now, prm.eta)  # eq. (6)
-            psi = greedy_heading(x, y, psi, weights, net, prm)
-            prev_k = nearest_neuron(
-                x, y, net.centers, net.gx0, net.gy0, net.ghx, net.ghy, net.gnx, net.gny
-            )
-            have_prev = True
+            r = -prm.negative_reward if penalised else 0.0
+            psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
             penalised = False
             since = 0
             counters[0] += 1
@@ -339,10 +507,10 @@ def run_episode(x, y, psi, weights, net, segs, circles, prm, learn, rng, path):
                 ref_y = y
 
         if mode == BYPASS:
-            psi = follow_heading(x, y, psi, side, segs, circles, prm)
+            psi = follow_heading(x, y, psi, side, geo, prm)
         ux = math.cos(psi)
         uy = math.sin(psi)
-        free = cast_disc(x, y, ux, uy, rho, segs, circles)
+        free = cast_near(x, y, ux, uy, rho, reach, geo)
         if mode != BYPASS and free <= prm.sensor_range:
             # an obstacle on the way: stop, then reflex or bypass
             penalised = prm.negative_reward > 0.0
@@ -377,8 +545,8 @@ def run_episode(x, y, psi, weights, net, segs, circles, prm, learn, rng, path):
         if (x - prm.target_x) ** 2 + (y - prm.target_y) ** 2 <= tr2:
             # point 2: the target is reached, reward r, and the episode ends
             success = True
-            if learn and have_prev:
+            if learn and prev_k >= 0:
                 r = prm.reward - (prm.negative_reward if penalised else 0.0)
-                _td_update(weights, prev_k, r, prm.eta)  # eq. (6), terminal: V = 0 after
+                td_update(weights, prev_k, r, prm.eta)  # eq. (6), terminal: V = 0 after
             break
     return steps, length, success, counters

@@ -64,7 +64,7 @@ def simulate(
         path = np.empty((config.max_steps + 1, 2))
     steps, length, success, counters = kernels.run_episode(
         float(start[0]), float(start[1]), float(heading), prbf.weights, prbf.net,
-        world.segments, world.circles, robot.params(world, config), learn, rng, path,
+        robot.geometry(world, config), robot.params(world, config), learn, rng, path,
     )  # fmt: skip
     return int(steps), float(length), bool(success), counters, path[: steps + 1]
 

@@ -20,17 +20,69 @@ from .world import World
 
 #: Largest network the project will build (neurons); a finer grid is refused.
 MAX_NEURONS = 2_000_000
+#: V is summed over the window of neurons around x that keeps the truncation error
+#: below this fraction of the weights' range (see :func:`truncation_bound`).
+TRUNCATION_TOLERANCE = 1e-10
+
+
+def truncation_bound(h: float, sigma: float, m: int) -> float:
+    """Bound B on the error of summing only the (2m+1)^2 grid neurons around x.
+
+    With a = 1 / (2 sigma^2) and the Gaussian factors of each axis scaled so
+    that the nearest grid line's is 1, the column k cells from the nearest is
+    at least (k - 1/2) h away, so its factor is at most exp(-k (k-1) h^2 a).
+    Per axis the neglected factors sum to at most T = 2 sum_{k>m} exp(-k (k-1)
+    h^2 a) and all of them to at most A = 1 + 2 sum_{k>=1} exp(-k (k-1) h^2 a).
+    The neglected neurons' share of the normaliser is then at most 2 T A (the
+    window's own sum is at least 1), and
+
+        |V_full(x) - V_window(x)| <= 2 T A (max_p y_p - min_p y_p) = B (max y - min y)
+
+    for x inside the grid, with h the smaller grid spacing.
+    """
+    a = 1.0 / (2.0 * sigma**2)
+    k = np.arange(1, m + 400)
+    terms = np.exp(-k * (k - 1) * h * h * a)
+    tail = 2.0 * terms[k > m].sum()
+    total = 1.0 + 2.0 * terms.sum()
+    return float(2.0 * tail * total)
+
+
+def window_for(h: float, sigma: float, tolerance: float = TRUNCATION_TOLERANCE) -> int:
+    """The smallest window half-width m (cells) whose :func:`truncation_bound` is below ``tolerance``."""
+    m = 1
+    while truncation_bound(h, sigma, m) > tolerance:
+        m += 1
+    return m
 
 
 class PRBF:
     """A PRBF network: ``centers (P, 2)`` and ``weights (P,)``; the last neuron sits at the target."""
 
-    def __init__(self, centers: np.ndarray, weights: np.ndarray, sigma: float, grid: tuple):
+    def __init__(
+        self,
+        centers: np.ndarray,
+        weights: np.ndarray,
+        sigma: float,
+        grid: tuple,
+        window: int | None = None,
+    ):
         self.centers = np.ascontiguousarray(centers, dtype=np.float64)
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         self.sigma = float(sigma)
         #: ``(x0, y0, hx, hy, nx, ny)`` of the grid part, for O(1) nearest-neuron look-ups.
         self.grid = tuple(grid)
+        x0, y0, hx, hy, nx, ny = self.grid
+        #: Half-width (cells) of the window V is summed over; by default the
+        #: smallest that keeps the truncation below TRUNCATION_TOLERANCE.
+        self.window = window_for(min(hx, hy), self.sigma) if window is None else int(window)
+        inv = 1.0 / (2.0 * self.sigma**2)
+        j = np.arange(-self.window, self.window + 1, dtype=np.float64)
+        #: The network's fixed part, as the compiled kernels take it.
+        self.net = kernels.Net(
+            self.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny),
+            self.window, np.exp(-(j * hx) ** 2 * inv), np.exp(-(j * hy) ** 2 * inv),
+        )  # fmt: skip
 
     @classmethod
     def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
@@ -52,29 +104,22 @@ class PRBF:
         grid = (xmin, ymin, xs[1] - xs[0], ys[1] - ys[0], nx, ny)
         return cls(centers, weights, config.sigma, grid)
 
-    @property
-    def net(self) -> kernels.Net:
-        """The network's fixed part, as the compiled kernels take it."""
-        x0, y0, hx, hy, nx, ny = self.grid
-        inv = 1.0 / (2.0 * self.sigma**2)
-        return kernels.Net(
-            self.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny)
-        )
-
     def __call__(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
-        """V at points (x, y), any matching shapes."""
+        """V at points (x, y), any matching shapes (summed over the window around each point)."""
         x = np.asarray(x, dtype=np.float64)
         y = np.asarray(y, dtype=np.float64)
         shape = np.broadcast(x, y).shape
         xs = np.ascontiguousarray(np.broadcast_to(x, shape).ravel())
         ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
-        inv = 1.0 / (2.0 * self.sigma**2)
-        return kernels.values(xs, ys, self.weights, self.centers, inv).reshape(shape)
+        return kernels.values(xs, ys, self.weights, self.net).reshape(shape)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the neuron closest to (x, y): the one equation (6) updates."""
-        x0, y0, hx, hy, nx, ny = self.grid
-        return int(kernels.nearest_neuron(x, y, self.centers, x0, y0, hx, hy, nx, ny))
+        return int(kernels.nearest_neuron(x, y, self.net))
+
+    def value_full(self, x: float, y: float) -> float:
+        """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
+        return float(kernels.value_full(x, y, self.weights, self.centers, self.net.inv_two_sigma2))
 
     @property
     def shape(self) -> tuple[int, int]:

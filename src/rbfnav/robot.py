@@ -48,6 +48,13 @@ def params(world: World, config: Config) -> kernels.Params:
     )  # fmt: skip
 
 
+def geometry(world: World, config: Config) -> kernels.Geometry:
+    """The world's obstacles indexed for the sensor: cells as large as the farthest reading needed."""
+    look = max(2.0 * config.speed, config.sensor_range)
+    reach = config.robot_radius + config.sensor_range + look  # as kernels.follow_reach
+    return world.geometry(reach)
+
+
 def sense(world: World, config: Config, x: float, y: float, psi: float) -> float:
     """The forward sensor: how far the body at (x, y) can move along heading psi (metres)."""
     return float(
