@@ -110,6 +110,13 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
     pl.add_argument("--seed", type=int, default=0)
 
+    b = sub.add_parser("bench", help="measure the compiled core against the numpy reference")
+    b.add_argument("--json", action="store_true", help="print one JSON object")
+    b.add_argument(
+        "--quick", action="store_true", help="tiny sizes (a smoke test, not a measurement)"
+    )
+    b.add_argument("--map", default="paper-fig3", help="map to simulate (default: paper-fig3)")
+
     d = sub.add_parser("draw", help="a picture of a map")
     d.add_argument("map")
     d.add_argument("--out", required=True, type=Path, metavar="FIG.png")
@@ -227,7 +234,36 @@ def cmd_draw(args) -> int:
     return 0
 
 
-COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot,
+def cmd_bench(args) -> int:
+    from .bench import QUICK, BenchSizes, run_bench
+
+    result = run_bench(QUICK if args.quick else BenchSizes(), args.map)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    rows = [
+        ("simulation steps/s, compiled (learning on)", f"{result['sim_steps_per_s']:,.0f}"),
+        ("simulation steps/s, numpy reference", f"{result['reference_sim_steps_per_s']:,.0f}"),
+        ("speed-up over the reference", f"{result['speedup_vs_reference']:.0f}x"),
+        ("learning step, 21 x 21 neurons", f"{result['learning_step_seconds_21x21'] * 1e6:.2f} us"),
+        (
+            "learning step, 401 x 401 neurons",
+            f"{result['learning_step_seconds_401x401'] * 1e6:.2f} us",
+        ),
+        ("step cost ratio 401^2 / 21^2", f"{result['step_cost_ratio_large_vs_small']:.2f}"),
+        ("  the same, at random positions", f"{result['step_cost_ratio_random_positions']:.2f}"),
+    ]
+    if result["compile_seconds"] is not None:
+        rows.append(("compile time (cold cache)", f"{result['compile_seconds']:.1f} s"))
+        rows.append(("start-up with a warm cache", f"{result['cached_start_seconds']:.1f} s"))
+    width = max(len(r[0]) for r in rows)
+    print(f"rbfnav bench on {result['map']} (medians of {result['repeats']} repeats)")
+    for name, v in rows:
+        print(f"  {name:<{width}}  {v}")
+    return 0
+
+
+COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot, "bench": cmd_bench,
             "draw": cmd_draw}  # fmt: skip
 
 

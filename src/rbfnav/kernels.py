@@ -22,6 +22,10 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+#: Every kernel is compiled ahead of use and cached on disk; numpy's error model drops
+#: Python's division-by-zero checks from the hot loop (no division here can be by zero).
+jit = njit(cache=True, error_model="numpy")
+
 INF = math.inf
 #: Gap (metres) kept between the robot's body and an obstacle after a clipped move.
 CONTACT_GAP = 1e-9
@@ -110,7 +114,7 @@ class Geometry(NamedTuple):
 # --- geometry -------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def _cast_circle(px, py, ux, uy, cx, cy, r):
     """Distance along unit (ux, uy) from p until p is within r of c (0 if already and closing)."""
     dx = cx - px
@@ -127,7 +131,7 @@ def _cast_circle(px, py, ux, uy, cx, cy, r):
     return c / (b + math.sqrt(disc))  # = b - sqrt(disc), without cancellation
 
 
-@njit(cache=True)
+@jit
 def _cast_segment(px, py, ux, uy, rho, ax, ay, bx, by):
     """Distance a disc of radius rho at p travels along u before touching segment ab."""
     best = min(_cast_circle(px, py, ux, uy, ax, ay, rho), _cast_circle(px, py, ux, uy, bx, by, rho))
@@ -153,7 +157,7 @@ def _cast_segment(px, py, ux, uy, rho, ax, ay, bx, by):
     return best
 
 
-@njit(cache=True)
+@jit
 def cast_disc(px, py, ux, uy, rho, segs, circles):
     """Free distance for a disc of radius rho at (px, py) moving along unit (ux, uy).
 
@@ -172,7 +176,7 @@ def cast_disc(px, py, ux, uy, rho, segs, circles):
     return best
 
 
-@njit(cache=True)
+@jit
 def cast_near(px, py, ux, uy, rho, reach, geo):
     """:func:`cast_disc` against the obstacles within ``reach`` of (px, py) only, via the index.
 
@@ -205,7 +209,7 @@ def cast_near(px, py, ux, uy, rho, reach, geo):
     return best
 
 
-@njit(cache=True)
+@jit
 def clearance(px, py, segs, circles):
     """Distance from (px, py) to the nearest segment or circle surface."""
     best = INF
@@ -229,7 +233,7 @@ def clearance(px, py, segs, circles):
     return best
 
 
-@njit(cache=True)
+@jit
 def clearance_many(xs, ys, segs, circles):
     """:func:`clearance` of many points."""
     out = np.empty(xs.shape[0])
@@ -241,7 +245,7 @@ def clearance_many(xs, ys, segs, circles):
 # --- the PRBF value function ----------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def value_full(x, y, weights, centers, inv_two_sigma2):
     """V(x) = sum_p y_p phi_p(x) / sum_p phi_p(x) over every neuron (log-sum-exp stabilised).
 
@@ -266,7 +270,7 @@ def value_full(x, y, weights, centers, inv_two_sigma2):
     return num / den
 
 
-@njit(cache=True)
+@jit
 def _axis_weights(x, x0, h, n, m, a, q, out):
     """Gaussian factors exp(-(d_i^2 - d_near^2) a) of the grid lines within m of the nearest.
 
@@ -290,14 +294,14 @@ def _axis_weights(x, x0, h, n, m, a, q, out):
     return lo, hi - lo + 1, dn * dn
 
 
-@njit(cache=True)
+@jit
 def value(x, y, weights, net):
     """V(x) of the PRBF network from the neurons near x (see :func:`value_into`)."""
     scratch = np.empty((2, 2 * net.window + 1))
     return value_into(x, y, weights, net, scratch)
 
 
-@njit(cache=True)
+@jit
 def value_into(x, y, weights, net, scratch):
     """V(x) of the PRBF network from the neurons near x (section 3, Fig. 1).
 
@@ -337,7 +341,7 @@ def value_into(x, y, weights, net, scratch):
     return (num + weights[t] * phi_t) / (den + phi_t)
 
 
-@njit(cache=True)
+@jit
 def values(xs, ys, weights, net):
     """:func:`value` at many points."""
     out = np.empty(xs.shape[0])
@@ -347,7 +351,7 @@ def values(xs, ys, weights, net):
     return out
 
 
-@njit(cache=True)
+@jit
 def nearest_neuron(x, y, net):
     """Index of the neuron closest to (x, y): grid arithmetic, then the target neuron."""
     i = min(max(int(math.floor((x - net.gx0) / net.ghx + 0.5)), 0), net.gnx - 1)
@@ -363,14 +367,14 @@ def nearest_neuron(x, y, net):
 # --- behaviours -------------------------------------------------------------------
 
 
-@njit(cache=True)
+@jit
 def follow_reach(prm):
     """Look-ahead of the boundary follower, and the reach the geometry index must cover."""
     look = max(2.0 * prm.speed, prm.sensor_range)
     return look, prm.robot_radius + prm.sensor_range + look
 
 
-@njit(cache=True)
+@jit
 def greedy_heading(x, y, psi, weights, net, prm, scratch):
     """Point 1 of section 3 (Fig. 2): the heading to the best of K points on the reachable circle.
 
@@ -397,7 +401,7 @@ def greedy_heading(x, y, psi, weights, net, prm, scratch):
     return best
 
 
-@njit(cache=True)
+@jit
 def follow_heading(x, y, psi, side, geo, prm):
     """Heuristic bypass (section 4.2): a heading that follows the obstacle's boundary.
 
@@ -424,13 +428,13 @@ def follow_heading(x, y, psi, side, geo, prm):
     return best
 
 
-@njit(cache=True)
+@jit
 def td_update(weights, k, target, eta):
     """Equation (6): y*_p <- (1 - eta) y*_p + eta (r + gamma max V)."""
     weights[k] = (1.0 - eta) * weights[k] + eta * target
 
 
-@njit(cache=True)
+@jit
 def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
     """One learning step t at (x, y): eq. (6) for the previous state's neuron, then the greedy search.
 
@@ -443,7 +447,7 @@ def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
     return greedy_heading(x, y, psi, weights, net, prm, scratch), nearest_neuron(x, y, net)
 
 
-@njit(cache=True)
+@jit
 def time_learning_steps(xs, ys, weights, net, prm):
     """Run a learning step at each (xs[k], ys[k]) and return the last heading (for benchmarks)."""
     scratch = np.empty((2, 2 * net.window + 1))
@@ -454,7 +458,7 @@ def time_learning_steps(xs, ys, weights, net, prm):
     return psi
 
 
-@njit(cache=True)
+@jit
 def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     """One episode from (x, y) with heading psi; returns (steps, path length, success, counters).
 
