@@ -47,6 +47,8 @@ class Evaluation:
 
     rollouts: list[Rollout]
     paths: list[np.ndarray]
+    complete: bool = True
+    """False when the evaluation stopped early (after ``max_failures`` failures)."""
 
     @property
     def n_starts(self) -> int:
@@ -154,8 +156,15 @@ def evaluate(
     *,
     starts: list[tuple[float, float]] | None = None,
     progress_bar: bool = False,
+    max_failures: int | None = None,
+    keep_paths: bool = True,
 ) -> Evaluation:
-    """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training."""
+    """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
+
+    With ``max_failures`` the evaluation stops at the failure after that many
+    (the result is then marked incomplete): a criterion on the success rate
+    can be decided without running every failing rollout to its step cap.
+    """
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed)
     geo = geodesic(world)

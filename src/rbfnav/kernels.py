@@ -177,6 +177,70 @@ def cast_disc(px, py, ux, uy, rho, segs, circles):
 
 
 @jit
+def gather(px, py, reach, geo, near):
+    """Collect the obstacles within ``reach`` of (px, py), via the index, into ``near``.
+
+    ``near`` is a work array of shape (2, S + C + 2): row 0 holds the stamp of
+    the last gather that took each primitive (so a primitive in several cells
+    is taken once), row 1 receives the segment ids, then the circle ids.
+    Returns (number of segments, number of circles) gathered.
+    """
+    n_seg = geo.segs.shape[0]
+    stamp = near[0, n_seg + geo.circles.shape[0]] + 1.0
+    near[0, n_seg + geo.circles.shape[0]] = stamp
+    i0 = min(max(int(math.floor((px - reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    i1 = min(max(int(math.floor((px + reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    j0 = min(max(int(math.floor((py - reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    j1 = min(max(int(math.floor((py + reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    ns = 0
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * geo.nx + i
+            for q in range(geo.seg_start[c], geo.seg_start[c + 1]):
+                k = geo.seg_ids[q]
+                if near[0, k] != stamp:
+                    near[0, k] = stamp
+                    near[1, ns] = k
+                    ns += 1
+    nc = 0
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * geo.nx + i
+            for q in range(geo.circ_start[c], geo.circ_start[c + 1]):
+                k = geo.circ_ids[q]
+                if near[0, n_seg + k] != stamp:
+                    near[0, n_seg + k] = stamp
+                    near[1, ns + nc] = k
+                    nc += 1
+    return ns, nc
+
+
+@jit
+def cast_gathered(px, py, ux, uy, rho, geo, near, ns, nc):
+    """:func:`cast_disc` against the obstacles of the last :func:`gather` only."""
+    segs = geo.segs
+    circles = geo.circles
+    best = INF
+    for q in range(ns):
+        k = int(near[1, q])
+        t = _cast_segment(px, py, ux, uy, rho, segs[k, 0], segs[k, 1], segs[k, 2], segs[k, 3])
+        if t < best:
+            best = t
+    for q in range(nc):
+        k = int(near[1, ns + q])
+        t = _cast_circle(px, py, ux, uy, circles[k, 0], circles[k, 1], circles[k, 2] + rho)
+        if t < best:
+            best = t
+    return best
+
+
+@jit
+def gather_buffer(geo):
+    """The work array :func:`gather` needs for this geometry."""
+    return np.zeros((2, geo.segs.shape[0] + geo.circles.shape[0] + 1))
+
+
+@jit
 def cast_near(px, py, ux, uy, rho, reach, geo):
     """:func:`cast_disc` against the obstacles within ``reach`` of (px, py) only, via the index.
 
@@ -184,29 +248,9 @@ def cast_near(px, py, ux, uy, rho, reach, geo):
     may report any larger value (infinity included). Cost: O(1) in the size
     of the map.
     """
-    i0 = min(max(int(math.floor((px - reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
-    i1 = min(max(int(math.floor((px + reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
-    j0 = min(max(int(math.floor((py - reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
-    j1 = min(max(int(math.floor((py + reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
-    segs = geo.segs
-    circles = geo.circles
-    best = INF
-    for j in range(j0, j1 + 1):
-        for i in range(i0, i1 + 1):
-            c = j * geo.nx + i
-            for q in range(geo.seg_start[c], geo.seg_start[c + 1]):
-                k = geo.seg_ids[q]
-                t = _cast_segment(
-                    px, py, ux, uy, rho, segs[k, 0], segs[k, 1], segs[k, 2], segs[k, 3]
-                )
-                if t < best:
-                    best = t
-            for q in range(geo.circ_start[c], geo.circ_start[c + 1]):
-                k = geo.circ_ids[q]
-                t = _cast_circle(px, py, ux, uy, circles[k, 0], circles[k, 1], circles[k, 2] + rho)
-                if t < best:
-                    best = t
-    return best
+    near = gather_buffer(geo)
+    ns, nc = gather(px, py, reach, geo, near)
+    return cast_gathered(px, py, ux, uy, rho, geo, near, ns, nc)
 
 
 @jit
@@ -402,24 +446,25 @@ def greedy_heading(x, y, psi, weights, net, prm, scratch):
 
 
 @jit
-def follow_heading(x, y, psi, side, geo, prm):
+def follow_heading(x, y, psi, side, geo, prm, near, ns, nc):
     """Heuristic bypass (section 4.2): a heading that follows the obstacle's boundary.
 
     ``side`` = +1 keeps the obstacle on the robot's right, -1 on its left. The
     scan starts pointing at the obstacle's side and turns away from it in
     10-degree steps; the first direction whose way is free for a look-ahead
     (with the body inflated by the sensor range) is taken. Following thus
-    keeps about ``sensor_range`` between body and boundary.
+    keeps about ``sensor_range`` between body and boundary. ``near`` holds
+    the obstacles gathered within the follower's reach of (x, y).
     """
     rho = prm.robot_radius + prm.sensor_range
-    look, reach = follow_reach(prm)
+    look, _ = follow_reach(prm)
     a0 = psi - side * 0.5 * math.pi
     n = int(math.floor(1.5 * math.pi / FOLLOW_SCAN_STEP + 0.5)) + 1
     best_t = -1.0
     best = psi
     for k in range(n):
         a = a0 + side * k * FOLLOW_SCAN_STEP
-        t = cast_near(x, y, math.cos(a), math.sin(a), rho, reach, geo)
+        t = cast_gathered(x, y, math.cos(a), math.sin(a), rho, geo, near, ns, nc)
         if t >= look:
             return a
         if t > best_t:
@@ -475,6 +520,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     """
     counters = np.zeros(4, dtype=np.int64)
     scratch = np.empty((2, 2 * net.window + 1))
+    near = gather_buffer(geo)
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
     tr2 = prm.target_radius * prm.target_radius
@@ -510,11 +556,12 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
                 ref_x = x
                 ref_y = y
 
+        ns, nc = gather(x, y, reach, geo, near)
         if mode == BYPASS:
-            psi = follow_heading(x, y, psi, side, geo, prm)
+            psi = follow_heading(x, y, psi, side, geo, prm, near, ns, nc)
         ux = math.cos(psi)
         uy = math.sin(psi)
-        free = cast_near(x, y, ux, uy, rho, reach, geo)
+        free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
         if mode != BYPASS and free <= prm.sensor_range:
             # an obstacle on the way: stop, then reflex or bypass
             penalised = prm.negative_reward > 0.0

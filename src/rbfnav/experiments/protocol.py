@@ -1,0 +1,152 @@
+"""When has the robot "learned"? One exact criterion, and a run that measures when it is met.
+
+Every ``eval_every`` episodes, a greedy evaluation with learning off runs from
+``eval_starts`` seeded starts (the same starts every time, for every variant
+and seed). The episodes to criterion are the first count at which the
+success rate is at least ``success_rate`` and the median path ratio at most
+``path_ratio_median``. A run that never meets it within ``max_episodes``
+counts as not reached.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+from ..config import Config
+from ..evaluation import eval_starts, evaluate
+from ..learner import TDLearner
+from ..world import World
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """The definition of "learned"."""
+
+    success_rate: float = 0.95
+    """Least success rate of the greedy evaluation."""
+    path_ratio_median: float = 1.25
+    """Largest median path ratio (path length / geodesic optimum) over successful rollouts."""
+    eval_every: int = 10
+    """Episodes between evaluations."""
+    eval_starts: int = 100
+    """Seeded starts of each evaluation."""
+    max_episodes: int = 1000
+    """Episodes after which a run that has not met the criterion counts as not reached."""
+    eval_seed: int = 0
+    """Seed of the evaluation starts (the same for every variant and training seed)."""
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @property
+    def max_failures(self) -> int:
+        """Failures after which the success rate can no longer reach the threshold."""
+        return math.floor(self.eval_starts * (1.0 - self.success_rate) + 1e-9)
+
+
+@dataclass
+class CurvePoint:
+    """One evaluation during a run."""
+
+    episodes: int
+    """Training episodes done when the evaluation ran."""
+    steps: int
+    """Training simulation steps done by then."""
+    success_rate: float
+    """Success rate of the rollouts that ran (all of them unless ``complete`` is False)."""
+    path_ratio_median: float | None
+    complete: bool
+    """False when the evaluation stopped at the failure that made the criterion unreachable."""
+    met: bool
+
+
+@dataclass
+class RunResult:
+    """A training run measured against the criterion."""
+
+    episodes_to_criterion: int | None
+    steps_to_criterion: int | None
+    """Training simulation steps spent until the criterion was met (evaluation steps not counted)."""
+    episodes: int
+    steps: int
+    curve: list[CurvePoint] = field(default_factory=list)
+    train_success: list[bool] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def reached(self) -> bool:
+        return self.episodes_to_criterion is not None
+
+
+def check(
+    learner: TDLearner, criterion: Criterion, starts
+) -> tuple[bool, float, float | None, bool]:
+    """Evaluate the learner's greedy policy: (met, success rate, median path ratio, complete)."""
+    ev = evaluate(
+        learner.world, learner.prbf, learner.config, starts=starts, seed=criterion.eval_seed,
+        max_failures=criterion.max_failures, keep_paths=False,
+    )  # fmt: skip
+    ratio = ev.path_ratio_median
+    ratio = None if not math.isfinite(ratio) else ratio
+    met = (
+        ev.complete
+        and ev.success_rate >= criterion.success_rate
+        and ratio is not None
+        and ratio <= criterion.path_ratio_median
+    )
+    return met, ev.success_rate, ratio, ev.complete
+
+
+def run_to_criterion(
+    world: World,
+    config: Config,
+    seed: int,
+    criterion: Criterion = Criterion(),
+    *,
+    stop_at_criterion: bool = True,
+) -> RunResult:
+    """Train until the criterion is met (or ``max_episodes``), evaluating every ``eval_every`` episodes."""
+    t0 = time.perf_counter()
+    learner = TDLearner(world, config, seed=seed)
+    starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
+    result = RunResult(None, None, 0, 0)
+    steps = 0
+    while result.episodes < criterion.max_episodes:
+        for record in learner.learn(
+            min(criterion.eval_every, criterion.max_episodes - result.episodes)
+        ):
+            steps += record.steps
+            result.train_success.append(record.success)
+        result.episodes = learner.episodes_done
+        result.steps = steps
+        met, rate, ratio, complete = check(learner, criterion, starts)
+        result.curve.append(CurvePoint(result.episodes, steps, rate, ratio, complete, met))
+        if met and result.episodes_to_criterion is None:
+            result.episodes_to_criterion = result.episodes
+            result.steps_to_criterion = steps
+            if stop_at_criterion:
+                break
+    result.seconds = time.perf_counter() - t0
+    return result
+
+
+def summarise(values: list[int | None]) -> dict:
+    """Median, interquartile range and reached fraction of episodes-to-criterion (None = not reached).
+
+    Unreached runs count as larger than any reached one, so the median and
+    quartiles are None when they fall among the unreached runs.
+    """
+    n = len(values)
+    reached = sorted(v for v in values if v is not None)
+    out = {"reached_fraction": len(reached) / n if n else 0.0}
+    for name, q in (("q1", 0.25), ("median", 0.5), ("q3", 0.75)):
+        # the order statistic, with unreached runs sorted last (as +infinity)
+        pos = q * (n - 1)
+        lo, hi = math.floor(pos), math.ceil(pos)
+        if hi >= len(reached):
+            out[name] = None
+        else:
+            out[name] = float(reached[lo] + (reached[hi] - reached[lo]) * (pos - lo))
+    return out
