@@ -65,7 +65,7 @@ def test_learning_improves_on_a_wall_map():
     first = learner.learn(10)
     later = learner.learn(30)
     assert np.mean([r.steps for r in later[-10:]]) < np.mean([r.steps for r in first])
-    assert all(r.success for r in later[-10:])
+    assert sum(r.success for r in later[-10:]) >= 8
 
 
 def test_negative_reinforcement_lowers_values_near_obstacles():

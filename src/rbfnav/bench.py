@@ -78,7 +78,7 @@ def sim_rate(world: World, config: Config, n_steps: int, repeats: int) -> list[f
 
 def reference_rate(world: World, config: Config, n_steps: int, repeats: int) -> list[float]:
     """The numpy reference's simulation steps per second, on the same kind of episodes."""
-    capped = config.replace(max_steps=min(config.max_steps, n_steps))
+    capped = config.replace(max_steps=min(robot.step_cap(world, config), n_steps))
 
     def run(prbf, start, heading, rng):
         return reference.run_episode(world, prbf, capped, start, heading, rng, learn=True)[0]

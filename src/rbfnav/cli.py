@@ -74,6 +74,17 @@ def _config_from_args(args: argparse.Namespace) -> Config:
     return from_mapping(given, base, source="command line")
 
 
+def _add_parallel_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--jobs", type=int, default=None, help="parallel workers (default: one per core)"
+    )
+    p.add_argument("--backend", choices=["local", "ray"], default="local",
+                   help="local: a process pool; ray: a Ray cluster (pip install 'rbfnav[ray]')")  # fmt: skip
+    p.add_argument(
+        "--address", default=None, help="the Ray cluster's address (default: start one here)"
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``rbfnav`` argument parser."""
     p = _Parser(prog="rbfnav", description="Reinforcement learning of mobile-robot navigation "
@@ -109,6 +120,37 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--out", required=True, type=Path, metavar="FIG.png")
     pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
     pl.add_argument("--seed", type=int, default=0)
+
+    r = sub.add_parser(
+        "reproduce", help="reproduce the paper's experiments with statistics over seeds"
+    )
+    r.add_argument("figure", choices=["fig3", "fig4", "fig5", "fig6", "all"])
+    r.add_argument("--out", required=True, type=Path, help="output folder")
+    r.add_argument("--seeds", type=int, default=20, help="seeds per variant, 0..N-1 (default: 20)")
+    _add_parallel_flags(r)
+    crit = r.add_argument_group("the criterion (see docs/reproduction.md)")
+    crit.add_argument(
+        "--max-episodes", type=int, default=1000, help="episodes before a run counts as not reached"
+    )
+    crit.add_argument("--eval-every", type=int, default=10, help="episodes between evaluations")
+    crit.add_argument("--eval-starts", type=int, default=100, help="starts of each evaluation")
+
+    sw = sub.add_parser("sweep", help="run a grid of (map, configuration, seed) jobs in parallel")
+    sw.add_argument(
+        "spec", type=Path, metavar="SPEC.yaml", help="the sweep (see docs/experiments.md)"
+    )
+    sw.add_argument(
+        "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
+    )
+    _add_parallel_flags(sw)
+
+    an = sub.add_parser("animate", help="an animated GIF of the robot learning, episode by episode")
+    an.add_argument(
+        "run", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
+    )
+    an.add_argument("--out", required=True, type=Path, metavar="learn.gif")
+    an.add_argument("--every", type=int, default=1, help="a frame every N episodes (default: 1)")
+    an.add_argument("--fps", type=int, default=6, help="frames per second (default: 6)")
 
     b = sub.add_parser("bench", help="measure the compiled core against the numpy reference")
     b.add_argument("--json", action="store_true", help="print one JSON object")
@@ -234,6 +276,64 @@ def cmd_draw(args) -> int:
     return 0
 
 
+def cmd_reproduce(args) -> int:
+    from .experiments.protocol import Criterion
+    from .experiments.reproduce import reproduce
+
+    for name in ("seeds", "max_episodes", "eval_every", "eval_starts"):
+        _positive(getattr(args, name), "--" + name.replace("_", "-"))
+    if args.jobs is not None:
+        _positive(args.jobs, "--jobs")
+    crit = Criterion(
+        max_episodes=args.max_episodes, eval_every=args.eval_every, eval_starts=args.eval_starts
+    )
+    command = (
+        "rbfnav reproduce " + " ".join(sys.argv[2:])
+        if sys.argv[1:2] == ["reproduce"]
+        else "rbfnav reproduce"
+    )
+    summary = reproduce(args.figure, args.out, seeds=args.seeds, n_jobs=args.jobs, backend=args.backend,
+                        address=args.address, criterion=crit, progress_bar=sys.stderr.isatty(),
+                        command=command)  # fmt: skip
+    for e in summary["experiments"]:
+        med = (
+            "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
+        )
+        print(f"{e['figure']} {e['variant']:<15} reached {e['reached_fraction']:.2f}, median {med}")
+    print(f"wrote {args.out}/summary.json, summary.md and figures in {summary['seconds']:.0f} s")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .experiments.sweep import sweep
+
+    if args.jobs is not None:
+        _positive(args.jobs, "--jobs")
+    command = (
+        "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
+    )
+    rows = sweep(args.spec, args.out, backend=args.backend, n_jobs=args.jobs, address=args.address,
+                 progress_bar=sys.stderr.isatty(), command=command)  # fmt: skip
+    print(f"ran {len(rows)} jobs; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
+    return 0
+
+
+def cmd_animate(args) -> int:
+    from .experiments.replay import replay_training
+    from .model import atomic_write, load_model
+    from .plotting import learning_animation
+
+    _positive(args.every, "--every")
+    _positive(args.fps, "--fps")
+    _check_out_file(args.out, "--out")
+    model = load_model(args.run / "model.npz" if args.run.is_dir() else args.run)
+    frames, X, Y = replay_training(model, every=args.every)
+    gif = learning_animation(frames, X, Y, model.world, fps=args.fps)
+    atomic_write(args.out, lambda f: f.write(gif))
+    print(f"wrote {args.out}: {len(frames)} frames")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from .bench import QUICK, BenchSizes, run_bench
 
@@ -264,6 +364,9 @@ def cmd_bench(args) -> int:
 
 
 COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot, "bench": cmd_bench,
+    "reproduce": cmd_reproduce,
+    "sweep": cmd_sweep,
+    "animate": cmd_animate,
             "draw": cmd_draw}  # fmt: skip
 
 

@@ -44,8 +44,8 @@ class Config:
     """Simulation steps per learning step t (the paper: every tenth step)."""
     n_candidates: int = 36
     """K: directions tested on the circle of reachable points in the greedy search (Fig. 2)."""
-    max_steps: int = 20000
-    """Step cap: an episode that has not reached the target after this many simulation steps fails."""
+    max_steps: int | None = None
+    """Step cap: an episode not at the target after this many simulation steps fails; None = ten world diagonals of travel."""
 
     # --- PRBF value function ----------------------------------------------
     grid_spacing: float = 0.5
@@ -131,7 +131,8 @@ def _coerce(name: str, value: Any, source: str) -> Any:
     kind = _FIELD_TYPES[name]
     if value is None and "None" in kind:
         return None
-    if kind.startswith("float"):
+    kind = kind.split(" ")[0]
+    if kind == "float":
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"expected a number, got {value!r}", source=source, field=name)
         value = float(value)
@@ -168,11 +169,12 @@ def validate(config: Config, source: str = "config") -> Config:
     for name in positive:
         _check(getattr(c, name) > 0, name, f"must be > 0, got {getattr(c, name)}", source)
     counts = (
-        "reflex_steps", "learning_interval", "n_candidates", "max_steps",
-        "stuck_escape_steps", "bypass_steps", "bypass_min_steps",
+        "reflex_steps", "learning_interval", "n_candidates", "stuck_escape_steps", "bypass_steps", "bypass_min_steps",
     )  # fmt: skip
     for name in counts:
         _check(getattr(c, name) >= 1, name, f"must be >= 1, got {getattr(c, name)}", source)
+    if c.max_steps is not None:
+        _check(c.max_steps >= 1, "max_steps", f"must be >= 1, got {c.max_steps}", source)
     _check(0 < c.eta <= 1, "eta", f"must lie in (0, 1], got {c.eta}", source)
     _check(0 < c.gamma <= 1, "gamma", f"must lie in (0, 1], got {c.gamma}", source)
     _check(c.negative_reward >= 0, "negative_reward",

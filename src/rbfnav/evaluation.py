@@ -21,6 +21,7 @@ from tqdm.auto import tqdm
 from .config import Config
 from .learner import simulate
 from .prbf import PRBF
+from .robot import step_cap
 from .starts import FreeSpace
 from .world import World
 
@@ -157,19 +158,23 @@ def evaluate(
     starts: list[tuple[float, float]] | None = None,
     progress_bar: bool = False,
     max_failures: int | None = None,
+    max_slow: tuple[float, int] | None = None,
     keep_paths: bool = True,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
-    With ``max_failures`` the evaluation stops at the failure after that many
-    (the result is then marked incomplete): a criterion on the success rate
-    can be decided without running every failing rollout to its step cap.
+    With ``max_failures`` the evaluation stops at the failure after that many,
+    and with ``max_slow = (ratio, n)`` at the successful rollout after the
+    n-th whose path ratio exceeds ``ratio`` (the result is then marked
+    incomplete): a criterion on the success rate and the median path ratio
+    can be decided without running every rollout.
     """
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed)
     geo = geodesic(world)
-    buf = np.empty((config.max_steps + 1, 2))
+    buf = np.empty((step_cap(world, config) + 1, 2))
     rollouts, paths = [], []
+    failures = slow = 0
     for k, start in enumerate(
         tqdm(starts, desc="evaluating", unit="start", disable=not progress_bar)
     ):
@@ -184,5 +189,13 @@ def evaluate(
         rollouts.append(
             Rollout((float(start[0]), float(start[1])), success, steps, length, g, ratio, clear)
         )
-        paths.append(path.copy())
+        if keep_paths:
+            paths.append(path.copy())
+        failures += not success
+        slow += bool(max_slow is not None and success and ratio > max_slow[0])
+        hopeless = (max_failures is not None and failures > max_failures) or (
+            max_slow is not None and slow > max_slow[1]
+        )
+        if hopeless and k + 1 < len(starts):
+            return Evaluation(rollouts, paths, complete=False)
     return Evaluation(rollouts, paths)

@@ -60,8 +60,9 @@ def simulate(
     path: np.ndarray | None = None,
 ) -> tuple[int, float, bool, np.ndarray, np.ndarray]:
     """Run one episode in the compiled kernel; returns steps, length, success, counters and the path."""
-    if path is None or path.shape[0] < config.max_steps + 1:
-        path = np.empty((config.max_steps + 1, 2))
+    cap = robot.step_cap(world, config)
+    if path is None or path.shape[0] < cap + 1:
+        path = np.empty((cap + 1, 2))
     steps, length, success, counters = kernels.run_episode(
         float(start[0]), float(start[1]), float(heading), prbf.weights, prbf.net,
         robot.geometry(world, config), robot.params(world, config), learn, rng, path,
@@ -88,7 +89,7 @@ class TDLearner:
         self.starts = sampler(world, self.config, self.free)
         self.episodes_done = 0
         self.history: list[Episode] = []
-        self._path = np.empty((self.config.max_steps + 1, 2))
+        self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
 
     def episode(
         self, start: tuple[float, float] | None = None, *, learn: bool = True

@@ -149,3 +149,151 @@ def save_figure(fig: Figure, path: str | Path, dpi: int = 110) -> None:
     fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)
     atomic_write(path, lambda f: f.write(buf.getvalue()))
+
+
+# --- the reproduction's figures ------------------------------------------------------
+
+
+def _panel_title(ax, letter: str, text: str) -> None:
+    ax.set_title(f"({letter}) {text}", fontsize=10)
+
+
+def reproduction_figure(pic: dict, world: World, model: Model | None) -> Figure:
+    """One of the paper's figures redrawn from our runs (see rbfnav.experiments.reproduce)."""
+    name = pic["figure"]
+    if name == "fig3":
+        fig, axes = plt.subplots(1, 3, figsize=(15, 5))
+        labels = ("first episode", "after 10 episodes", "after 50 episodes")
+        for ax, letter, label, panel in zip(axes, "abc", labels, pic["panels"], strict=True):
+            draw_world(ax, world)
+            draw_paths(ax, [panel["path"]], [panel["success"]], linewidth=0.7)
+            _panel_title(ax, letter, f"{label} (episode {panel['episode']}, learning on)")
+        fig.suptitle(
+            "Fig. 3: successive learning phases with negative reinforcement (paper-fig3, seed 0)"
+        )
+    elif name == "fig4":
+        fig = plt.figure(figsize=(16, 5.2))
+        ax = fig.add_subplot(1, 3, 1)
+        draw_world(ax, world)
+        t = pic["trapped"]
+        draw_paths(ax, [t["path"]], [t["success"]], linewidth=0.6)
+        verdict = (
+            "reached the target" if t["success"] else f"trapped: {t['steps']} steps, no target"
+        )
+        _panel_title(ax, "a", f"greedy trajectory after {pic['episodes']} episodes ({verdict})")
+        region = (0.0, 2.5, 6.5, 8.0)
+        X, Y = np.meshgrid(
+            np.linspace(region[0], region[2], 130), np.linspace(region[1], region[3], 110)
+        )
+        V = model.prbf(X, Y)
+        ax3 = fig.add_subplot(1, 3, 2, projection="3d")
+        ax3.plot_surface(X, Y, V, cmap="viridis", linewidth=0, rcount=110, ccount=130)
+        ax3.set_xlabel("x [m]")
+        ax3.set_ylabel("y [m]")
+        ax3.set_zlabel("V(x)")
+        ax3.view_init(elev=35, azim=-60)
+        _panel_title(ax3, "b", "V(x) near the rooms")
+        ax2 = fig.add_subplot(1, 3, 3)
+        im = ax2.imshow(V, origin="lower", extent=(region[0], region[2], region[1], region[3]),
+                        cmap="viridis", zorder=1)  # fmt: skip
+        draw_world(ax2, world, target=False)
+        ax2.set_xlim(region[0], region[2])
+        ax2.set_ylim(region[1], region[3])
+        fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")
+        _panel_title(ax2, "c", "V(x) near the rooms, heat map")
+        fig.suptitle("Fig. 4: negative reinforcement in bounded rooms (paper-fig4, seed 0)")
+    elif name == "fig5":
+        fig, axes = plt.subplots(1, 2, figsize=(11, 5.4))
+        draw_world(axes[0], world)
+        draw_paths(axes[0], [pic["first"]["path"]], [pic["first"]["success"]], linewidth=0.7)
+        _panel_title(axes[0], "a", "first episode, bypassing obstacles")
+        draw_world(axes[1], world)
+        draw_paths(axes[1], [pic["learned"]["path"]], [pic["learned"]["success"]])
+        _panel_title(axes[1], "b", f"greedy trajectory after {pic['episodes']} episodes")
+        fig.suptitle("Fig. 5: heuristic bypass, random duration (paper-fig5, seed 0)")
+    else:
+        fig, axes = plt.subplots(1, 2, figsize=(12, 5.6))
+        draw_world(axes[0], world)
+        rs = pic["rollouts"]
+        draw_paths(axes[0], [r["path"] for r in rs], [r["success"] for r in rs])
+        wins = sum(r["success"] for r in rs)
+        _panel_title(axes[0], "a", f"greedy trajectories from far starts ({wins}/{len(rs)} reach)")
+        im = draw_value(axes[1], model)
+        fig.colorbar(im, ax=axes[1], shrink=0.8, label="V(x)")
+        _panel_title(axes[1], "b", f"V(x) after {pic['episodes']} episodes")
+        fig.suptitle("Fig. 6: after gradual learning (paper-fig6, seed 0)")
+    fig.tight_layout()
+    return fig
+
+
+def learning_curves(curves: dict, criterion) -> Figure:
+    """Success rate against episodes: median and interquartile band over seeds, per variant.
+
+    ``curves[(figure, variant)]`` is a list (one per seed) of (episodes,
+    success rate, complete) evaluations. A run stops when it meets the
+    criterion; its last evaluation is carried forward.
+    """
+    figures = list(dict.fromkeys(f for f, _ in curves))
+    fig, axes = plt.subplots(1, len(figures), figsize=(4.6 * len(figures), 4.0), squeeze=False)
+    for ax, name in zip(axes[0], figures, strict=True):
+        for (f, variant), runs in curves.items():
+            if f != name or not runs:
+                continue
+            last = max(c[-1][0] for c in runs if c)
+            xs = np.arange(criterion.eval_every, last + 1, criterion.eval_every)
+            table = np.full((len(runs), len(xs)), np.nan)
+            for k, run in enumerate(runs):
+                got = {e: rate for e, rate, _ in run}
+                value = np.nan
+                for j, e in enumerate(xs):
+                    value = got.get(int(e), value)
+                    table[k, j] = value
+            q1, med, q3 = np.nanpercentile(table, [25, 50, 75], axis=0)
+            (line,) = ax.plot(xs, med, label=variant)
+            ax.fill_between(xs, q1, q3, color=line.get_color(), alpha=0.2)
+        ax.axhline(criterion.success_rate, color="0.4", linestyle=":", linewidth=1)
+        ax.set_xscale("log")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("episodes")
+        ax.set_ylabel("greedy success rate")
+        ax.set_title(name)
+        ax.legend(fontsize=8, loc="lower right")
+    fig.suptitle(
+        f"Learning curves: median and IQR over seeds ({criterion.eval_starts} evaluation starts)"
+    )
+    fig.tight_layout()
+    return fig
+
+
+def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
+    """An animated GIF of the robot learning: each frame an episode's path and V(x) after it."""
+    from PIL import Image
+
+    top = max(float(np.nanmax(f.value)) for f in frames)
+    low = max(min(float(np.nanmin(f.value)) for f in frames), top * 1e-6)
+    norm = matplotlib.colors.LogNorm(vmin=low, vmax=top) if low > 0 else None
+    xmin, ymin, xmax, ymax = world.bounds
+    images = []
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), dpi=80)
+    for f in frames:
+        for ax in axes:
+            ax.clear()
+        draw_world(axes[0], world)
+        draw_paths(axes[0], [f.path], [f.record.success], linewidth=0.7)
+        status = "reached the target" if f.record.success else "step cap"
+        axes[0].set_title(
+            f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}", fontsize=10
+        )
+        axes[1].imshow(np.clip(f.value, low, None), origin="lower", extent=(xmin, xmax, ymin, ymax),
+                       cmap="viridis", norm=norm, zorder=1)  # fmt: skip
+        draw_world(axes[1], world)
+        axes[1].set_title("V(x) after the episode", fontsize=10)
+        fig.tight_layout()
+        fig.canvas.draw()
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        images.append(Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE))
+    plt.close(fig)
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
+                   duration=int(1000 / fps), loop=0)  # fmt: skip
+    return buf.getvalue()

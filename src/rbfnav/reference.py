@@ -16,6 +16,7 @@ import numpy as np
 
 from .config import Config
 from .prbf import PRBF
+from .robot import step_cap
 from .world import World
 
 NORMAL, REFLEX, BYPASS, ESCAPE = "normal", "reflex", "bypass", "escape"
@@ -149,7 +150,7 @@ def run_episode(
     length, success = 0.0, False
     path = [(x, y)]
     steps = 0
-    for step in range(1, c.max_steps + 1):
+    for step in range(1, step_cap(world, c) + 1):
         steps = step
         if mode == NORMAL and since >= c.learning_interval:
             if learn and prev_k is not None:

@@ -31,6 +31,14 @@ _BYPASS = {
 }
 
 
+def step_cap(world: World, config: Config) -> int:
+    """The episode step cap: ``config.max_steps``, or ten world diagonals of travel when None."""
+    if config.max_steps is not None:
+        return config.max_steps
+    xmin, ymin, xmax, ymax = world.bounds
+    return math.ceil(10.0 * math.hypot(xmax - xmin, ymax - ymin) / config.speed)
+
+
 def params(world: World, config: Config) -> kernels.Params:
     """The kernel's parameter tuple for ``config`` in ``world``."""
     c = config
@@ -38,7 +46,7 @@ def params(world: World, config: Config) -> kernels.Params:
     return kernels.Params(
         speed=c.speed, robot_radius=c.robot_radius, sensor_range=c.sensor_range,
         reflex_steps=c.reflex_steps, learning_interval=c.learning_interval,
-        n_candidates=c.n_candidates, max_steps=c.max_steps, reward=c.reward, eta=c.eta,
+        n_candidates=c.n_candidates, max_steps=step_cap(world, c), reward=c.reward, eta=c.eta,
         gamma=c.gamma, negative_reward=c.negative_reward, stuck_check=c.stuck_check,
         stuck_threshold=c.stuck_threshold, stuck_escape_steps=c.stuck_escape_steps,
         bypass=_BYPASS[c.bypass], bypass_steps=c.bypass_steps,

@@ -45,6 +45,15 @@ class Criterion:
         """Failures after which the success rate can no longer reach the threshold."""
         return math.floor(self.eval_starts * (1.0 - self.success_rate) + 1e-9)
 
+    @property
+    def max_slow(self) -> int:
+        """Successful rollouts above the path-ratio threshold after which the median must exceed it.
+
+        More than half of all the starts above the threshold puts more than
+        half of the successful rollouts above it, whatever the rest do.
+        """
+        return self.eval_starts // 2
+
 
 @dataclass
 class CurvePoint:
@@ -58,7 +67,7 @@ class CurvePoint:
     """Success rate of the rollouts that ran (all of them unless ``complete`` is False)."""
     path_ratio_median: float | None
     complete: bool
-    """False when the evaluation stopped at the failure that made the criterion unreachable."""
+    """False when the evaluation stopped at the rollout that made the criterion unreachable."""
     met: bool
 
 
@@ -86,7 +95,8 @@ def check(
     """Evaluate the learner's greedy policy: (met, success rate, median path ratio, complete)."""
     ev = evaluate(
         learner.world, learner.prbf, learner.config, starts=starts, seed=criterion.eval_seed,
-        max_failures=criterion.max_failures, keep_paths=False,
+        max_failures=criterion.max_failures,
+        max_slow=(criterion.path_ratio_median, criterion.max_slow), keep_paths=False,
     )  # fmt: skip
     ratio = ev.path_ratio_median
     ratio = None if not math.isfinite(ratio) else ratio
@@ -103,11 +113,12 @@ def run_to_criterion(
     world: World,
     config: Config,
     seed: int,
-    criterion: Criterion = Criterion(),
+    criterion: Criterion | None = None,
     *,
     stop_at_criterion: bool = True,
 ) -> RunResult:
     """Train until the criterion is met (or ``max_episodes``), evaluating every ``eval_every`` episodes."""
+    criterion = criterion or Criterion()
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
     starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)

@@ -1,0 +1,104 @@
+"""Where jobs run: a process pool on this machine, or a Ray cluster.
+
+``run_jobs(fn, jobs)`` calls ``fn(job)`` for every job and returns the
+results in the jobs' order, whichever backend ran them, with a progress bar
+that counts finished jobs. ``fn`` must be a module-level function and jobs
+plain data, so that both can be sent to other processes.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Any
+
+from tqdm.auto import tqdm
+
+from ..errors import ConfigError
+
+BACKENDS = ("local", "ray")
+
+
+def default_jobs() -> int:
+    """Worker processes by default: the cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def run_jobs(
+    fn: Callable[[Any], Any],
+    jobs: Sequence[Any],
+    *,
+    backend: str = "local",
+    n_jobs: int | None = None,
+    address: str | None = None,
+    desc: str = "jobs",
+    progress_bar: bool = True,
+) -> list[Any]:
+    """Run ``fn`` on every job, in parallel; results come back in the jobs' order."""
+    if backend not in BACKENDS:
+        raise ConfigError(
+            f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}", field="backend"
+        )
+    if n_jobs is not None and n_jobs < 1:
+        raise ConfigError(f"must be >= 1, got {n_jobs}", field="jobs")
+    bar = tqdm(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
+    try:
+        if backend == "ray":
+            return _run_ray(fn, jobs, n_jobs, address, bar)
+        return _run_local(fn, jobs, n_jobs or default_jobs(), bar)
+    finally:
+        bar.close()
+
+
+def _run_local(fn, jobs, n_jobs: int, bar) -> list[Any]:
+    results: list[Any] = [None] * len(jobs)
+    if n_jobs == 1 or len(jobs) <= 1:
+        for k, job in enumerate(jobs):
+            results[k] = fn(job)
+            bar.update()
+        return results
+    # spawn: workers start clean (no inherited threads or locks) and load the numba cache
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(n_jobs, len(jobs)), mp_context=ctx) as pool:
+        futures = {pool.submit(fn, job): k for k, job in enumerate(jobs)}
+        for fut in as_completed(futures):
+            results[futures[fut]] = fut.result()
+            bar.update()
+    return results
+
+
+def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar) -> list[Any]:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(
+            "the ray backend needs Ray: pip install 'rbfnav[ray]'", field="backend"
+        ) from None
+    started = not ray.is_initialized()
+    if started:
+        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address:
+            kwargs["address"] = address
+        elif n_jobs:
+            kwargs["num_cpus"] = n_jobs
+        ray.init(**kwargs)
+    try:
+        remote = ray.remote(num_cpus=1)(fn)
+        refs = [remote.remote(job) for job in jobs]
+        index = {ref: k for k, ref in enumerate(refs)}
+        results: list[Any] = [None] * len(jobs)
+        pending = list(refs)
+        while pending:
+            done, pending = ray.wait(pending, num_returns=1)
+            for ref in done:
+                results[index[ref]] = ray.get(ref)
+                bar.update()
+        return results
+    finally:
+        if started:
+            ray.shutdown()

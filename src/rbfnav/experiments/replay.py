@@ -1,0 +1,52 @@
+"""Replay a model's training, episode by episode, for the learning animation.
+
+Training is deterministic, so re-running it from the model's map,
+configuration and seed gives the same episodes and, at the end, the same
+weights; :func:`replay_training` checks that it does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+from ..learner import Episode, TDLearner
+from ..model import Model
+
+
+@dataclass
+class Frame:
+    """One episode of the replay and the value function after it."""
+
+    record: Episode
+    path: np.ndarray
+    value: np.ndarray
+    """V(x) on the frame grid, after the episode."""
+
+
+def replay_training(
+    model: Model, *, every: int = 1, grid: int = 90
+) -> tuple[list[Frame], np.ndarray, np.ndarray]:
+    """Re-run the model's training; a frame every ``every`` episodes. Returns frames and the grid's X, Y."""
+    seed = model.meta.get("seed")
+    episodes = model.meta.get("episodes")
+    if not isinstance(seed, int) or not isinstance(episodes, int):
+        raise ModelError("the model does not record the seed and episodes it was trained with")
+    learner = TDLearner(model.world, model.config, seed=seed)
+    xmin, ymin, xmax, ymax = model.world.bounds
+    X, Y = np.meshgrid(np.linspace(xmin, xmax, grid), np.linspace(ymin, ymax, grid))
+    frames: list[Frame] = []
+
+    def keep(record: Episode, path: np.ndarray) -> None:
+        if record.episode % every == 0 or record.episode == episodes - 1:
+            frames.append(Frame(record, path[:: max(1, len(path) // 2000)], learner.prbf(X, Y)))
+
+    learner.learn(episodes, callback=keep)
+    if not np.array_equal(learner.prbf.weights, model.prbf.weights):
+        raise ModelError(
+            "replaying the training did not reproduce the model's weights "
+            "(trained by another version of rbfnav, or on another machine?)"
+        )
+    return frames, X, Y

@@ -1,0 +1,280 @@
+"""Reproduce the paper's experiments (Figs. 3 to 6 and their episode counts) with statistics over seeds.
+
+``reproduce(["fig3"], out, seeds=20)`` trains every variant of a figure on
+its built-in map with seeds 0..19, measures each run against the criterion
+(:mod:`rbfnav.experiments.protocol`), and writes ``summary.json``,
+``summary.md``, one picture per figure in the paper's style and
+``learning_curve.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import Config
+from ..errors import ConfigError
+from ..learner import TDLearner, simulate
+from ..maps import load_map
+from ..model import Model, atomic_write
+from ..prbf import PRBF
+from .backends import run_jobs
+from .protocol import Criterion, run_to_criterion, summarise
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One of the paper's experiments: a map, its variants, and the paper's claim."""
+
+    map: str
+    variants: dict[str, dict[str, Any]]
+    claim: str
+    """What the paper reports, in its words and numbers."""
+    paper_episodes: dict[str, str]
+    """The paper's episode count for each variant it gives one for."""
+
+
+NEGATIVE = {"negative_reward": 1e-4}  # section 4.1: 0.0001, with r = 10 only at the end
+FIGURES: dict[str, Figure] = {
+    "fig3": Figure(
+        "paper-fig3",
+        {"basic": {}, "negative": NEGATIVE},
+        "negative reinforcement learns in about 50 episodes; without it about 500 (10 times longer)",
+        {"basic": "~500", "negative": "~50"},
+    ),
+    "fig4": Figure(
+        "paper-fig4",
+        {"basic": {}, "negative": NEGATIVE, "negative+stuck": {**NEGATIVE, "stuck_check": 500}},
+        "in bounded rooms negative reinforcement creates local maxima that trap the robot; "
+        "the stuck check helps only for a moment",
+        {"negative": "trapped", "negative+stuck": "trapped"},
+    ),
+    "fig5": Figure(
+        "paper-fig5",
+        {"basic": {}, "bypass-random": {"bypass": "random"}, "bypass-fixed": {"bypass": "fixed"}},
+        "heuristic bypass learns in about 40 episodes",
+        {"bypass-random": "~40", "bypass-fixed": "~40"},
+    ),
+    "fig6": Figure(
+        "paper-fig6",
+        {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}},
+        "gradual learning learns a complicated environment in about 500 episodes; "
+        "without it learning fails completely",
+        {"basic": "fails", "gradual": "~500"},
+    ),
+}
+
+
+def figure_names(which: str) -> list[str]:
+    """``all`` or one figure name, as a list of figure names."""
+    if which == "all":
+        return list(FIGURES)
+    if which not in FIGURES:
+        raise ConfigError(f"unknown figure {which!r}: choose {', '.join(FIGURES)} or all")
+    return [which]
+
+
+def _run_job(job: dict) -> dict:
+    """One (figure, variant, seed) run against the criterion, as plain data."""
+    fig = FIGURES[job["figure"]]
+    world = load_map(fig.map)
+    config = Config().replace(**fig.variants[job["variant"]])
+    r = run_to_criterion(world, config, job["seed"], Criterion(**job["criterion"]))
+    return {
+        "figure": job["figure"], "variant": job["variant"], "seed": job["seed"],
+        "episodes_to_criterion": r.episodes_to_criterion, "steps_to_criterion": r.steps_to_criterion,
+        "episodes": r.episodes, "steps": r.steps, "seconds": r.seconds,
+        "curve": [(c.episodes, c.success_rate, c.complete) for c in r.curve],
+    }  # fmt: skip
+
+
+# --- the pictures' data ----------------------------------------------------------
+
+
+def _greedy(learner: TDLearner, start, seed: int = 0) -> dict:
+    rng = np.random.default_rng(seed)
+    steps, _, success, _, path = simulate(
+        learner.world, learner.prbf, learner.config, start, 0.0, rng, learn=False
+    )
+    return {"path": path.copy(), "success": success, "steps": steps}
+
+
+def _illustrate(job: dict) -> dict:
+    """The trajectories and value functions behind one figure (seed 0 of its key variant)."""
+    name = job["figure"]
+    fig = FIGURES[name]
+    world = load_map(fig.map)
+    out: dict[str, Any] = {"figure": name}
+    if name == "fig3":
+        learner = TDLearner(world, Config().replace(**fig.variants["negative"]), seed=0)
+        start = (1.5, 5.0)
+        panels = []
+        for done in (0, 10, 50):
+            learner.learn(done - learner.episodes_done)
+            record, path = learner.episode(start=start)
+            panels.append({"path": path, "success": record.success, "episode": done + 1})
+        out["panels"] = panels
+    elif name == "fig4":
+        learner = TDLearner(world, Config().replace(**fig.variants["negative"]), seed=0)
+        learner.learn(job["episodes"])
+        out["trapped"] = _greedy(learner, (2.0, 6.5))
+        out["weights"] = learner.prbf.weights.copy()
+        out["episodes"] = learner.episodes_done
+    elif name == "fig5":
+        learner = TDLearner(world, Config().replace(**fig.variants["bypass-random"]), seed=0)
+        start = (1.0, 5.5)
+        record, first = learner.episode(start=start)
+        out["first"] = {"path": first, "success": record.success}
+        learner.learn(39)
+        out["learned"] = _greedy(learner, start)
+        out["episodes"] = learner.episodes_done
+    elif name == "fig6":
+        learner = TDLearner(world, Config().replace(**fig.variants["gradual"]), seed=0)
+        learner.learn(job["episodes"])
+        out["rollouts"] = [
+            _greedy(learner, (x, 1.2), seed=k) for k, x in enumerate((1.0, 3.0, 6.0, 8.0, 9.3))
+        ]
+        out["weights"] = learner.prbf.weights.copy()
+        out["episodes"] = learner.episodes_done
+    return out
+
+
+def _dispatch(item: tuple[str, dict]) -> dict:
+    """A pool job: an illustration or a run."""
+    kind, job = item
+    return _illustrate(job) if kind == "illustrate" else _run_job(job)
+
+
+# --- summaries ----------------------------------------------------------------------
+
+
+def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
+    """The summary.json document."""
+    experiments = []
+    for name in dict.fromkeys(r["figure"] for r in runs):
+        fig = FIGURES[name]
+        for variant in fig.variants:
+            rs = sorted((r for r in runs if r["figure"] == name and r["variant"] == variant),
+                        key=lambda r: r["seed"])  # fmt: skip
+            eps = [r["episodes_to_criterion"] for r in rs]
+            stats = summarise(eps)
+            steps = summarise([r["steps_to_criterion"] for r in rs])
+            experiments.append({
+                "figure": name, "map": fig.map, "variant": variant, "seeds": len(rs),
+                "episodes_to_criterion": eps,
+                "steps_to_criterion": [r["steps_to_criterion"] for r in rs],
+                "median_episodes": stats["median"], "q1_episodes": stats["q1"],
+                "q3_episodes": stats["q3"], "reached_fraction": stats["reached_fraction"],
+                "median_steps": steps["median"],
+                "paper": fig.paper_episodes.get(variant, ""),
+                "config": Config().replace(**fig.variants[variant]).to_dict(),
+                "seconds": float(sum(r["seconds"] for r in rs)),
+            })  # fmt: skip
+    return {"criterion": criterion.to_dict(), "seeds": seeds, "experiments": experiments}
+
+
+def _fmt(v: float | None) -> str:
+    return "not reached" if v is None else f"{v:g}"
+
+
+def summary_markdown(summary: dict, command: str) -> str:
+    """The summary as a readable table."""
+    c = summary["criterion"]
+    lines = [
+        "# Reproduction summary",
+        "",
+        f"Made by `{command}`.",
+        "",
+        f"Criterion: greedy evaluation every {c['eval_every']} episodes from {c['eval_starts']} "
+        f"seeded starts; learned when the success rate is >= {c['success_rate']} and the median "
+        f"path ratio <= {c['path_ratio_median']}; runs that have not met it after "
+        f"{c['max_episodes']} episodes count as not reached (and sort last in the quartiles).",
+        "",
+        "| figure | variant | map | seeds | reached | median episodes | IQR episodes | median steps | paper |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for e in summary["experiments"]:
+        iqr = f"{_fmt(e['q1_episodes'])} to {_fmt(e['q3_episodes'])}"
+        lines.append(
+            f"| {e['figure']} | {e['variant']} | {e['map']} | {e['seeds']} | "
+            f"{e['reached_fraction']:.2f} | {_fmt(e['median_episodes'])} | {iqr} | "
+            f"{_fmt(e['median_steps'])} | {e['paper']} |"
+        )
+    lines += ["", "Claims of the paper:", ""]
+    for name in dict.fromkeys(e["figure"] for e in summary["experiments"]):
+        lines.append(f"- **{name}**: {FIGURES[name].claim}.")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(
+    which: str,
+    out: str | Path,
+    *,
+    seeds: int = 20,
+    n_jobs: int | None = None,
+    backend: str = "local",
+    address: str | None = None,
+    criterion: Criterion | None = None,
+    progress_bar: bool = True,
+    command: str = "rbfnav reproduce",
+) -> dict:
+    """Run the figures' experiments and write the summaries and pictures into ``out``."""
+    from .. import plotting
+
+    criterion = criterion or Criterion()
+    names = figure_names(which)
+    if seeds < 1:
+        raise ConfigError(f"must be >= 1, got {seeds}", field="--seeds")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(out))
+    t0 = time.perf_counter()
+    crit = criterion.to_dict()
+    items: list[tuple[str, dict]] = [
+        ("illustrate", {"figure": n, "episodes": min(criterion.max_episodes, 300)}) for n in names
+    ]
+    items += [("run", {"figure": n, "variant": v, "seed": s, "criterion": crit})
+              for n in names for v in FIGURES[n].variants for s in range(seeds)]  # fmt: skip
+    # the longest jobs first, so that the pool is not left waiting for one at the end
+    order = sorted(range(len(items)), key=lambda k: _expected_cost(items[k]), reverse=True)
+    results = run_jobs(_dispatch, [items[k] for k in order], backend=backend, n_jobs=n_jobs,
+                       address=address, desc="reproducing", progress_bar=progress_bar)  # fmt: skip
+    by_item = [None] * len(items)
+    for k, r in zip(order, results, strict=True):
+        by_item[k] = r
+    pictures = [r for (kind, _), r in zip(items, by_item, strict=True) if kind == "illustrate"]
+    runs = [r for (kind, _), r in zip(items, by_item, strict=True) if kind == "run"]
+    summary = summarise_runs(runs, criterion, seeds)
+    summary["seconds"] = time.perf_counter() - t0
+    summary["runs"] = [{k: r[k] for k in ("figure", "variant", "seed", "episodes", "steps", "seconds")}
+                       for r in runs]  # fmt: skip
+
+    out.mkdir(parents=True, exist_ok=True)
+    for pic in pictures:
+        world = load_map(FIGURES[pic["figure"]].map)
+        model = None
+        if "weights" in pic:
+            prbf = PRBF.for_world(world, Config(), np.random.default_rng(0))
+            prbf.weights[:] = pic["weights"]
+            model = Model(world, Config(), prbf)
+        picture = plotting.reproduction_figure(pic, world, model)
+        plotting.save_figure(picture, out / f"{pic['figure']}.png")
+    curves = {(r["figure"], r["variant"]): [] for r in runs}
+    for r in runs:
+        curves[(r["figure"], r["variant"])].append(r["curve"])
+    plotting.save_figure(plotting.learning_curves(curves, criterion), out / "learning_curve.png")
+    atomic_write(out / "summary.json", lambda f: f.write(json.dumps(summary, indent=1).encode()))
+    atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
+    return summary
+
+
+def _expected_cost(item: tuple[str, dict]) -> float:
+    """A rough guess of a job's length, to start the longest first."""
+    kind, job = item
+    heavy = {"fig6": 4.0, "fig4": 3.0, "fig5": 2.0, "fig3": 1.0}[job["figure"]]
+    return heavy * (0.5 if kind == "run" and job["variant"] == "gradual" else 1.0)

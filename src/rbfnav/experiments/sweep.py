@@ -1,0 +1,243 @@
+"""Parameter sweeps: a small YAML grid of (map, configuration, seed) jobs, run in parallel.
+
+    maps: [paper-fig3, path/to/map.yaml]   # built-in names or paths (relative to the spec)
+    seeds: [1, 2, 3]                        # a list, or a count (seeds: 20 means 0..19)
+    episodes: 200
+    grid:                                   # optional: parameter -> values, all combinations
+      eta: [0.05, 0.1]
+      negative_reward: [0.0, 0.0001]
+    config: {bypass: random}                # optional: fixed parameters for every job
+    eval_starts: 100                        # optional
+    eval_seed: 0                            # optional
+
+Each job trains for ``episodes`` episodes and then runs the greedy evaluation.
+``results.csv`` has one row per job; ``summary.md`` aggregates each cell (map
+x grid point) over seeds: mean, median and a 95% confidence interval.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from scipy import stats
+
+from ..config import from_mapping
+from ..errors import ConfigError
+from ..evaluation import evaluate
+from ..learner import TDLearner
+from ..maps import load_map
+from ..model import atomic_write
+from ..world import World
+from .backends import run_jobs
+
+_KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}
+METRICS = ("episodes", "success_rate", "path_ratio_median", "path_ratio_mean", "min_clearance",
+           "train_steps", "train_success_rate")  # fmt: skip
+TIMINGS = ("train_seconds", "eval_seconds")
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A parsed sweep: maps, seeds, the grid and the evaluation."""
+
+    maps: list[tuple[str, World]]
+    seeds: list[int]
+    episodes: int
+    grid: dict[str, list[Any]]
+    base: dict[str, Any]
+    eval_starts: int = 100
+    eval_seed: int = 0
+
+    def points(self) -> list[dict[str, Any]]:
+        """Every combination of the grid's values."""
+        names = list(self.grid)
+        return [
+            dict(zip(names, values, strict=True))
+            for values in itertools.product(*self.grid.values())
+        ]
+
+
+def _int(value: Any, source: str, field: str, least: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        raise ConfigError(
+            f"expected an integer >= {least}, got {value!r}", source=source, field=field
+        )
+    return value
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and check a sweep spec; every configuration it makes is validated before anything runs."""
+    path = Path(path)
+    src = str(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror or exc}", source=src) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"malformed YAML: {getattr(exc, 'problem', exc)}", source=src) from None
+    if not isinstance(data, dict):
+        raise ConfigError("expected a mapping with keys maps, seeds, episodes", source=src)
+    unknown = set(map(str, data)) - _KEYS
+    if unknown:
+        raise ConfigError(f"unknown key(s): {', '.join(sorted(unknown))}", source=src)
+    for key in ("maps", "seeds", "episodes"):
+        if key not in data:
+            raise ConfigError("missing required key", source=src, field=key)
+    if not isinstance(data["maps"], list) or not data["maps"]:
+        raise ConfigError("expected a non-empty list of maps", source=src, field="maps")
+    maps = []
+    for m in data["maps"]:
+        if not isinstance(m, str):
+            raise ConfigError(f"expected a map name or path, got {m!r}", source=src, field="maps")
+        candidate = path.parent / m
+        maps.append((m, load_map(candidate if candidate.exists() else m)))
+    seeds = data["seeds"]
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        seeds = list(range(_int(seeds, src, "seeds", 1)))
+    elif isinstance(seeds, list) and seeds:
+        seeds = [_int(s, src, "seeds", 0) for s in seeds]
+    else:
+        raise ConfigError(
+            "expected a count or a non-empty list of seeds", source=src, field="seeds"
+        )
+    grid = data.get("grid") or {}
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise ConfigError(
+            "expected a mapping of parameter -> non-empty list", source=src, field="grid"
+        )
+    base = data.get("config") or {}
+    if not isinstance(base, dict):
+        raise ConfigError("expected a mapping of parameters", source=src, field="config")
+    spec = Spec(maps, seeds, _int(data["episodes"], src, "episodes", 1), {str(k): v for k, v in grid.items()},
+                base, _int(data.get("eval_starts", 100), src, "eval_starts", 1),
+                _int(data.get("eval_seed", 0), src, "eval_seed", 0))  # fmt: skip
+    for point in spec.points():
+        from_mapping({**base, **point}, source=src)
+    return spec
+
+
+def _run_job(job: dict) -> dict:
+    """Train one (map, configuration, seed) job and evaluate it; the row of results.csv."""
+    world = World.from_dict(job["world"], job["grid"])
+    config = from_mapping(job["config"])
+    t0 = time.perf_counter()
+    learner = TDLearner(world, config, seed=job["seed"])
+    records = learner.learn(job["episodes"])
+    t1 = time.perf_counter()
+    ev = evaluate(
+        world, learner.prbf, config, job["eval_starts"], job["eval_seed"], keep_paths=False
+    )
+    s = ev.summary()
+    row = {"map": job["map"], "seed": job["seed"], **job["point"]}
+    row.update({
+        "episodes": job["episodes"], "success_rate": s["success_rate"],
+        "path_ratio_median": s["path_ratio_median"], "path_ratio_mean": s["path_ratio_mean"],
+        "min_clearance": s["min_clearance"], "train_steps": sum(r.steps for r in records),
+        "train_success_rate": float(np.mean([r.success for r in records])),
+        "train_seconds": t1 - t0, "eval_seconds": time.perf_counter() - t1,
+    })  # fmt: skip
+    return row
+
+
+def jobs_of(spec: Spec) -> list[dict]:
+    """The sweep's jobs, in a fixed order: map, then grid point, then seed."""
+    out = []
+    for name, world in spec.maps:
+        for point in spec.points():
+            for seed in spec.seeds:
+                out.append({
+                    "map": name, "world": world.to_dict(), "grid": world.grid_array(),
+                    "point": point, "config": {**spec.base, **point}, "seed": seed,
+                    "episodes": spec.episodes, "eval_starts": spec.eval_starts,
+                    "eval_seed": spec.eval_seed,
+                })  # fmt: skip
+    return out
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def results_csv(rows: list[dict], params: list[str]) -> str:
+    """The rows as CSV text: map, seed, the grid's parameters, the metrics, the timings."""
+    columns = ["map", "seed", *params, *METRICS, *TIMINGS]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for row in rows:
+        w.writerow([_cell(row.get(c)) for c in columns])
+    return buf.getvalue()
+
+
+def _ci(values: list[float]) -> tuple[float, float, float, float]:
+    """Mean, median and the 95% t-interval of the mean (NaN-free values)."""
+    a = np.asarray(values, dtype=float)
+    mean, median = float(a.mean()), float(np.median(a))
+    if a.size < 2 or a.std() == 0:
+        return mean, median, mean, mean
+    half = float(stats.t.ppf(0.975, a.size - 1) * a.std(ddof=1) / math.sqrt(a.size))
+    return mean, median, mean - half, mean + half
+
+
+def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
+    """Each cell (map x grid point) over seeds: mean, median and 95% CI of the main metrics."""
+    lines = ["# Sweep summary", "", f"Made by `{command}`.", ""]
+    head = ["map", *params, "seeds"]
+    for m in ("success_rate", "path_ratio_median"):
+        head += [f"{m} mean", "median", "95% CI"]
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "---|" * len(head))
+    cells: dict[tuple, list[dict]] = {}
+    for r in rows:
+        cells.setdefault((r["map"], *(repr(r[p]) for p in params)), []).append(r)
+    for key, rs in cells.items():
+        out = [key[0], *(str(rs[0][p]) for p in params), str(len(rs))]
+        for m in ("success_rate", "path_ratio_median"):
+            vals = [r[m] for r in rs if r[m] is not None and math.isfinite(r[m])]
+            if not vals:
+                out += ["n/a", "n/a", "n/a"]
+                continue
+            mean, median, lo, hi = _ci(vals)
+            out += [f"{mean:.3f}", f"{median:.3f}", f"[{lo:.3f}, {hi:.3f}]"]
+        lines.append("| " + " | ".join(out) + " |")
+    lines += ["", "The path ratio is over each job's successful rollouts; a job with none is left out "
+              "of that column's statistics."]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def sweep(
+    spec_path: str | Path,
+    out: str | Path,
+    *,
+    backend: str = "local",
+    n_jobs: int | None = None,
+    address: str | None = None,
+    progress_bar: bool = True,
+    command: str = "rbfnav sweep",
+) -> list[dict]:
+    """Run a sweep and write ``results.csv`` and ``summary.md`` into ``out``."""
+    spec = load_spec(spec_path)
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(out))
+    jobs = jobs_of(spec)
+    rows = run_jobs(_run_job, jobs, backend=backend, n_jobs=n_jobs, address=address,
+                    desc="sweeping", progress_bar=progress_bar)  # fmt: skip
+    params = list(spec.grid)
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(out / "results.csv", lambda f: f.write(results_csv(rows, params).encode()))
+    atomic_write(
+        out / "summary.md", lambda f: f.write(summary_markdown(rows, params, command).encode())
+    )
+    return rows

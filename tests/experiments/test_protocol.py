@@ -1,0 +1,64 @@
+import numpy as np
+import pytest
+
+from rbfnav import Config, Rectangle, World
+from rbfnav.evaluation import eval_starts, evaluate
+from rbfnav.experiments.protocol import Criterion, check, run_to_criterion, summarise
+from rbfnav.learner import TDLearner
+
+
+@pytest.fixture
+def small_world():
+    return World((0.0, 0.0, 5.0, 5.0), (4.0, 2.5), 0.3, [Rectangle((2.4, 1.0), (2.6, 4.0))])
+
+
+def test_summarise_counts_unreached_runs_as_largest():
+    s = summarise([10, 20, None, 30, None])
+    assert s["reached_fraction"] == 0.6
+    assert s["median"] == 30.0 and s["q1"] == 20.0 and s["q3"] is None
+    assert summarise([None, None])["median"] is None
+    assert summarise([40])["median"] == 40.0
+
+
+def test_max_failures_follows_the_success_threshold():
+    assert Criterion().max_failures == 5
+    assert Criterion(eval_starts=20, success_rate=0.9).max_failures == 2
+    assert Criterion(success_rate=1.0).max_failures == 0
+
+
+def test_run_to_criterion_on_a_tiny_run(small_world):
+    crit = Criterion(eval_every=2, eval_starts=12, max_episodes=8)
+    r = run_to_criterion(small_world, Config(max_steps=3000), seed=0, criterion=crit)
+    assert r.curve and all(c.episodes % 2 == 0 for c in r.curve)
+    if r.reached:
+        # the reported count is the first evaluation that met the criterion
+        first = next(c for c in r.curve if c.met)
+        assert r.episodes_to_criterion == first.episodes and r.curve[-1] is first
+        assert r.steps_to_criterion == first.steps and first.success_rate >= 0.95
+        assert first.path_ratio_median <= 1.25 and first.complete
+    else:
+        assert r.episodes == 8 and not any(c.met for c in r.curve)
+    # the steps are the training episodes' steps
+    assert r.steps == r.curve[-1].steps > 0
+
+
+def test_criterion_is_not_met_by_an_unlearned_policy_and_stops_early(small_world):
+    """A policy that fails is judged after max_failures + 1 failures, not all the rollouts."""
+    crit = Criterion(eval_starts=40)
+    learner = TDLearner(small_world, Config(max_steps=400), seed=0)
+    # a value function that rises away from the target: the greedy robot flees it
+    c = learner.prbf.centers
+    learner.prbf.weights[:] = np.hypot(c[:, 0] - 4.0, c[:, 1] - 2.5)
+    starts = eval_starts(small_world, learner.config, 40, 0)
+    met, rate, ratio, complete = check(learner, crit, starts)
+    assert not met and not complete and rate == 0.0 and ratio is None
+    ev = evaluate(
+        small_world, learner.prbf, learner.config, starts=starts, max_failures=crit.max_failures
+    )
+    assert ev.n_starts == crit.max_failures + 1 == 3
+
+
+def test_impossible_criterion_is_never_reached(small_world):
+    crit = Criterion(eval_every=2, eval_starts=6, max_episodes=4, path_ratio_median=0.5)
+    r = run_to_criterion(small_world, Config(max_steps=2000), seed=1, criterion=crit)
+    assert r.episodes_to_criterion is None and r.steps_to_criterion is None and r.episodes == 4

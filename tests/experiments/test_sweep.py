@@ -1,0 +1,95 @@
+import csv
+
+import pytest
+
+from rbfnav import ConfigError
+from rbfnav.experiments.backends import run_jobs
+from rbfnav.experiments.sweep import jobs_of, load_spec, sweep
+
+SPEC = """maps: [paper-fig3, small.yaml]
+seeds: 2
+episodes: 2
+grid:
+  eta: [0.05, 0.1]
+config: {max_steps: 1500}
+eval_starts: 4
+"""
+SMALL = "size: [5, 4]\ntarget: [4, 2]\nobstacles:\n  - {type: rectangle, min: [2.4, 0.8], max: [2.6, 3.2]}\n"
+
+
+def write_spec(tmp_path, text=SPEC):
+    (tmp_path / "small.yaml").write_text(SMALL)
+    p = tmp_path / "spec.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_spec_expands_to_every_combination(tmp_path):
+    spec = load_spec(write_spec(tmp_path))
+    assert spec.seeds == [0, 1] and [m for m, _ in spec.maps] == ["paper-fig3", "small.yaml"]
+    jobs = jobs_of(spec)
+    assert len(jobs) == 2 * 2 * 2
+    assert {(j["map"], j["point"]["eta"], j["seed"]) for j in jobs} == {
+        (m, e, s) for m in ("paper-fig3", "small.yaml") for e in (0.05, 0.1) for s in (0, 1)
+    }
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("maps: [paper-fig3]\nseeds: 2\n", "episodes"),
+        ("maps: [paper-fig3]\nseeds: 2\nepisodes: 3\ncolour: 1\n", "unknown"),
+        ("maps: [paper-fig3]\nseeds: 0\nepisodes: 3\n", "seeds"),
+        ("maps: [paper-fig3]\nseeds: 2\nepisodes: 3\ngrid: {eta: [0.1, 2.0]}\n", "eta"),
+        ("maps: [paper-fig3]\nseeds: 2\nepisodes: 3\ngrid: {etaa: [0.1]}\n", "etaa"),
+        ("maps: [nowhere.yaml]\nseeds: 2\nepisodes: 3\n", "no such map"),
+        ("maps: [paper-fig3]\nseeds: [1, -2]\nepisodes: 3\n", "seeds"),
+    ],
+)
+def test_bad_specs(tmp_path, text, match):
+    with pytest.raises(Exception, match=match) as exc:
+        load_spec(write_spec(tmp_path, text))
+    assert isinstance(exc.value, ConfigError) or "map" in type(exc.value).__name__.lower()
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def _untimed(rows):
+    return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]
+
+
+def test_local_sweep_writes_results_and_summary(tmp_path):
+    spec = write_spec(tmp_path)
+    sweep(spec, tmp_path / "a", n_jobs=2, progress_bar=False)
+    rows = _rows(tmp_path / "a" / "results.csv")
+    assert len(rows) == 8
+    assert {"map", "seed", "eta", "episodes", "success_rate", "path_ratio_median"} <= set(rows[0])
+    md = (tmp_path / "a" / "summary.md").read_text()
+    assert "95% CI" in md and md.count("| paper-fig3 |") == 2
+    # in-process and pooled runs agree on everything but timings
+    sweep(spec, tmp_path / "b", n_jobs=1, progress_bar=False)
+    assert _untimed(rows) == _untimed(_rows(tmp_path / "b" / "results.csv"))
+
+
+def _square(x):
+    return x * x
+
+
+def test_run_jobs_keeps_the_jobs_order():
+    assert run_jobs(_square, list(range(7)), n_jobs=2, progress_bar=False) == [
+        x * x for x in range(7)
+    ]
+    with pytest.raises(ConfigError):
+        run_jobs(_square, [1], backend="dask", progress_bar=False)
+
+
+def test_ray_backend_gives_the_same_results(tmp_path):
+    spec = write_spec(tmp_path)
+    sweep(spec, tmp_path / "local", n_jobs=2, progress_bar=False)
+    sweep(spec, tmp_path / "ray", backend="ray", n_jobs=2, progress_bar=False)
+    assert _untimed(_rows(tmp_path / "local" / "results.csv")) == _untimed(
+        _rows(tmp_path / "ray" / "results.csv")
+    )
