@@ -419,7 +419,100 @@ def follow_reach(prm):
 
 
 @jit
-def greedy_heading(x, y, psi, weights, net, prm, scratch):
+def candidate_buffers(net, prm):
+    """Work arrays for :func:`candidate_values`: factors on the candidates' common window."""
+    radius = prm.speed * prm.learning_interval
+    width = 2 * net.window + 4 + int(math.ceil(2.0 * radius / min(net.ghx, net.ghy)))
+    k = prm.n_candidates
+    return np.zeros((2, width, k)), np.zeros((8, k))
+
+
+@jit
+def _candidate_factors(vs, nk, v0, h, n, m, a, q, f, near_sq):
+    """Gaussian factors of every candidate on the grid lines of their common window, one axis.
+
+    Column k of ``f`` holds candidate k's factors on its own window (as in
+    :func:`value_into`) and zeros elsewhere, so that one pass over the
+    common window sums each candidate over exactly its own neurons.
+    Returns the common window's first line and width.
+    """
+    u0 = n
+    u1 = -1
+    for k in range(nk):
+        near = min(max(int(math.floor((vs[k] - v0) / h + 0.5)), 0), n - 1)
+        u0 = min(u0, max(near - m, 0))
+        u1 = max(u1, min(near + m, n - 1))
+    width = u1 - u0 + 1
+    f[:width, :nk] = 0.0
+    for k in range(nk):
+        near = min(max(int(math.floor((vs[k] - v0) / h + 0.5)), 0), n - 1)
+        lo = max(near - m, 0)
+        hi = min(near + m, n - 1)
+        dn = vs[k] - (v0 + near * h)
+        e = math.exp(2.0 * dn * h * a)
+        p = 1.0
+        inv_e = 1.0 / e
+        for _ in range(near - lo):
+            p *= inv_e
+        for t in range(hi - lo + 1):
+            f[lo - u0 + t, k] = p * q[lo - near + m + t]
+            p *= e
+        near_sq[k] = dn * dn
+    return u0, width
+
+
+@jit
+def candidate_values(xs, ys, nk, weights, net, fac, work):
+    """V at ``nk`` points at once (the greedy search's candidates), into ``work[0]``.
+
+    The same sums as :func:`value_into`, arranged so that the innermost loop
+    runs over the candidates: an axpy the compiler vectorises, where one
+    point at a time would be a chain of dependent additions.
+    """
+    a = net.inv_two_sigma2
+    ex = fac[0]
+    ey = fac[1]
+    out = work[0]
+    tmp = work[1]
+    sqx = work[2]
+    sqy = work[3]
+    sumx = work[4]
+    sumy = work[5]
+    i0, wx = _candidate_factors(xs, nk, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, ex, sqx)
+    j0, wy = _candidate_factors(ys, nk, net.gy0, net.ghy, net.gny, net.window, a, net.qy, ey, sqy)
+    for k in range(nk):
+        out[k] = 0.0
+        sumx[k] = 0.0
+        sumy[k] = 0.0
+    for i in range(wx):
+        for k in range(nk):
+            sumx[k] += ex[i, k]
+    for jj in range(wy):
+        for k in range(nk):
+            tmp[k] = 0.0
+        row = (j0 + jj) * net.gnx + i0
+        for i in range(wx):
+            w = weights[row + i]
+            for k in range(nk):
+                tmp[k] += w * ex[i, k]
+        for k in range(nk):
+            out[k] += ey[jj, k] * tmp[k]
+            sumy[k] += ey[jj, k]
+    t = net.centers.shape[0] - 1
+    tx = net.centers[t, 0]
+    ty = net.centers[t, 1]
+    for k in range(nk):
+        den = sumx[k] * sumy[k]
+        z = ((xs[k] - tx) ** 2 + (ys[k] - ty) ** 2 - sqx[k] - sqy[k]) * a
+        if z > TARGET_CUTOFF:
+            out[k] = out[k] / den
+        else:
+            phi_t = math.exp(-z)
+            out[k] = (out[k] + weights[t] * phi_t) / (den + phi_t)
+
+
+@jit
+def greedy_heading(x, y, psi, weights, net, prm, fac, work):
     """Point 1 of section 3 (Fig. 2): the heading to the best of K points on the reachable circle.
 
     Candidates start at the current heading, and a later candidate wins only
@@ -428,20 +521,30 @@ def greedy_heading(x, y, psi, weights, net, prm, scratch):
     outside the world's outer rectangle are skipped.
     """
     radius = prm.speed * prm.learning_interval
-    best_v = 0.0
-    found = False
-    best = psi
+    xs = work[6]
+    ys = work[7]
+    angles = np.empty(prm.n_candidates)
+    nk = 0
     for k in range(prm.n_candidates):
         a = psi + 2.0 * math.pi * k / prm.n_candidates
         cx = x + radius * math.cos(a)
         cy = y + radius * math.sin(a)
         if cx <= prm.xmin or cx >= prm.xmax or cy <= prm.ymin or cy >= prm.ymax:
             continue
-        v = value_into(cx, cy, weights, net, scratch)
-        if not found or v > best_v + TIE_TOLERANCE * abs(best_v):
-            best_v = v
-            best = a
-            found = True
+        xs[nk] = cx
+        ys[nk] = cy
+        angles[nk] = a
+        nk += 1
+    if nk == 0:
+        return psi
+    candidate_values(xs, ys, nk, weights, net, fac, work)
+    vals = work[0]
+    best = angles[0]
+    best_v = vals[0]
+    for k in range(1, nk):
+        if vals[k] > best_v + TIE_TOLERANCE * abs(best_v):
+            best_v = vals[k]
+            best = angles[k]
     return best
 
 
@@ -480,7 +583,7 @@ def td_update(weights, k, target, eta):
 
 
 @jit
-def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
+def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch, fac, work):
     """One learning step t at (x, y): eq. (6) for the previous state's neuron, then the greedy search.
 
     ``prev_k`` < 0 means there is no previous state (the episode's first
@@ -489,17 +592,20 @@ def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
     if learn and prev_k >= 0:
         v = value_into(x, y, weights, net, scratch)
         td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
-    return greedy_heading(x, y, psi, weights, net, prm, scratch), nearest_neuron(x, y, net)
+    return greedy_heading(x, y, psi, weights, net, prm, fac, work), nearest_neuron(x, y, net)
 
 
 @jit
 def time_learning_steps(xs, ys, weights, net, prm):
     """Run a learning step at each (xs[k], ys[k]) and return the last heading (for benchmarks)."""
     scratch = np.empty((2, 2 * net.window + 1))
+    fac, work = candidate_buffers(net, prm)
     psi = 0.0
     k = 0
     for i in range(xs.shape[0]):
-        psi, k = learning_step(xs[i], ys[i], psi, weights, net, prm, True, k, 0.0, scratch)
+        psi, k = learning_step(
+            xs[i], ys[i], psi, weights, net, prm, True, k, 0.0, scratch, fac, work
+        )
     return psi
 
 
@@ -520,6 +626,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     """
     counters = np.zeros(4, dtype=np.int64)
     scratch = np.empty((2, 2 * net.window + 1))
+    fac, work = candidate_buffers(net, prm)
     near = gather_buffer(geo)
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
@@ -542,7 +649,9 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
         if mode == NORMAL and since >= prm.learning_interval:
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
-            psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
+            psi, prev_k = learning_step(
+                x, y, psi, weights, net, prm, learn, prev_k, r, scratch, fac, work
+            )
             penalised = False
             since = 0
             counters[0] += 1
