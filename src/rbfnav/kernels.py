@@ -320,7 +320,8 @@ def _axis_weights(x, x0, h, n, m, a, q, out):
 
     With d_i = d_near - j h for the line j steps from the nearest, the factor is
     F^j q_j, F = exp(2 d_near h a), q_j = exp(-j^2 h^2 a) (precomputed): one
-    exponential per axis. Returns the first line's index, the count, and
+    exponential per axis, then two independent chains of products, outwards
+    from the nearest line. Returns the first line's index, the count, and
     d_near^2.
     """
     near = min(max(int(math.floor((x - x0) / h + 0.5)), 0), n - 1)
@@ -328,20 +329,25 @@ def _axis_weights(x, x0, h, n, m, a, q, out):
     hi = min(near + m, n - 1)
     dn = x - (x0 + near * h)
     f = math.exp(2.0 * dn * h * a)
-    p = 1.0
-    inv_f = 1.0 / f
-    for _ in range(near - lo):
-        p *= inv_f
-    for k in range(hi - lo + 1):
-        out[k] = p * q[lo - near + m + k]
-        p *= f
+    g = 1.0 / f
+    c = near - lo
+    out[c] = q[m]
+    up = 1.0
+    down = 1.0
+    for j in range(1, max(hi - near, near - lo) + 1):
+        up *= f
+        down *= g
+        if near + j <= hi:
+            out[c + j] = up * q[m + j]
+        if near - j >= lo:
+            out[c - j] = down * q[m - j]
     return lo, hi - lo + 1, dn * dn
 
 
 @jit
 def value(x, y, weights, net):
     """V(x) of the PRBF network from the neurons near x (see :func:`value_into`)."""
-    scratch = np.empty((2, 2 * net.window + 1))
+    scratch = np.empty((3, 2 * net.window + 1))
     return value_into(x, y, weights, net, scratch)
 
 
@@ -355,25 +361,33 @@ def value_into(x, y, weights, net, scratch):
     included. The neglected neurons change V by at most
     ``truncation_bound * (max y - min y)`` (see :mod:`rbfnav.prbf`).
     Cost: O(m^2), independent of the number of neurons. ``scratch`` is a
-    (2, 2m + 1) work array, so that the hot loop allocates nothing.
+    (3, 2m + 1) work array, so that the hot loop allocates nothing.
+
+    The rows are first folded into column sums c_i = sum_j ey_j y_ij, whose
+    inner loop runs along a row (an axpy the compiler vectorises); summing
+    each row against ex instead would be one long chain of dependent
+    additions, about twice as slow.
     """
     ex = scratch[0]
     ey = scratch[1]
+    col = scratch[2]
     a = net.inv_two_sigma2
     i0, nxw, sx = _axis_weights(x, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, ex)
     j0, nyw, sy = _axis_weights(y, net.gy0, net.ghy, net.gny, net.window, a, net.qy, ey)
-    num = 0.0
-    sum_x = 0.0
     for i in range(nxw):
-        sum_x += ex[i]
+        col[i] = 0.0
     sum_y = 0.0
     for jj in range(nyw):
         row = (j0 + jj) * net.gnx + i0
-        acc = 0.0
+        e = ey[jj]
         for i in range(nxw):
-            acc += ex[i] * weights[row + i]
-        num += ey[jj] * acc
-        sum_y += ey[jj]
+            col[i] += e * weights[row + i]
+        sum_y += e
+    num = 0.0
+    sum_x = 0.0
+    for i in range(nxw):
+        num += col[i] * ex[i]
+        sum_x += ex[i]
     den = sum_x * sum_y
     t = net.centers.shape[0] - 1
     dx = x - net.centers[t, 0]
@@ -389,7 +403,7 @@ def value_into(x, y, weights, net, scratch):
 def values(xs, ys, weights, net):
     """:func:`value` at many points."""
     out = np.empty(xs.shape[0])
-    scratch = np.empty((2, 2 * net.window + 1))
+    scratch = np.empty((3, 2 * net.window + 1))
     for k in range(xs.shape[0]):
         out[k] = value_into(xs[k], ys[k], weights, net, scratch)
     return out
@@ -419,100 +433,7 @@ def follow_reach(prm):
 
 
 @jit
-def candidate_buffers(net, prm):
-    """Work arrays for :func:`candidate_values`: factors on the candidates' common window."""
-    radius = prm.speed * prm.learning_interval
-    width = 2 * net.window + 4 + int(math.ceil(2.0 * radius / min(net.ghx, net.ghy)))
-    k = prm.n_candidates
-    return np.zeros((2, width, k)), np.zeros((8, k))
-
-
-@jit
-def _candidate_factors(vs, nk, v0, h, n, m, a, q, f, near_sq):
-    """Gaussian factors of every candidate on the grid lines of their common window, one axis.
-
-    Column k of ``f`` holds candidate k's factors on its own window (as in
-    :func:`value_into`) and zeros elsewhere, so that one pass over the
-    common window sums each candidate over exactly its own neurons.
-    Returns the common window's first line and width.
-    """
-    u0 = n
-    u1 = -1
-    for k in range(nk):
-        near = min(max(int(math.floor((vs[k] - v0) / h + 0.5)), 0), n - 1)
-        u0 = min(u0, max(near - m, 0))
-        u1 = max(u1, min(near + m, n - 1))
-    width = u1 - u0 + 1
-    f[:width, :nk] = 0.0
-    for k in range(nk):
-        near = min(max(int(math.floor((vs[k] - v0) / h + 0.5)), 0), n - 1)
-        lo = max(near - m, 0)
-        hi = min(near + m, n - 1)
-        dn = vs[k] - (v0 + near * h)
-        e = math.exp(2.0 * dn * h * a)
-        p = 1.0
-        inv_e = 1.0 / e
-        for _ in range(near - lo):
-            p *= inv_e
-        for t in range(hi - lo + 1):
-            f[lo - u0 + t, k] = p * q[lo - near + m + t]
-            p *= e
-        near_sq[k] = dn * dn
-    return u0, width
-
-
-@jit
-def candidate_values(xs, ys, nk, weights, net, fac, work):
-    """V at ``nk`` points at once (the greedy search's candidates), into ``work[0]``.
-
-    The same sums as :func:`value_into`, arranged so that the innermost loop
-    runs over the candidates: an axpy the compiler vectorises, where one
-    point at a time would be a chain of dependent additions.
-    """
-    a = net.inv_two_sigma2
-    ex = fac[0]
-    ey = fac[1]
-    out = work[0]
-    tmp = work[1]
-    sqx = work[2]
-    sqy = work[3]
-    sumx = work[4]
-    sumy = work[5]
-    i0, wx = _candidate_factors(xs, nk, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, ex, sqx)
-    j0, wy = _candidate_factors(ys, nk, net.gy0, net.ghy, net.gny, net.window, a, net.qy, ey, sqy)
-    for k in range(nk):
-        out[k] = 0.0
-        sumx[k] = 0.0
-        sumy[k] = 0.0
-    for i in range(wx):
-        for k in range(nk):
-            sumx[k] += ex[i, k]
-    for jj in range(wy):
-        for k in range(nk):
-            tmp[k] = 0.0
-        row = (j0 + jj) * net.gnx + i0
-        for i in range(wx):
-            w = weights[row + i]
-            for k in range(nk):
-                tmp[k] += w * ex[i, k]
-        for k in range(nk):
-            out[k] += ey[jj, k] * tmp[k]
-            sumy[k] += ey[jj, k]
-    t = net.centers.shape[0] - 1
-    tx = net.centers[t, 0]
-    ty = net.centers[t, 1]
-    for k in range(nk):
-        den = sumx[k] * sumy[k]
-        z = ((xs[k] - tx) ** 2 + (ys[k] - ty) ** 2 - sqx[k] - sqy[k]) * a
-        if z > TARGET_CUTOFF:
-            out[k] = out[k] / den
-        else:
-            phi_t = math.exp(-z)
-            out[k] = (out[k] + weights[t] * phi_t) / (den + phi_t)
-
-
-@jit
-def greedy_heading(x, y, psi, weights, net, prm, fac, work):
+def greedy_heading(x, y, psi, weights, net, prm, scratch):
     """Point 1 of section 3 (Fig. 2): the heading to the best of K points on the reachable circle.
 
     Candidates start at the current heading, and a later candidate wins only
@@ -521,30 +442,20 @@ def greedy_heading(x, y, psi, weights, net, prm, fac, work):
     outside the world's outer rectangle are skipped.
     """
     radius = prm.speed * prm.learning_interval
-    xs = work[6]
-    ys = work[7]
-    angles = np.empty(prm.n_candidates)
-    nk = 0
+    best_v = 0.0
+    found = False
+    best = psi
     for k in range(prm.n_candidates):
         a = psi + 2.0 * math.pi * k / prm.n_candidates
         cx = x + radius * math.cos(a)
         cy = y + radius * math.sin(a)
         if cx <= prm.xmin or cx >= prm.xmax or cy <= prm.ymin or cy >= prm.ymax:
             continue
-        xs[nk] = cx
-        ys[nk] = cy
-        angles[nk] = a
-        nk += 1
-    if nk == 0:
-        return psi
-    candidate_values(xs, ys, nk, weights, net, fac, work)
-    vals = work[0]
-    best = angles[0]
-    best_v = vals[0]
-    for k in range(1, nk):
-        if vals[k] > best_v + TIE_TOLERANCE * abs(best_v):
-            best_v = vals[k]
-            best = angles[k]
+        v = value_into(cx, cy, weights, net, scratch)
+        if not found or v > best_v + TIE_TOLERANCE * abs(best_v):
+            best_v = v
+            best = a
+            found = True
     return best
 
 
@@ -583,7 +494,7 @@ def td_update(weights, k, target, eta):
 
 
 @jit
-def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch, fac, work):
+def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
     """One learning step t at (x, y): eq. (6) for the previous state's neuron, then the greedy search.
 
     ``prev_k`` < 0 means there is no previous state (the episode's first
@@ -592,20 +503,17 @@ def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch, 
     if learn and prev_k >= 0:
         v = value_into(x, y, weights, net, scratch)
         td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
-    return greedy_heading(x, y, psi, weights, net, prm, fac, work), nearest_neuron(x, y, net)
+    return greedy_heading(x, y, psi, weights, net, prm, scratch), nearest_neuron(x, y, net)
 
 
 @jit
 def time_learning_steps(xs, ys, weights, net, prm):
     """Run a learning step at each (xs[k], ys[k]) and return the last heading (for benchmarks)."""
-    scratch = np.empty((2, 2 * net.window + 1))
-    fac, work = candidate_buffers(net, prm)
+    scratch = np.empty((3, 2 * net.window + 1))
     psi = 0.0
     k = 0
     for i in range(xs.shape[0]):
-        psi, k = learning_step(
-            xs[i], ys[i], psi, weights, net, prm, True, k, 0.0, scratch, fac, work
-        )
+        psi, k = learning_step(xs[i], ys[i], psi, weights, net, prm, True, k, 0.0, scratch)
     return psi
 
 
@@ -625,8 +533,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     The counters are [learning steps, reflexes, bypasses, stuck escapes].
     """
     counters = np.zeros(4, dtype=np.int64)
-    scratch = np.empty((2, 2 * net.window + 1))
-    fac, work = candidate_buffers(net, prm)
+    scratch = np.empty((3, 2 * net.window + 1))
     near = gather_buffer(geo)
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
@@ -649,9 +556,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
         if mode == NORMAL and since >= prm.learning_interval:
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
-            psi, prev_k = learning_step(
-                x, y, psi, weights, net, prm, learn, prev_k, r, scratch, fac, work
-            )
+            psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
             penalised = False
             since = 0
             counters[0] += 1
