@@ -243,7 +243,7 @@ def learning_curves(curves: dict, criterion) -> Figure:
             xs = np.arange(criterion.eval_every, last + 1, criterion.eval_every)
             table = np.full((len(runs), len(xs)), np.nan)
             for k, run in enumerate(runs):
-                got = {e: rate for e, rate, _ in run}
+                got = {e: rate for e, rate, *_ in run}
                 value = np.nan
                 for j, e in enumerate(xs):
                     value = got.get(int(e), value)

@@ -89,7 +89,7 @@ def _run_job(job: dict) -> dict:
         "figure": job["figure"], "variant": job["variant"], "seed": job["seed"],
         "episodes_to_criterion": r.episodes_to_criterion, "steps_to_criterion": r.steps_to_criterion,
         "episodes": r.episodes, "steps": r.steps, "seconds": r.seconds,
-        "curve": [(c.episodes, c.success_rate, c.complete) for c in r.curve],
+        "curve": [(c.episodes, c.success_rate, c.path_ratio_median, c.complete) for c in r.curve],
     }  # fmt: skip
 
 
@@ -164,6 +164,10 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
             eps = [r["episodes_to_criterion"] for r in rs]
             stats = summarise(eps)
             steps = summarise([r["steps_to_criterion"] for r in rs])
+            last_rate = [r["curve"][-1][1] for r in rs if r["curve"]]
+            last_ratio = [
+                r["curve"][-1][2] for r in rs if r["curve"] and r["curve"][-1][2] is not None
+            ]
             experiments.append({
                 "figure": name, "map": fig.map, "variant": variant, "seeds": len(rs),
                 "episodes_to_criterion": eps,
@@ -171,6 +175,8 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
                 "median_episodes": stats["median"], "q1_episodes": stats["q1"],
                 "q3_episodes": stats["q3"], "reached_fraction": stats["reached_fraction"],
                 "median_steps": steps["median"],
+                "last_success_rate": float(np.median(last_rate)) if last_rate else None,
+                "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
                 "paper": fig.paper_episodes.get(variant, ""),
                 "config": Config().replace(**fig.variants[variant]).to_dict(),
                 "seconds": float(sum(r["seconds"] for r in rs)),
@@ -180,6 +186,10 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
 
 def _fmt(v: float | None) -> str:
     return "not reached" if v is None else f"{v:g}"
+
+
+def _fmt2(v: float | None) -> str:
+    return "n/a" if v is None else f"{v:.2f}"
 
 
 def summary_markdown(summary: dict, command: str) -> str:
@@ -195,17 +205,27 @@ def summary_markdown(summary: dict, command: str) -> str:
         f"path ratio <= {c['path_ratio_median']}; runs that have not met it after "
         f"{c['max_episodes']} episodes count as not reached (and sort last in the quartiles).",
         "",
-        "| figure | variant | map | seeds | reached | median episodes | IQR episodes | median steps | paper |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| figure | variant | map | seeds | reached | median episodes | IQR episodes | median steps "
+        "| last success | last path ratio | paper |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for e in summary["experiments"]:
         iqr = f"{_fmt(e['q1_episodes'])} to {_fmt(e['q3_episodes'])}"
         lines.append(
             f"| {e['figure']} | {e['variant']} | {e['map']} | {e['seeds']} | "
             f"{e['reached_fraction']:.2f} | {_fmt(e['median_episodes'])} | {iqr} | "
-            f"{_fmt(e['median_steps'])} | {e['paper']} |"
+            f"{_fmt(e['median_steps'])} | {_fmt2(e['last_success_rate'])} | "
+            f"{_fmt2(e['last_path_ratio'])} | {e['paper']} |"
         )
-    lines += ["", "Claims of the paper:", ""]
+    lines += [
+        "",
+        "*last success* and *last path ratio*: medians over seeds of each run's last evaluation "
+        "(at the criterion, or after the last episode). An evaluation that stopped early, once the "
+        "criterion could no longer be met, gives the success rate of the rollouts it ran.",
+        "",
+        "Claims of the paper:",
+        "",
+    ]
     for name in dict.fromkeys(e["figure"] for e in summary["experiments"]):
         lines.append(f"- **{name}**: {FIGURES[name].claim}.")
     return "\n".join(lines) + "\n"
@@ -251,8 +271,8 @@ def reproduce(
     runs = [r for (kind, _), r in zip(items, by_item, strict=True) if kind == "run"]
     summary = summarise_runs(runs, criterion, seeds)
     summary["seconds"] = time.perf_counter() - t0
-    summary["runs"] = [{k: r[k] for k in ("figure", "variant", "seed", "episodes", "steps", "seconds")}
-                       for r in runs]  # fmt: skip
+    keys = ("figure", "variant", "seed", "episodes", "steps", "seconds", "curve")
+    summary["runs"] = [{k: r[k] for k in keys} for r in runs]
 
     out.mkdir(parents=True, exist_ok=True)
     for pic in pictures:
