@@ -12,6 +12,7 @@ import csv
 import io
 import json
 import math
+import signal
 import sys
 import tempfile
 import traceback
@@ -95,11 +96,20 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("maps", help="list the built-in maps, one per line")
 
     t = sub.add_parser("train", help="train the PRBF learner on a map")
-    t.add_argument("map", help="a built-in map name or a map file (our YAML or a ROS map YAML)")
     t.add_argument(
-        "--out", required=True, type=Path, help="output folder (model.npz, episodes.csv)"
+        "map", nargs="?", help="a built-in map name or a map file (our YAML or a ROS map YAML)"
     )
-    t.add_argument("--episodes", type=int, default=100, help="episodes to train (default: 100)")
+    t.add_argument(
+        "--out", type=Path, help="output folder (model.npz, episodes.csv, checkpoint.npz)"
+    )
+    t.add_argument("--episodes", type=int, default=None,
+                   help="episodes to train (default: 100; with --resume: this many more, "
+                        "instead of finishing the interrupted run)")  # fmt: skip
+    t.add_argument("--checkpoint-every", type=int, default=0, metavar="N",
+                   help="write DIR/checkpoint.npz every N episodes (it is also written at the end "
+                        "and on Ctrl-C)")  # fmt: skip
+    t.add_argument("--resume", type=Path, metavar="DIR",
+                   help="continue the run whose checkpoint is in DIR (no MAP or parameters)")  # fmt: skip
     t.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
     t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
@@ -186,19 +196,7 @@ def cmd_maps(args) -> int:
     return 0
 
 
-def cmd_train(args) -> int:
-    from .learner import TDLearner
-    from .maps import load_map
-    from .model import Model, atomic_write, save_model
-
-    _positive(args.episodes, "--episodes")
-    config = _config_from_args(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise ConfigError("exists and is not a folder", source=str(args.out))
-    world = load_map(args.map, target=args.target)
-    learner = TDLearner(world, config, seed=args.seed)
-    records = learner.learn(args.episodes, progress_bar=not args.quiet and sys.stderr.isatty())
-
+def _episodes_csv(records) -> bytes:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(EPISODE_COLUMNS)
@@ -206,17 +204,97 @@ def cmd_train(args) -> int:
         row = r.as_row()
         row["success"] = int(row["success"])
         writer.writerow([row[c] for c in EPISODE_COLUMNS])
-    meta = {"episodes": learner.episodes_done, "seed": args.seed, "map": str(args.map),
-            "rbfnav": __version__}  # fmt: skip
-    args.out.mkdir(parents=True, exist_ok=True)
-    save_model(Model(world, config, learner.prbf, meta), args.out / "model.npz")
-    atomic_write(args.out / "episodes.csv", lambda f: f.write(buf.getvalue().encode()))
+    return buf.getvalue().encode()
+
+
+def _start_or_resume(args):
+    """The learner to train, its output folder, the total episodes planned, and the map's name."""
+    from .learner import TDLearner
+    from .maps import load_map
+    from .model import load_model
+
+    if args.resume is not None:
+        given = [f"--{f.name.replace('_', '-')}" for f in fields(Config) if f.name not in _SPECIAL
+                 and getattr(args, f.name) is not None]  # fmt: skip
+        if args.map or args.config or args.target or args.gradual or given:
+            raise ConfigError("--resume continues a run as it was: give no MAP, --config, --target "
+                              "or parameters", source="command line")  # fmt: skip
+        out = args.out or args.resume
+        model = load_model(args.resume / "checkpoint.npz")
+        state = model.meta.get("training")
+        if not isinstance(state, dict):
+            raise ConfigError(
+                "not a checkpoint (no training state)", source=str(args.resume / "checkpoint.npz")
+            )
+        try:
+            learner = TDLearner.resume(model.world, model.config, model.prbf, state)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ConfigError(
+                f"corrupt checkpoint: {exc}", source=str(args.resume / "checkpoint.npz")
+            ) from None
+        done = learner.episodes_done
+        planned = done + args.episodes if args.episodes is not None else max(state["planned"], done)
+        return learner, out, planned, model.meta.get("map", model.world.name)
+    if args.map is None or args.out is None:
+        raise ConfigError("give a MAP and --out (or --resume DIR)", source="command line")
+    config = _config_from_args(args)
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(args.out))
+    world = load_map(args.map, target=args.target)
+    planned = args.episodes if args.episodes is not None else 100
+    return TDLearner(world, config, seed=args.seed), args.out, planned, str(args.map)
+
+
+def cmd_train(args) -> int:
+    from .model import Model, atomic_write, save_model
+
+    if args.episodes is not None:
+        _positive(args.episodes, "--episodes")
+    if args.checkpoint_every < 0:
+        raise ConfigError("must be >= 0", source="command line", field="--checkpoint-every")
+    learner, out, planned, map_name = _start_or_resume(args)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def meta(training: bool) -> dict:
+        m = {"episodes": learner.episodes_done, "seed": learner.seed, "map": map_name,
+             "rbfnav": __version__}  # fmt: skip
+        if training:
+            m["training"] = {**learner.training_state(), "planned": planned}
+        return m
+
+    def checkpoint() -> None:
+        save_model(
+            Model(learner.world, learner.config, learner.prbf, meta(True)), out / "checkpoint.npz"
+        )
+        atomic_write(out / "episodes.csv", lambda f: f.write(_episodes_csv(learner.history)))
+
+    stop: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.append(signum))
+
+    def after_episode(record, path) -> bool:
+        if args.checkpoint_every and learner.episodes_done % args.checkpoint_every == 0:
+            checkpoint()
+        return not stop
+
+    first = learner.episodes_done
+    try:
+        learner.learn(planned - first, progress_bar=not args.quiet and sys.stderr.isatty(),
+                      callback=after_episode)  # fmt: skip
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    checkpoint()
+    if stop:
+        print(f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "
+              f"resume with: rbfnav train --resume {out}", file=sys.stderr)  # fmt: skip
+        return 130
+    save_model(Model(learner.world, learner.config, learner.prbf, meta(False)), out / "model.npz")
     if not args.quiet:
+        records = learner.history[first:]
         wins = sum(r.success for r in records)
         last = records[-min(20, len(records)) :]
-        print(f"trained {len(records)} episodes on {world.name}: {wins} reached the target "
-              f"({sum(r.success for r in last)}/{len(last)} of the last {len(last)}); "
-              f"wrote {args.out / 'model.npz'} and {args.out / 'episodes.csv'}")  # fmt: skip
+        print(f"trained {len(records)} episodes on {learner.world.name} ({learner.episodes_done} in "
+              f"all): {wins} reached the target ({sum(r.success for r in last)}/{len(last)} of the "
+              f"last {len(last)}); wrote {out / 'model.npz'} and {out / 'episodes.csv'}")  # fmt: skip
     return 0
 
 

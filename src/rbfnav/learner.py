@@ -113,6 +113,29 @@ class TDLearner:
             self.history.append(record)
         return record, path.copy()
 
+    def training_state(self) -> dict:
+        """Everything beyond the weights that resuming needs: generator state, count, records."""
+        return {
+            "seed": self.seed,
+            "episodes_done": self.episodes_done,
+            "rng_state": self.rng.bit_generator.state,
+            "history": [r.as_row() for r in self.history],
+        }
+
+    @classmethod
+    def resume(cls, world: World, config: Config, prbf: PRBF, state: dict) -> TDLearner:
+        """A learner that continues exactly where :meth:`training_state` was taken."""
+        learner = cls(world, config, seed=state["seed"])
+        if prbf.weights.shape != learner.prbf.weights.shape:
+            raise ValueError("the weights do not fit this map and configuration")
+        learner.prbf = prbf
+        learner.rng.bit_generator.state = state["rng_state"]
+        learner.episodes_done = int(state["episodes_done"])
+        learner.history = [Episode(**row) for row in state["history"]]
+        if len(learner.history) != learner.episodes_done:
+            raise ValueError("the episode records do not match the episode count")
+        return learner
+
     def learn(
         self,
         episodes: int,

@@ -1,0 +1,89 @@
+"""Checkpoints and exact resume: in one go, in two parts, after Ctrl-C and after kill -9."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from rbfnav import load_model
+from rbfnav.cli import main
+
+BASE = ["paper-fig6", "--seed", "3", "--quiet"]
+
+
+def train(*args):
+    return main(["train", *map(str, args)])
+
+
+def same_run(a, b):
+    wa, wb = load_model(a / "model.npz").prbf.weights, load_model(b / "model.npz").prbf.weights
+    np.testing.assert_array_equal(wa, wb)
+    assert (a / "episodes.csv").read_text() == (b / "episodes.csv").read_text()
+
+
+def test_twenty_then_twenty_more_equals_forty(tmp_path):
+    assert train(*BASE, "--max-steps", 1500, "--out", tmp_path / "once", "--episodes", 40) == 0
+    assert train(*BASE, "--max-steps", 1500, "--out", tmp_path / "twice", "--episodes", 20) == 0
+    assert train("--resume", tmp_path / "twice", "--episodes", 20, "--quiet") == 0
+    same_run(tmp_path / "once", tmp_path / "twice")
+    assert load_model(tmp_path / "twice" / "model.npz").meta["episodes"] == 40
+
+
+def test_resume_refuses_new_parameters(tmp_path, capsys):
+    assert train(*BASE, "--out", tmp_path / "r", "--episodes", 2) == 0
+    assert train("--resume", tmp_path / "r", "--eta", "0.5") == 2
+    assert "--resume continues a run as it was" in capsys.readouterr().err
+    assert train("--resume", tmp_path / "nothing") == 2
+
+
+def _start(out, episodes):
+    args = [sys.executable, "-m", "rbfnav.cli", "train", *BASE, "--out", str(out),
+            "--episodes", str(episodes), "--checkpoint-every", "2"]  # fmt: skip
+    return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for(path, proc, timeout=120.0):
+    t0 = time.monotonic()
+    while not path.exists():
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < timeout
+        time.sleep(0.05)
+
+
+def _episodes_done(out):
+    return load_model(out / "checkpoint.npz").meta["training"]["episodes_done"]
+
+
+def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path):
+    out = tmp_path / "int"
+    proc = _start(out, 400)
+    _wait_for(out / "checkpoint.npz", proc)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    assert err.strip().count("\n") == 0 and "resume with" in err and "Traceback" not in err
+    done = _episodes_done(out)
+    assert 2 <= done < 400 and not (out / "model.npz").exists()
+    rows = (out / "episodes.csv").read_text().splitlines()
+    assert len(rows) == done + 1
+
+
+def test_kill_9_then_resume_gives_the_uninterrupted_run(tmp_path):
+    episodes = 300  # long enough (seconds) for the kill to land mid-run
+    assert train(*BASE, "--out", tmp_path / "whole", "--episodes", episodes) == 0
+    out = tmp_path / "killed"
+    proc = _start(out, episodes)
+    _wait_for(out / "checkpoint.npz", proc)
+    proc.kill()
+    proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGKILL
+    # whatever moment the kill came at, the files are whole
+    load_model(out / "checkpoint.npz")
+    header = (out / "episodes.csv").read_text().splitlines()[0]
+    assert header.startswith("episode,")
+    assert train("--resume", out, "--quiet") == 0
+    same_run(tmp_path / "whole", out)
+    assert json.loads(json.dumps(load_model(out / "model.npz").meta))["episodes"] == episodes
