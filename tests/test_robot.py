@@ -4,10 +4,23 @@ import math
 
 import numpy as np
 import shapely
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
-from rbfnav import Config, Polygon, Rectangle, TDLearner, World, robot
+from rbfnav import (
+    Circle,
+    Config,
+    ConfigError,
+    MapError,
+    Polygon,
+    Rectangle,
+    TDLearner,
+    World,
+    robot,
+)
 from rbfnav.learner import simulate
 from rbfnav.prbf import PRBF
+from rbfnav.robot import step_cap
 
 
 def test_sensor_reads_the_free_distance(empty_world):
@@ -71,3 +84,38 @@ def test_corridor_of_zero_thickness_walls():
     for _ in range(5):
         _, path = learner.episode()
         _assert_never_inside(w, c, path)
+
+
+rects = st.builds(
+    lambda x, y, w, h: Rectangle((x, y), (x + w, y + h)),
+    st.floats(0.0, 5.5), st.floats(0.0, 5.5), st.floats(0.02, 2.0), st.floats(0.02, 2.0),
+)  # fmt: skip
+discs = st.builds(lambda x, y, r: Circle((x, y), r), st.floats(0.3, 5.7), st.floats(0.3, 5.7),
+                  st.floats(0.05, 0.8))  # fmt: skip
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    obstacles=st.lists(st.one_of(rects, discs), max_size=6),
+    target=st.tuples(st.floats(0.5, 5.5), st.floats(0.5, 5.5)),
+    seed=st.integers(0, 10_000),
+    bypass=st.sampled_from(["off", "random"]),
+)
+def test_random_maps_keep_the_robot_out_of_obstacles(obstacles, target, seed, bypass):
+    """Random valid maps and seeds: never inside an obstacle, V finite, every episode ends properly."""
+    try:
+        world = World((0.0, 0.0, 6.0, 6.0), target, 0.3, obstacles)
+        learner = TDLearner(world, Config(init="random", max_steps=1500, bypass=bypass), seed=seed)
+    except (MapError, ConfigError):
+        assume(False)  # an impossible map: the loaders' tests cover the message
+        return
+    cap = step_cap(world, learner.config)
+    for _ in range(4):
+        record, path = learner.episode()
+        _assert_never_inside(world, learner.config, path)
+        assert not world.occupied(path[:, 0], path[:, 1]).any()
+        assert record.success or record.steps == cap
+        if record.success:
+            assert np.hypot(*(path[-1] - world.target)) <= world.target_radius
+    assert np.isfinite(learner.prbf.weights).all()
+    assert np.isfinite(learner.prbf(path[:, 0], path[:, 1])).all()

@@ -55,6 +55,9 @@ def _read_image(path: Path, source: str) -> np.ndarray:
             return np.asarray(img.convert("RGB"), dtype=np.float64).mean(axis=2) / 255.0
     except MapError:
         raise
+    except Image.DecompressionBombError:  # Pillow's own guard, for images far over ours
+        raise MapError(f"image {path.name} is too large (limit {MAX_PIXELS} pixels)",
+                       source=source, field="image") from None  # fmt: skip
     except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
         raise MapError(
             f"corrupt or unreadable image {path.name}: {exc}", source=source, field="image"

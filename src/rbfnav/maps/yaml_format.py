@@ -55,7 +55,14 @@ def parse_yaml_text(path: Path) -> Any:
 def number(value: Any, source: str, field: str, *, positive: bool = False) -> float:
     """A finite number (bools refused), optionally > 0."""
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise MapError(f"expected a number, got {value!r}", source=source, field=field)
+        hint = ""
+        if isinstance(value, str):
+            try:
+                float(value)
+                hint = " (YAML reads numbers like 1e9 as text: write 1.0e+9)"
+            except ValueError:
+                pass
+        raise MapError(f"expected a number, got {value!r}{hint}", source=source, field=field)
     value = float(value)
     if not math.isfinite(value):
         raise MapError(f"must be finite, got {value}", source=source, field=field)
