@@ -139,3 +139,30 @@ def test_train_then_evaluate_on_every_builtin_map(tmp_path, name, capsys):
     assert main(["evaluate", str(out / "model.npz"), "--starts", "4", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["n_starts"] == 4 and 0.0 <= summary["success_rate"] <= 1.0
+
+
+def test_internal_error_is_one_line_with_a_traceback_log(monkeypatch, capsys):
+    from rbfnav import cli
+
+    def broken(args):
+        raise RuntimeError("something inside broke")
+
+    monkeypatch.setitem(cli.COMMANDS, "maps", broken)
+    assert cli.main(["maps"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "internal error" in err and "something inside broke" in err
+    log = err.rsplit("traceback in ", 1)[1].rstrip(")")
+    text = open(log).read()
+    assert "Traceback" in text and "RuntimeError" in text
+    os.unlink(log)
+
+
+def test_ctrl_c_outside_training_exits_130(monkeypatch, capsys):
+    from rbfnav import cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(cli.COMMANDS, "maps", interrupted)
+    assert cli.main(["maps"]) == 130
+    assert capsys.readouterr().err.strip() == "rbfnav: interrupted"
