@@ -160,6 +160,7 @@ def evaluate(
     max_failures: int | None = None,
     max_slow: tuple[float, int] | None = None,
     keep_paths: bool = True,
+    clearance: bool = True,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
@@ -167,7 +168,8 @@ def evaluate(
     and with ``max_slow = (ratio, n)`` at the successful rollout after the
     n-th whose path ratio exceeds ``ratio`` (the result is then marked
     incomplete): a criterion on the success rate and the median path ratio
-    can be decided without running every rollout.
+    can be decided without running every rollout. ``clearance=False`` skips
+    the clearance computation (``min_clearance`` is then NaN).
     """
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed)
@@ -185,7 +187,7 @@ def evaluate(
         )
         g = geo(*start)
         ratio = length / g if success and g > 0 else math.nan
-        clear = float(world.clearance(path[:, 0], path[:, 1]).min())
+        clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
         rollouts.append(
             Rollout((float(start[0]), float(start[1])), success, steps, length, g, ratio, clear)
         )

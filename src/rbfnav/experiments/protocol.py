@@ -97,6 +97,7 @@ def check(
         learner.world, learner.prbf, learner.config, starts=starts, seed=criterion.eval_seed,
         max_failures=criterion.max_failures,
         max_slow=(criterion.path_ratio_median, criterion.max_slow), keep_paths=False,
+        clearance=False,
     )  # fmt: skip
     ratio = ev.path_ratio_median
     ratio = None if not math.isfinite(ratio) else ratio
