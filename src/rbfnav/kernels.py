@@ -517,43 +517,67 @@ def time_learning_steps(xs, ys, weights, net, prm):
     return psi
 
 
-@jit
-def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
-    """One episode from (x, y) with heading psi; returns (steps, path length, success, counters).
+# Slots of the episode state array used by :func:`advance`.
+S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
+S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS = 8, 9, 10, 11, 12
+STATE_SIZE = 13
+# What stopped :func:`advance`.
+DUE, REACHED, CAPPED = 0, 1, 2
 
-    Every simulation step t_s the robot reads its forward sensor; an obstacle
-    on its way within ``sensor_range`` stops it and triggers the reflex (turn
+
+@jit
+def new_state(x, y, psi, prm):
+    """The state of an episode starting at (x, y) with heading psi; a learning step comes first."""
+    st = np.zeros(STATE_SIZE)
+    st[S_X] = x
+    st[S_Y] = y
+    st[S_PSI] = psi
+    st[S_MODE] = NORMAL
+    st[S_SIDE] = 1.0
+    st[S_SINCE] = prm.learning_interval
+    st[S_PREV_K] = -1.0
+    st[S_REF_X] = x
+    st[S_REF_Y] = y
+    return st
+
+
+@jit
+def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, stop_when_due):
+    """Run simulation steps t_s from state ``st`` until the target, the step cap or, with
+    ``stop_when_due``, the moment the next learning step is due; returns REACHED, CAPPED or DUE.
+
+    Every simulation step the robot reads its forward sensor; an obstacle on
+    its way within ``sensor_range`` stops it and triggers the reflex (turn
     +-135 degrees at random, go straight ``reflex_steps``) or, if configured,
     the bypass. Every ``learning_interval`` undisturbed steps comes a
-    learning step: equation (6) for the previous learning-step state, then the
-    greedy search for a new heading. ``weights`` change in place when
-    ``learn``. ``path`` (``max_steps + 1`` rows) receives the position after
-    every simulation step, the start in row 0.
-
-    The counters are [learning steps, reflexes, bypasses, stuck escapes].
+    learning step (unless ``stop_when_due``): equation (6) for the previous
+    learning-step state, then the greedy search for a new heading. ``path``
+    receives the position after every simulation step (row = step count).
+    ``st`` and ``counters`` ([learning steps, reflexes, bypasses, stuck
+    escapes]) are updated in place, so a caller can stop and go on.
     """
-    counters = np.zeros(4, dtype=np.int64)
-    scratch = np.empty((3, 2 * net.window + 1))
-    near = gather_buffer(geo)
+    x = st[S_X]
+    y = st[S_Y]
+    psi = st[S_PSI]
+    mode = int(st[S_MODE])
+    remaining = int(st[S_REMAINING])
+    side = st[S_SIDE]
+    since = int(st[S_SINCE])
+    prev_k = int(st[S_PREV_K])
+    penalised = st[S_PENALISED] != 0.0
+    ref_x = st[S_REF_X]
+    ref_y = st[S_REF_Y]
+    length = st[S_LENGTH]
+    step = int(st[S_STEPS])
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
     tr2 = prm.target_radius * prm.target_radius
-    mode = NORMAL
-    remaining = 0
-    side = 1.0
-    since = prm.learning_interval  # a learning step comes first
-    prev_k = -1
-    penalised = False
-    ref_x = x
-    ref_y = y
-    length = 0.0
-    success = False
-    path[0, 0] = x
-    path[0, 1] = y
-    steps = 0
-    for step in range(1, prm.max_steps + 1):
-        steps = step
+    outcome = CAPPED
+    while step < prm.max_steps:
         if mode == NORMAL and since >= prm.learning_interval:
+            if stop_when_due:
+                outcome = DUE
+                break
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
             psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
@@ -570,6 +594,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
                 ref_x = x
                 ref_y = y
 
+        step += 1
         ns, nc = gather(x, y, reach, geo, near)
         if mode == BYPASS:
             psi = follow_heading(x, y, psi, side, geo, prm, near, ns, nc)
@@ -578,7 +603,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
         free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
         if mode != BYPASS and free <= prm.sensor_range:
             # an obstacle on the way: stop, then reflex or bypass
-            penalised = prm.negative_reward > 0.0
+            penalised = penalised or prm.negative_reward > 0.0
             if mode == NORMAL and prm.bypass != BYPASS_OFF:
                 mode = BYPASS
                 side = 1.0 if rng.random() < 0.5 else -1.0
@@ -609,9 +634,41 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
         path[step, 1] = y
         if (x - prm.target_x) ** 2 + (y - prm.target_y) ** 2 <= tr2:
             # point 2: the target is reached, reward r, and the episode ends
-            success = True
+            outcome = REACHED
             if learn and prev_k >= 0:
                 r = prm.reward - (prm.negative_reward if penalised else 0.0)
                 td_update(weights, prev_k, r, prm.eta)  # eq. (6), terminal: V = 0 after
             break
-    return steps, length, success, counters
+    st[S_X] = x
+    st[S_Y] = y
+    st[S_PSI] = psi
+    st[S_MODE] = mode
+    st[S_REMAINING] = remaining
+    st[S_SIDE] = side
+    st[S_SINCE] = since
+    st[S_PREV_K] = prev_k
+    st[S_PENALISED] = 1.0 if penalised else 0.0
+    st[S_REF_X] = ref_x
+    st[S_REF_Y] = ref_y
+    st[S_LENGTH] = length
+    st[S_STEPS] = step
+    return outcome
+
+
+@jit
+def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
+    """One episode from (x, y) with heading psi; returns (steps, path length, success, counters).
+
+    ``weights`` change in place when ``learn``. ``path`` (``max_steps + 1``
+    rows) receives the start in row 0 and the position after every
+    simulation step. The counters are [learning steps, reflexes, bypasses,
+    stuck escapes]. See :func:`advance` for the loop itself.
+    """
+    counters = np.zeros(4, dtype=np.int64)
+    scratch = np.empty((3, 2 * net.window + 1))
+    near = gather_buffer(geo)
+    st = new_state(x, y, psi, prm)
+    path[0, 0] = x
+    path[0, 1] = y
+    outcome = advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, False)
+    return int(st[S_STEPS]), st[S_LENGTH], outcome == REACHED, counters
