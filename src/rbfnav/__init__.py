@@ -7,6 +7,7 @@ improvements (negative reinforcement, heuristic bypass, gradual learning).
 """
 
 from .config import Config, load_config
+from .envs import NavigationEnv, register
 from .errors import ConfigError, MapError, ModelError, RbfnavError
 from .evaluation import Evaluation, evaluate
 from .learner import Episode, TDLearner
@@ -16,9 +17,29 @@ from .prbf import PRBF
 from .world import Circle, OccupancyGrid, Polygon, Rectangle, World
 
 __version__ = "0.1.0"
+register()
 
 __all__ = [
-    "PRBF", "Circle", "Config", "ConfigError", "Episode", "Evaluation", "MapError", "Model",
-    "ModelError", "OccupancyGrid", "Polygon", "RbfnavError", "Rectangle", "TDLearner", "World",
-    "builtin_names", "evaluate", "load_config", "load_map", "load_model", "save_model",
+    "PRBF",
+    "Circle",
+    "Config",
+    "ConfigError",
+    "Episode",
+    "Evaluation",
+    "MapError",
+    "Model",
+    "ModelError",
+    "NavigationEnv",
+    "OccupancyGrid",
+    "Polygon",
+    "RbfnavError",
+    "Rectangle",
+    "TDLearner",
+    "World",
+    "builtin_names",
+    "evaluate",
+    "load_config",
+    "load_map",
+    "load_model",
+    "save_model",
 ]  # fmt: skip

@@ -297,3 +297,42 @@ def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
     images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
                    duration=int(1000 / fps), loop=0)  # fmt: skip
     return buf.getvalue()
+
+
+# --- the Gymnasium environment's frames -------------------------------------------------
+
+
+def _env_figure(world: World, path: np.ndarray, fig=None):
+    if fig is None:
+        fig, _ = plt.subplots(figsize=(4.8, 4.8), dpi=80)
+    ax = fig.axes[0]
+    ax.clear()
+    draw_world(ax, world)
+    ax.plot(path[:, 0], path[:, 1], color="tab:blue", linewidth=1.0, zorder=6)
+    ax.plot(*path[-1], "o", color="tab:blue", markersize=6, zorder=7)
+    ax.set_title(f"{world.name}: {len(path) - 1} steps", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def render_env_frame(world: World, path: np.ndarray) -> np.ndarray:
+    """The environment's picture as an RGB uint8 array (H x W x 3)."""
+    fig = _env_figure(world, path)
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    plt.close(fig)
+    return rgb
+
+
+def show_env_frame(world: World, path: np.ndarray, fig, pause: float):
+    """Draw the environment in a window (render_mode="human"); returns the figure to reuse."""
+    fig = _env_figure(world, path, fig)
+    fig.canvas.draw_idle()
+    fig.canvas.flush_events()
+    plt.pause(pause) if matplotlib.get_backend().lower() != "agg" else None
+    return fig
+
+
+def close(fig) -> None:
+    """Close a figure made by :func:`show_env_frame`."""
+    plt.close(fig)

@@ -1,0 +1,189 @@
+"""Gymnasium environments: the paper's navigation task for any agent.
+
+Registered on ``import rbfnav`` as ``rbfnav/Navigation-v0`` (a continuous
+heading) and ``rbfnav/NavigationDiscrete-v0`` (one of K headings).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import kernels, robot
+from .config import Config, from_mapping
+from .maps import load_map
+from .prbf import PRBF
+from .starts import FreeSpace
+from .world import World
+
+
+class NavigationEnv(gym.Env):
+    """The mobile robot of Pluciński's paper, reaching a known target among unknown obstacles.
+
+    ## Description
+    A round robot moves at constant speed in a walled 2-D world (a built-in
+    map or a map file). One environment step is one *learning step* of the
+    paper: the agent chooses a heading, and the robot drives the simulation
+    steps of one learning interval along it. The paper's obstacle behaviour
+    runs inside the step: an obstacle sensed on the way triggers the
+    135-degree reflex, or the boundary-following bypass if configured, and
+    the step ends when the next learning step would be due.
+
+    ## Action Space
+    ``Navigation-v0``: ``Box(-1, 1, (1,))``, the heading ``pi * a`` (radians,
+    0 = +x). ``NavigationDiscrete-v0``: ``Discrete(K)``, the heading
+    ``2 pi k / K`` (``n_headings``, default 8).
+
+    ## Observation Space
+    ``Box(-1, 1, (4,), float32)``: the robot's position scaled to [-1, 1]
+    over the world's extent, then the vector to the target divided by the
+    world's diagonal.
+
+    ## Rewards
+    The paper's: ``reward`` (r = 10) on reaching the target, and minus
+    ``negative_reward`` (default 0) in a step in which an obstacle was sensed.
+
+    ## Episode End
+    ``terminated`` when the robot's centre is within the target radius;
+    ``truncated`` when the episode's simulation steps reach the step cap
+    (``max_steps``, by default ten world diagonals of travel).
+
+    ## Arguments
+    ``gymnasium.make(id, map="paper-fig3", render_mode=None, n_headings=8, **config)``
+    where ``config`` are fields of :class:`rbfnav.Config` (``bypass="random"``,
+    ``speed=...``). ``reset(options={"start": [x, y]})`` sets the start;
+    ``options={"start_radius": R}`` draws it in a disc of radius R around the
+    target (gradual learning). The stuck check of section 4.1 belongs to the
+    paper's learner and does not run in the environment.
+    """
+
+    metadata: ClassVar[dict] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        map: str | World = "paper-fig3",
+        render_mode: str | None = None,
+        discrete: bool = False,
+        n_headings: int = 8,
+        **config: Any,
+    ):
+        self.world = map if isinstance(map, World) else load_map(map)
+        self.config = from_mapping({**config, "stuck_check": 0}, Config(), source="environment")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self.discrete = discrete
+        self.n_headings = int(n_headings)
+        self.action_space = (
+            spaces.Discrete(self.n_headings)
+            if discrete
+            else spaces.Box(-1.0, 1.0, (1,), np.float32)
+        )
+        self.observation_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
+        self._free = FreeSpace(self.world, self.config.robot_radius)
+        self._free.mask  # noqa: B018 - fail early if the target cannot be reached
+        self._prm = robot.params(self.world, self.config)
+        self._geo = robot.geometry(self.world, self.config)
+        self._cap = robot.step_cap(self.world, self.config)
+        self._path = np.zeros((self._cap + 1, 2))
+        # The agent chooses every heading: the loop stops whenever a learning step is due, so this
+        # network (which the kernel's signature needs) is never consulted or changed.
+        self._prbf = PRBF.for_world(self.world, self.config, np.random.default_rng(0))
+        self._scratch = np.empty((3, 2 * self._prbf.window + 1))
+        self._near = kernels.gather_buffer(self._geo)
+        self._counters = np.zeros(4, dtype=np.int64)
+        self._state: np.ndarray | None = None
+        self._figure = None
+
+    # --- the task ----------------------------------------------------------------
+    def _obs(self) -> np.ndarray:
+        xmin, ymin, xmax, ymax = self.world.bounds
+        x, y = self._state[kernels.S_X], self._state[kernels.S_Y]
+        diag = math.hypot(xmax - xmin, ymax - ymin)
+        tx, ty = self.world.target
+        obs = [2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1,
+               (tx - x) / diag, (ty - y) / diag]  # fmt: skip
+        return np.clip(np.asarray(obs, dtype=np.float32), -1.0, 1.0)
+
+    def _heading(self, action) -> float:
+        if self.discrete:
+            return 2.0 * math.pi * int(action) / self.n_headings
+        return math.pi * float(
+            np.clip(np.asarray(action, dtype=np.float64).reshape(-1)[0], -1.0, 1.0)
+        )
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        if "start" in options:
+            start = tuple(float(v) for v in options["start"])
+            if self.world.clearance(*start)[0] < self.config.robot_radius or self.world.occupied(
+                *start
+            ):
+                raise ValueError(f"start {start} is not in the robot's free space")
+        else:
+            start = self._free.sample(self.np_random, float(options.get("start_radius", math.inf)))
+        heading = 2.0 * math.pi * self.np_random.random()
+        self._state = kernels.new_state(start[0], start[1], heading, self._prm)
+        self._counters[:] = 0
+        self._path[0] = start
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), {"steps": 0}
+
+    def step(self, action):
+        if self._state is None:
+            raise RuntimeError("call reset() before step()")
+        st = self._state
+        st[kernels.S_PSI] = self._heading(action)
+        st[kernels.S_SINCE] = 0  # the agent's choice is this learning step
+        st[kernels.S_PENALISED] = 0.0
+        steps_before = int(st[kernels.S_STEPS])
+        outcome = kernels.advance(
+            st, self._counters, self._prbf.weights, self._prbf.net, self._geo, self._prm, False,
+            self.np_random, self._path, self._scratch, self._near, True,
+        )  # fmt: skip
+        reward = self.config.reward if outcome == kernels.REACHED else 0.0
+        if st[kernels.S_PENALISED]:
+            reward -= self.config.negative_reward
+        terminated = outcome == kernels.REACHED
+        truncated = outcome == kernels.CAPPED and not terminated
+        info = {"steps": int(st[kernels.S_STEPS]), "sim_steps": int(st[kernels.S_STEPS]) - steps_before,
+                "path_length": float(st[kernels.S_LENGTH])}  # fmt: skip
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), float(reward), bool(terminated), bool(truncated), info
+
+    # --- pictures ------------------------------------------------------------------
+    def render(self):
+        if self.render_mode is None or self._state is None:
+            return None
+        from . import plotting
+
+        n = int(self._state[kernels.S_STEPS]) + 1
+        if self.render_mode == "rgb_array":
+            return plotting.render_env_frame(self.world, self._path[:n])
+        self._figure = plotting.show_env_frame(self.world, self._path[:n], self._figure,
+                                               1.0 / self.metadata["render_fps"])  # fmt: skip
+        return None
+
+    def close(self):
+        if self._figure is not None:
+            from . import plotting
+
+            plotting.close(self._figure)
+            self._figure = None
+
+
+def register() -> None:
+    """Register the environments with Gymnasium (done on ``import rbfnav``)."""
+    for env_id, kwargs in (
+        ("rbfnav/Navigation-v0", {}),
+        ("rbfnav/NavigationDiscrete-v0", {"discrete": True}),
+    ):
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point="rbfnav.envs:NavigationEnv", kwargs=kwargs)

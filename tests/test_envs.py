@@ -1,0 +1,74 @@
+"""The Gymnasium environments: the checker with warnings as errors, the task's rules, determinism."""
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import rbfnav  # noqa: F401 - registers the environments
+
+IDS = ["rbfnav/Navigation-v0", "rbfnav/NavigationDiscrete-v0"]
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_check_env_passes_with_no_warnings(env_id):
+    env = gym.make(env_id, max_steps=800)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+        check_env(env.unwrapped, skip_render_check=False)
+    env.close()
+
+
+def test_heading_drives_the_robot_and_the_target_ends_the_episode():
+    env = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=4)
+    obs, _ = env.reset(seed=0, options={"start": [7.5, 5.0]})  # 1 m west of the target
+    total, steps = 0.0, 0
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, reward, terminated, truncated, _ = env.step(0)  # heading 0: due east
+        total += reward
+        steps += 1
+    assert terminated and not truncated and total == 10.0
+    # 0.7 m at 0.2 m per learning step: the fourth step enters the disc
+    assert steps == 4 and obs.dtype == np.float32 and env.observation_space.contains(obs)
+
+
+def test_walls_trigger_the_reflex_and_truncation_at_the_cap():
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig3", max_steps=300, negative_reward=0.5)
+    env.reset(seed=1, options={"start": [4.0, 5.0]})  # just west of the block
+    rewards, truncated = [], False
+    while not truncated:
+        _, r, terminated, truncated, info = env.step(np.array([0.0], dtype=np.float32))
+        assert not terminated
+        rewards.append(r)
+    assert info["steps"] == 300 and min(rewards) == -0.5
+
+
+def test_start_radius_and_seeding():
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig5")
+    target = np.array([9.0, 5.0])
+    for seed in range(5):
+        env.reset(seed=seed, options={"start_radius": 1.0})
+        start = env.unwrapped._path[0]
+        assert np.hypot(*(start - target)) <= 1.0 + 0.03
+    np.testing.assert_array_equal(env.reset(seed=7)[0], env.reset(seed=7)[0])
+    env.action_space.seed(3)
+    acts = [env.action_space.sample() for _ in range(20)]
+    runs = []
+    for _ in range(2):
+        env.reset(seed=11)
+        runs.append([env.step(x)[0] for x in acts])
+    np.testing.assert_array_equal(np.array(runs[0]), np.array(runs[1]))
+
+
+def test_rgb_array_render():
+    env = gym.make("rbfnav/Navigation-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(env.action_space.sample())
+    frame = env.render()
+    assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
+    assert gym.spec("rbfnav/Navigation-v0").entry_point == "rbfnav.envs:NavigationEnv"
+    assert env.metadata["render_fps"] > 0
