@@ -6,6 +6,7 @@ learning of a mobile robot": a normalised RBF network V(x) learned by TD
 improvements (negative reinforcement, heuristic bypass, gradual learning).
 """
 
+from .agent import PRBFAgent
 from .config import Config, load_config
 from .envs import NavigationEnv, register
 from .errors import ConfigError, MapError, ModelError, RbfnavError
@@ -31,6 +32,7 @@ __all__ = [
     "ModelError",
     "NavigationEnv",
     "OccupancyGrid",
+    "PRBFAgent",
     "Polygon",
     "RbfnavError",
     "Rectangle",
