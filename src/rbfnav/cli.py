@@ -451,6 +451,9 @@ COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plo
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rbfnav`` command."""
     args = build_parser().parse_args(argv)
+    import matplotlib
+
+    matplotlib.use("Agg")  # the commands only write image files
     try:
         return COMMANDS[args.command](args)
     except RbfnavError as exc:
