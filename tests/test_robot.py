@@ -59,8 +59,12 @@ def _assert_never_inside(world: World, config: Config, path: np.ndarray) -> None
     union = shapely.union_all(shapes)
     moves = shapely.linestrings(np.stack([path[:-1], path[1:]], axis=1))
     moved = shapely.length(moves) > 0
-    # the swept body never overlaps an obstacle (1e-7 m of floating-point slack)
-    assert shapely.distance(union, moves[moved]).min() >= config.robot_radius - 1e-7
+    # the swept body never overlaps an obstacle (1e-7 m of floating-point slack); GEOS may warn of
+    # a division by zero on moves only a few ulps long, so the distances are checked to be finite
+    with np.errstate(divide="ignore"):
+        gaps = shapely.distance(union, moves[moved])
+    assert np.isfinite(gaps).all()
+    assert gaps.min() >= config.robot_radius - 1e-7
     inside = shapely.contains_xy(shapely.box(*world.bounds), path[:, 0], path[:, 1])
     assert inside.all()
 
