@@ -115,9 +115,11 @@ def test_windowed_value_is_within_the_stated_bound_of_the_full_formula(h, sigma)
 
 
 def test_index_cast_agrees_with_the_full_cast_within_reach(wall_world):
+    """Casting against the gathered neighbours is exact within reach, and beyond it never shorter."""
     w = wall_world
     reach = 0.45
     geo = w.geometry(reach)
+    near = kernels.gather_buffer(geo)
     rng = np.random.default_rng(8)
     n = 0
     while n < 2000:
@@ -128,9 +130,10 @@ def test_index_cast_agrees_with_the_full_cast_within_reach(wall_world):
         psi = rng.uniform(0, 2 * math.pi)
         ux, uy = math.cos(psi), math.sin(psi)
         full = kernels.cast_disc(px, py, ux, uy, rho, w.segments, w.circles)
-        near = kernels.cast_near(px, py, ux, uy, rho, reach, geo)
+        ns, nc = kernels.gather(px, py, reach, geo, near)
+        local = kernels.cast_gathered(px, py, ux, uy, rho, geo, near, ns, nc)
         if full <= reach - rho:
-            assert near == full
+            assert local == full
         else:
-            assert near > reach - rho
+            assert local > reach - rho
         n += 1

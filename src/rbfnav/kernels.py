@@ -241,19 +241,6 @@ def gather_buffer(geo):
 
 
 @jit
-def cast_near(px, py, ux, uy, rho, reach, geo):
-    """:func:`cast_disc` against the obstacles within ``reach`` of (px, py) only, via the index.
-
-    Exact wherever the free distance is at most ``reach - rho``; beyond that it
-    may report any larger value (infinity included). Cost: O(1) in the size
-    of the map.
-    """
-    near = gather_buffer(geo)
-    ns, nc = gather(px, py, reach, geo, near)
-    return cast_gathered(px, py, ux, uy, rho, geo, near, ns, nc)
-
-
-@jit
 def clearance(px, py, segs, circles):
     """Distance from (px, py) to the nearest segment or circle surface."""
     best = INF
