@@ -36,13 +36,18 @@ class PRBFAgent:
         env = getattr(env_or_map, "unwrapped", None)
         if env is not None and hasattr(env, "world"):
             world, base = env.world, env.config
-            self.discrete, self.n_headings = bool(env.discrete), int(env.n_headings)
+            discrete, n_headings = bool(env.discrete), int(env.n_headings)
         else:
             world = env_or_map if isinstance(env_or_map, World) else load_map(env_or_map)
-            base = Config()
-            self.discrete, self.n_headings = False, 8
-        self.learner = TDLearner(world, from_mapping(config, base, source="agent"), seed=seed)
-        self._scratch = np.empty((3, 2 * self.learner.prbf.window + 1))
+            base, discrete, n_headings = Config(), False, 8
+        learner = TDLearner(world, from_mapping(config, base, source="agent"), seed=seed)
+        self._attach(learner, discrete, n_headings)
+
+    def _attach(self, learner: TDLearner, discrete: bool, n_headings: int) -> None:
+        self.learner = learner
+        self.discrete, self.n_headings = discrete, n_headings
+        self._prm = robot.params(learner.world, learner.config)
+        self._scratch = np.empty((3, 2 * learner.prbf.window + 1))
 
     @property
     def world(self) -> World:
@@ -82,8 +87,9 @@ class PRBFAgent:
             return np.stack(actions) if not self.discrete else np.array(actions), None
         x, y = self._position(obs)
         prbf = self.learner.prbf
-        prm = robot.params(self.world, self.config)
-        heading = kernels.greedy_heading(x, y, 0.0, prbf.weights, prbf.net, prm, self._scratch)
+        heading = kernels.greedy_heading(
+            x, y, 0.0, prbf.weights, prbf.net, self._prm, self._scratch
+        )
         return self._action(heading), None
 
     def save(self, path: str | Path) -> None:
@@ -102,10 +108,10 @@ class PRBFAgent:
         state = model.meta.get("training")
         if not isinstance(state, dict):
             raise ModelError("the file holds no training state to continue from", source=str(path))
-        agent = cls.__new__(cls)
         spec = model.meta.get("agent", {})
-        agent.discrete = bool(spec.get("discrete", False))
-        agent.n_headings = int(spec.get("n_headings", 8))
-        agent.learner = TDLearner.resume(model.world, model.config, model.prbf, state)
-        agent._scratch = np.empty((3, 2 * agent.learner.prbf.window + 1))
+        agent = cls.__new__(cls)
+        agent._attach(
+            TDLearner.resume(model.world, model.config, model.prbf, state),
+            bool(spec.get("discrete", False)), int(spec.get("n_headings", 8)),
+        )  # fmt: skip
         return agent

@@ -17,17 +17,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import skfmm
-from scipy import ndimage
 
+from .evaluation import Geodesic
 from .world import World
-
-
-def _sample(field: np.ndarray, world: World, x: float, y: float) -> float:
-    r = world.raster
-    fi = (x - r.x0) / r.hx - 0.5
-    fj = (y - r.y0) / r.hy - 0.5
-    return float(ndimage.map_coordinates(field, [[fj], [fi]], order=1, mode="nearest")[0])
 
 
 class _GradientPolicy:
@@ -36,21 +28,12 @@ class _GradientPolicy:
     def __init__(self, world: World, field: np.ndarray):
         self.world = world
         r = world.raster
-        gy, gx = np.gradient(field, r.hy, r.hx)
-        self._gx, self._gy = gx, gy
+        self._gy, self._gx = np.gradient(field, r.hy, r.hx)
 
     def heading(self, x: float, y: float) -> float:
         """The direction of steepest descent at (x, y), in radians."""
-        gx = _sample(self._gx, self.world, x, y)
-        gy = _sample(self._gy, self.world, x, y)
-        return math.atan2(-gy, -gx)
-
-
-def _clearance_raster(world: World) -> np.ndarray:
-    """Distance from each raster cell centre to the nearest obstacle cell or the border."""
-    r = world.raster
-    free = np.pad(~r.occupied, 1, constant_values=False)
-    return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
+        r = self.world.raster
+        return math.atan2(-r.sample(self._gy, x, y), -r.sample(self._gx, x, y))
 
 
 class GeodesicDescent(_GradientPolicy):
@@ -62,15 +45,9 @@ class GeodesicDescent(_GradientPolicy):
     """
 
     def __init__(self, world: World, inflate: float = 0.2):
-        r = world.raster
-        xs, ys = r.centres()
-        tx, ty = world.target
-        phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
-        blocked = (_clearance_raster(world) < inflate) & (phi > 0)
-        d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
-        d = np.ma.filled(d.astype(np.float64), np.nan)
+        d = Geodesic(world, inflate).distance
         far = np.nanmax(d) * 2 + 1.0
-        super().__init__(world, np.where(np.isfinite(d), np.maximum(d, 0.0), far))
+        super().__init__(world, np.where(np.isfinite(d), d, far))
 
 
 @dataclass(frozen=True)
@@ -91,7 +68,7 @@ class PotentialField(_GradientPolicy):
     def __init__(self, world: World, gains: PotentialGains | None = None):
         gains = gains or PotentialGains()
         r = world.raster
-        d = np.maximum(_clearance_raster(world), 1e-3)
+        d = np.maximum(world.raster_clearance, 1e-3)
         xs, ys = r.centres()
         tx, ty = world.target
         att = 0.5 * gains.k_att * ((xs[None, :] - tx) ** 2 + (ys[:, None] - ty) ** 2)

@@ -15,7 +15,6 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import skfmm
-from scipy import ndimage
 from tqdm.auto import tqdm
 
 from .config import Config
@@ -105,14 +104,22 @@ class Evaluation:
 
 
 class Geodesic:
-    """Shortest-path distance to the target disc over the point robot's free space (fast marching)."""
+    """Shortest-path distance to the target disc over the point robot's free space (fast marching).
 
-    def __init__(self, world: World):
+    With ``inflate`` > 0 the obstacles are first grown by that many metres
+    (outside the target disc): the shortest way for a body that keeps that
+    clearance.
+    """
+
+    def __init__(self, world: World, inflate: float = 0.0):
         r = world.raster
         xs, ys = r.centres()
         tx, ty = world.target
         phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
-        d = skfmm.distance(np.ma.MaskedArray(phi, r.occupied), dx=[r.hy, r.hx])
+        blocked = r.occupied
+        if inflate > 0:
+            blocked = blocked | ((world.raster_clearance < inflate) & (phi > 0))
+        d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
         dist = np.ma.filled(d.astype(np.float64), np.nan)
         self.distance = np.maximum(dist, 0.0)
         self.raster = r
@@ -120,13 +127,11 @@ class Geodesic:
     def __call__(self, x: float, y: float) -> float:
         """Geodesic distance from (x, y), bilinear between cell centres (NaN where unreachable)."""
         r = self.raster
-        fi = (x - r.x0) / r.hx - 0.5
-        fj = (y - r.y0) / r.hy - 0.5
-        v = ndimage.map_coordinates(self.distance, [[fj], [fi]], order=1, mode="nearest")[0]
+        v = r.sample(self.distance, x, y)
         if not math.isfinite(v):  # a masked neighbour: take the nearest cell
             ny, nx = r.shape
-            i = min(max(round(fi), 0), nx - 1)
-            j = min(max(round(fj), 0), ny - 1)
+            i = min(max(round((x - r.x0) / r.hx - 0.5), 0), nx - 1)
+            j = min(max(round((y - r.y0) / r.hy - 0.5), 0), ny - 1)
             v = self.distance[j, i]
         return float(v)
 

@@ -58,8 +58,7 @@ def params(world: World, config: Config) -> kernels.Params:
 
 def geometry(world: World, config: Config) -> kernels.Geometry:
     """The world's obstacles indexed for the sensor: cells as large as the farthest reading needed."""
-    look = max(2.0 * config.speed, config.sensor_range)
-    reach = config.robot_radius + config.sensor_range + look  # as kernels.follow_reach
+    _, reach = kernels.follow_reach(params(world, config))
     return world.geometry(reach)
 
 

@@ -33,9 +33,7 @@ class FreeSpace:
     def mask(self) -> np.ndarray:
         """Boolean raster: True where a start may be drawn."""
         r = self.world.raster
-        free = np.pad(~r.occupied, 1, constant_values=False)  # the border is a wall
-        dist = ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
-        fits = dist >= self.robot_radius + max(r.hx, r.hy)
+        fits = self.world.raster_clearance >= self.robot_radius + max(r.hx, r.hy)
         labels, _ = ndimage.label(fits)
         xs, ys = r.centres()
         tx, ty = self.world.target

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+from scipy import ndimage
 
 from . import kernels
 from .errors import MapError
@@ -191,6 +192,12 @@ class Raster:
         ys = self.y0 + (np.arange(ny) + 0.5) * self.hy
         return xs, ys
 
+    def sample(self, field: np.ndarray, x: float, y: float) -> float:
+        """A field on this raster at (x, y), bilinear between cell centres (clamped at the edge)."""
+        fi = (x - self.x0) / self.hx - 0.5
+        fj = (y - self.y0) / self.hy - 0.5
+        return float(ndimage.map_coordinates(field, [[fj], [fi]], order=1, mode="nearest")[0])
+
 
 class World:
     """A walled rectangle ``bounds = (xmin, ymin, xmax, ymax)`` with obstacles and a target disc.
@@ -323,6 +330,13 @@ class World:
             X, Y = np.meshgrid(xs, ys[j0 : j0 + 256])
             occ[j0 : j0 + 256] = self.occupied(X, Y)
         return Raster(occ, xmin, ymin, hx, hy)
+
+    @cached_property
+    def raster_clearance(self) -> np.ndarray:
+        """Distance from each raster cell centre to the nearest occupied cell or the border wall."""
+        r = self.raster
+        free = np.pad(~r.occupied, 1, constant_values=False)  # the border is a wall
+        return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
 
     # --- serialisation ------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
