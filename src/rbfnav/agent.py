@@ -47,6 +47,9 @@ class PRBFAgent:
         self.learner = learner
         self.discrete, self.n_headings = discrete, n_headings
         self._prm = robot.params(learner.world, learner.config)
+        self._geo = robot.geometry(learner.world, learner.config)
+        self._near = kernels.gather_buffer(self._geo)
+        self._memory = kernels.new_memory(0, learner.config.n_candidates)
         self._scratch = np.empty((3, 2 * learner.prbf.window + 1))
 
     @property
@@ -87,9 +90,10 @@ class PRBFAgent:
             return np.stack(actions) if not self.discrete else np.array(actions), None
         x, y = self._position(obs)
         prbf = self.learner.prbf
-        heading = kernels.greedy_heading(
-            x, y, 0.0, prbf.weights, prbf.net, self._prm, self._scratch
-        )
+        heading = kernels.choose_heading(
+            x, y, 0.0, prbf.weights, prbf.net, self._geo, self._prm, self._scratch, self._near,
+            self._memory,
+        )  # fmt: skip
         return self._action(heading), None
 
     def save(self, path: str | Path) -> None:

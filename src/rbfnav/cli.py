@@ -20,12 +20,28 @@ from dataclasses import fields
 from pathlib import Path
 
 from . import __version__
-from .config import BYPASS_MODES, INIT_MODES, Config, field_docs, from_mapping, load_config
+from .config import (
+    BYPASS_MODES,
+    DYNA_MODES,
+    FILTER_MODES,
+    INIT_MODES,
+    SPREAD_MODES,
+    UPDATE_MODES,
+    Config,
+    field_docs,
+    from_mapping,
+    load_config,
+    load_preset,
+    preset_names,
+)
 from .errors import ConfigError, RbfnavError
 
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
-_CHOICES = {"bypass": BYPASS_MODES, "init": INIT_MODES}
+_CHOICES = {
+    "bypass": BYPASS_MODES, "init": INIT_MODES, "candidate_filter": FILTER_MODES,
+    "update": UPDATE_MODES, "spread": SPREAD_MODES, "dyna": DYNA_MODES,
+}  # fmt: skip
 EPISODE_COLUMNS = (
     "episode", "start_x", "start_y", "steps", "path_length", "success", "learning_steps",
     "reflexes", "bypasses", "escapes", "start_radius",
@@ -67,7 +83,9 @@ def _add_config_flags(p: argparse.ArgumentParser) -> None:
 
 
 def _config_from_args(args: argparse.Namespace) -> Config:
-    base = load_config(args.config) if args.config else Config()
+    base = load_preset(args.preset) if getattr(args, "preset", None) else Config()
+    if args.config:
+        base = load_config(args.config, base)
     given = {f.name: getattr(args, f.name) for f in fields(Config) if f.name not in _SPECIAL}
     given = {k: v for k, v in given.items() if v is not None}
     if args.gradual is not None:
@@ -111,6 +129,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--resume", type=Path, metavar="DIR",
                    help="continue the run whose checkpoint is in DIR (no MAP or parameters)")  # fmt: skip
     t.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    t.add_argument("--preset", default=None, metavar="NAME",
+                   help=f"start from a shipped preset ({', '.join(preset_names())}; see "
+                        "docs/beyond.md); --config and flags override it")  # fmt: skip
     t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
     t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     t.add_argument("--quiet", action="store_true", help="no progress bar or summary")
@@ -153,6 +174,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
     )
     _add_parallel_flags(sw)
+
+    ab = sub.add_parser("ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)")
+    ab.add_argument("spec", type=Path, metavar="SPEC.yaml", help="the ablation (see docs/beyond.md)")
+    ab.add_argument("--out", required=True, type=Path, help="output folder (results.csv, summary.md)")
+    ab.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the spec's)")
+    _add_parallel_flags(ab)
 
     an = sub.add_parser("animate", help="an animated GIF of the robot learning, episode by episode")
     an.add_argument(
@@ -216,7 +243,7 @@ def _start_or_resume(args):
     if args.resume is not None:
         given = [f"--{f.name.replace('_', '-')}" for f in fields(Config) if f.name not in _SPECIAL
                  and getattr(args, f.name) is not None]  # fmt: skip
-        if args.map or args.config or args.target or args.gradual or given:
+        if args.map or args.config or args.preset or args.target or args.gradual or given:
             raise ConfigError("--resume continues a run as it was: give no MAP, --config, --target "
                               "or parameters", source="command line")  # fmt: skip
         out = args.out or args.resume
@@ -396,6 +423,23 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_ablate(args) -> int:
+    from .experiments.ablation import ablate, load_ablation
+
+    if args.jobs is not None:
+        _positive(args.jobs, "--jobs")
+    if args.seeds is not None:
+        _positive(args.seeds, "--seeds")
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(args.out))
+    spec = load_ablation(args.spec, args.seeds)
+    command = "rbfnav " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["ablate"] else "rbfnav ablate"
+    cells = ablate(spec, args.out, command, backend=args.backend, n_jobs=args.jobs,
+                   address=args.address, progress_bar=sys.stderr.isatty())  # fmt: skip
+    print(f"ran {len(cells)} cells; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
+    return 0
+
+
 def cmd_animate(args) -> int:
     from .experiments.replay import replay_training
     from .model import atomic_write, load_model
@@ -444,6 +488,7 @@ def cmd_bench(args) -> int:
 COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot, "bench": cmd_bench,
     "reproduce": cmd_reproduce,
     "sweep": cmd_sweep,
+    "ablate": cmd_ablate,
     "animate": cmd_animate,
             "draw": cmd_draw}  # fmt: skip
 

@@ -25,6 +25,10 @@ from .errors import ConfigError
 
 INIT_MODES = ("target", "constant", "random")
 BYPASS_MODES = ("off", "random", "fixed")
+FILTER_MODES = ("off", "ring")
+UPDATE_MODES = ("td", "lookahead")
+SPREAD_MODES = ("nearest", "phi")
+DYNA_MODES = ("off", "sweep")
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,28 @@ class Config:
     """Gradual learning: radius (metres) of the start disc around the target in the first episode; None = off."""
     gradual_dr: float = 0.05
     """Gradual learning: growth of the start-disc radius per episode, in metres."""
+
+    # --- beyond the paper (docs/beyond.md); the defaults are the paper's method -----
+    candidate_filter: str = "off"
+    """Greedy search: 'off' (the paper: every point on the circle) or 'ring' (a ring of range sensors, one per candidate, drops candidates whose way is blocked)."""
+    ring_margin: float = 0.1
+    """Ring sensors: clearance (metres) the body must keep along a candidate's way for the way to count as free."""
+    update: str = "td"
+    """'td': equation (6) on the previous state's neuron (the paper); 'lookahead': the current state's value towards its best candidate's backed-up value."""
+    spread: str = "nearest"
+    """What an update moves: the 'nearest' neuron (the paper) or, with 'phi', every neuron near x in proportion to its share of V(x)."""
+    replay_sweeps: int = 0
+    """Replay (needs update='lookahead'): passes of lookahead backups over the remembered learning steps after each training episode; 0 = off."""
+    replay_memory: int = 200_000
+    """Replay: learning steps remembered, with the sensor readings taken there (the oldest are forgotten first)."""
+    ring_range: float = 1.0
+    """Ring sensors: range (metres) of the readings that go into the obstacle memory of Dyna planning."""
+    dyna: str = "off"
+    """Dyna planning (needs candidate_filter='ring'): 'sweep' recomputes the weights by prioritized sweeping over the remembered obstacle points after each training episode; 'off'."""
+    dyna_every: int = 0
+    """Dyna planning: also plan every this many learning steps within a training episode; 0 = between episodes only."""
+    memory_cell: float = 0.05
+    """Dyna planning: cell size (metres) of the obstacle memory."""
 
     @property
     def step_length(self) -> float:
@@ -181,6 +207,22 @@ def validate(config: Config, source: str = "config") -> Config:
            f"is a magnitude and must be >= 0, got {c.negative_reward}", source)  # fmt: skip
     _check(c.stuck_check >= 0, "stuck_check", f"must be >= 0, got {c.stuck_check}", source)
     _check(c.n_candidates >= 3, "n_candidates", f"must be >= 3, got {c.n_candidates}", source)
+    _check(c.candidate_filter in FILTER_MODES, "candidate_filter",
+           f"must be one of {', '.join(FILTER_MODES)}", source)  # fmt: skip
+    _check(c.update in UPDATE_MODES, "update", f"must be one of {', '.join(UPDATE_MODES)}", source)
+    _check(c.spread in SPREAD_MODES, "spread", f"must be one of {', '.join(SPREAD_MODES)}", source)
+    _check(c.ring_margin >= 0, "ring_margin", f"must be >= 0, got {c.ring_margin}", source)
+    _check(c.replay_sweeps >= 0, "replay_sweeps", f"must be >= 0, got {c.replay_sweeps}", source)
+    _check(c.replay_memory >= 1, "replay_memory", f"must be >= 1, got {c.replay_memory}", source)
+    _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
+    _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
+    _check(c.dyna in DYNA_MODES, "dyna", f"must be one of {', '.join(DYNA_MODES)}", source)
+    _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
+    _check(c.dyna == "off" or c.candidate_filter == "ring", "dyna",
+           "Dyna planning needs candidate_filter='ring' (its model comes from the ring sensors)",
+           source)  # fmt: skip
+    _check(c.replay_sweeps == 0 or c.update == "lookahead", "replay_sweeps",
+           "replay needs update='lookahead' (it replays lookahead backups)", source)  # fmt: skip
     _check(c.init in INIT_MODES, "init", f"must be one of {', '.join(INIT_MODES)}", source)
     _check(c.bypass in BYPASS_MODES, "bypass", f"must be one of {', '.join(BYPASS_MODES)}", source)
     _check(c.bypass_max_steps >= c.bypass_min_steps, "bypass_max_steps",
@@ -221,6 +263,23 @@ def load_config(path: str | Path, base: Config | None = None) -> Config:
     except yaml.YAMLError as exc:
         raise ConfigError(f"malformed YAML: {_yaml_problem(exc)}", source=str(path)) from None
     return from_mapping(data, base, source=str(path))
+
+
+PRESETS_DIR = Path(__file__).with_name("presets")
+
+
+def preset_names() -> list[str]:
+    """The names of the shipped presets (``src/rbfnav/presets/*.yaml``)."""
+    return sorted(p.stem for p in PRESETS_DIR.glob("*.yaml"))
+
+
+def load_preset(name: str, base: Config | None = None) -> Config:
+    """A shipped preset by name (``fast``): a readable YAML file of parameters over ``base``."""
+    if name not in preset_names():
+        raise ConfigError(
+            f"unknown preset {name!r} (presets: {', '.join(preset_names())})", field="preset"
+        )
+    return load_config(PRESETS_DIR / f"{name}.yaml", base)
 
 
 def _yaml_problem(exc: yaml.YAMLError) -> str:

@@ -96,6 +96,7 @@ class NavigationEnv(gym.Env):
         self._scratch = np.empty((3, 2 * self._prbf.window + 1))
         self._near = kernels.gather_buffer(self._geo)
         self._counters = np.zeros(4, dtype=np.int64)
+        self._memory = kernels.new_memory(0, self.config.n_candidates)
         self._state: np.ndarray | None = None
         self._figure = None
 
@@ -145,7 +146,7 @@ class NavigationEnv(gym.Env):
         steps_before = int(st[kernels.S_STEPS])
         outcome = kernels.advance(
             st, self._counters, self._prbf.weights, self._prbf.net, self._geo, self._prm, False,
-            self.np_random, self._path, self._scratch, self._near, True,
+            self.np_random, self._path, self._scratch, self._near, self._memory, True,
         )  # fmt: skip
         reward = self.config.reward if outcome == kernels.REACHED else 0.0
         if st[kernels.S_PENALISED]:

@@ -16,6 +16,7 @@ generator gives the same episode bit for bit.
 
 from __future__ import annotations
 
+import heapq
 import math
 from typing import NamedTuple
 
@@ -70,6 +71,39 @@ class Params(NamedTuple):
     ymin: float
     xmax: float
     ymax: float
+    ring: int
+    """1: a ring of range sensors, one per candidate direction, drops blocked candidates."""
+    ring_margin: float
+    lookahead: int
+    """1: the learning step backs up the best candidate into the current state (LRTA*-like)."""
+    spread: int
+    """1: updates move every neuron of the window in proportion to its share (NLMS)."""
+    ring_range: float
+    """Range (metres) of the ring sensors' readings that go into the obstacle memory."""
+    dyna_every: int
+    """Learning steps between Dyna plans within an episode (0 = only between episodes)."""
+
+
+class Memory(NamedTuple):
+    """What the robot remembers of its learning steps, for replay (a ring buffer).
+
+    Row i of ``xy`` holds (x, y, psi) of a learning step and row i of ``free``
+    what the ring sensors reported there (1 = the candidate's way was free);
+    ``count[0]`` counts the steps ever recorded. ``work`` is the current
+    step's sensor reading. A capacity of 0 records nothing.
+
+    ``evidence`` is the obstacle memory for Dyna planning: a grid of cells
+    ``ev_geom[2]`` metres wide from (``ev_geom[0]``, ``ev_geom[1]``), where a
+    cell is 1 once a ring sensor's reading has put an obstacle point in it.
+    An empty (0 x 0) grid records nothing.
+    """
+
+    xy: np.ndarray
+    free: np.ndarray
+    count: np.ndarray
+    work: np.ndarray
+    evidence: np.ndarray
+    ev_geom: np.ndarray
 
 
 class Net(NamedTuple):
@@ -504,6 +538,320 @@ def time_learning_steps(xs, ys, weights, net, prm):
     return psi
 
 
+# --- beyond the paper: ring sensors, one-step lookahead backups, spread updates, replay ---------
+
+
+def new_memory(
+    capacity: int, n_candidates: int, evidence: tuple[float, float, float, int, int] | None = None
+) -> Memory:
+    """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
+    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory."""
+    x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
+    return Memory(
+        np.zeros((capacity, 3)), np.zeros((capacity, n_candidates), dtype=np.uint8),
+        np.zeros(1, dtype=np.int64), np.ones(n_candidates, dtype=np.uint8),
+        np.zeros((ny, nx), dtype=np.uint8), np.array([x0, y0, cell], dtype=np.float64),
+    )  # fmt: skip
+
+
+@jit
+def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
+    """The ring of range sensors: ``out[k]`` = 1 when candidate k's way is free, else 0.
+
+    Sensor k points at candidate k (heading psi + 2 pi k / K) and reports how
+    far the body, grown by ``ring_margin``, can move that way, up to
+    ``ring_range``; the way is free when that is at least one step length.
+    With ``record`` and an obstacle memory, a reading below the range marks
+    the point just ahead of the grown body where it would touch. Without the
+    ring every way counts as free (the paper's greedy search).
+    """
+    step = prm.speed * prm.learning_interval
+    if prm.ring == 0:
+        for k in range(prm.n_candidates):
+            out[k] = 1
+        return
+    rho = prm.robot_radius + prm.ring_margin
+    ev = memory.evidence
+    record = record and ev.shape[0] > 0
+    reach = rho + step
+    if record:
+        reach = max(reach, prm.ring_range)
+    ns, nc = gather(x, y, reach, geo, near)
+    for k in range(prm.n_candidates):
+        a = psi + 2.0 * math.pi * k / prm.n_candidates
+        ux = math.cos(a)
+        uy = math.sin(a)
+        t = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+        out[k] = 1 if t >= step else 0
+        if record:
+            r = cast_gathered(x, y, ux, uy, 0.0, geo, near, ns, nc)
+            if r < prm.ring_range:
+                g = memory.ev_geom
+                i = int(math.floor((x + r * ux - g[0]) / g[2]))
+                j = int(math.floor((y + r * uy - g[1]) / g[2]))
+                if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0]:
+                    ev[j, i] = 1
+
+
+@jit
+def evidence_blocked(x, y, ux, uy, step, rho, ev, g):
+    """True when a remembered obstacle point lies within rho of the move from (x, y) by ``step`` along u."""
+    ex = x + step * ux
+    ey = y + step * uy
+    i0 = max(int(math.floor((min(x, ex) - rho - g[0]) / g[2])), 0)
+    i1 = min(int(math.floor((max(x, ex) + rho - g[0]) / g[2])), ev.shape[1] - 1)
+    j0 = max(int(math.floor((min(y, ey) - rho - g[1]) / g[2])), 0)
+    j1 = min(int(math.floor((max(y, ey) + rho - g[1]) / g[2])), ev.shape[0] - 1)
+    r2 = rho * rho
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            if ev[j, i] == 0:
+                continue
+            px = g[0] + (i + 0.5) * g[2] - x
+            py = g[1] + (j + 0.5) * g[2] - y
+            s = min(step, max(0.0, px * ux + py * uy))
+            dx = px - s * ux
+            dy = py - s * uy
+            if dx * dx + dy * dy < r2:
+                return True
+    return False
+
+
+@jit
+def _reaches_target(x, y, cx, cy, prm):
+    """True when the straight move from (x, y) to (cx, cy) passes through the target disc."""
+    dx = cx - x
+    dy = cy - y
+    ll = dx * dx + dy * dy
+    s = ((prm.target_x - x) * dx + (prm.target_y - y) * dy) / ll if ll > 0.0 else 0.0
+    s = min(1.0, max(0.0, s))
+    ex = x + s * dx - prm.target_x
+    ey = y + s * dy - prm.target_y
+    return ex * ex + ey * ey <= prm.target_radius * prm.target_radius
+
+
+@jit
+def best_candidate(x, y, psi, weights, net, prm, free, scratch):
+    """The greedy search over the free candidates, scored by their backed-up value.
+
+    A candidate scores r when the move to it passes through the target disc
+    and gamma V(c) otherwise: the one-step Bellman backup. Ties keep the
+    earliest candidate (the current heading first), as in
+    :func:`greedy_heading`. Returns (heading, score, found); found is False
+    when no candidate is free and inside the world.
+    """
+    radius = prm.speed * prm.learning_interval
+    best_q = 0.0
+    found = False
+    best = psi
+    for k in range(prm.n_candidates):
+        if free[k] == 0:
+            continue
+        a = psi + 2.0 * math.pi * k / prm.n_candidates
+        cx = x + radius * math.cos(a)
+        cy = y + radius * math.sin(a)
+        if cx <= prm.xmin or cx >= prm.xmax or cy <= prm.ymin or cy >= prm.ymax:
+            continue
+        if _reaches_target(x, y, cx, cy, prm):
+            q = prm.reward
+        else:
+            q = prm.gamma * value_into(cx, cy, weights, net, scratch)
+        if not found or q > best_q + TIE_TOLERANCE * abs(best_q):
+            best_q = q
+            best = a
+            found = True
+    return best, best_q, found
+
+
+@jit
+def update_at(x, y, target, weights, net, prm, scratch):
+    """Move V(x) towards ``target`` with step size eta.
+
+    spread = 0: equation (6) on the neuron nearest to x. spread = 1: a
+    normalised LMS step over the window's neurons and the target neuron,
+    each moved in proportion to its share g_p = phi_p / sum phi, scaled so
+    that V(x) itself moves by exactly eta (target - V(x)).
+    """
+    if prm.spread == 0:
+        td_update(weights, nearest_neuron(x, y, net), target, prm.eta)
+        return
+    v = value_into(x, y, weights, net, scratch)
+    ex = scratch[0]
+    ey = scratch[1]
+    a = net.inv_two_sigma2
+    i0, nxw, sx = _axis_weights(x, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, ex)
+    j0, nyw, sy = _axis_weights(y, net.gy0, net.ghy, net.gny, net.window, a, net.qy, ey)
+    sum_x = 0.0
+    sq_x = 0.0
+    for i in range(nxw):
+        sum_x += ex[i]
+        sq_x += ex[i] * ex[i]
+    sum_y = 0.0
+    sq_y = 0.0
+    for j in range(nyw):
+        sum_y += ey[j]
+        sq_y += ey[j] * ey[j]
+    t = net.centers.shape[0] - 1
+    dx = x - net.centers[t, 0]
+    dy = y - net.centers[t, 1]
+    z = (dx * dx + dy * dy - sx - sy) * a
+    phi_t = 0.0 if z > TARGET_CUTOFF else math.exp(-z)
+    den = sum_x * sum_y + phi_t
+    # g_p = phi_p / den; the step on w_p is eta * delta * g_p / sum g^2
+    c = prm.eta * (target - v) * den / (sq_x * sq_y + phi_t * phi_t)
+    for j in range(nyw):
+        row = (j0 + j) * net.gnx + i0
+        e = c * ey[j]
+        for i in range(nxw):
+            weights[row + i] += e * ex[i]
+    weights[t] += c * phi_t
+
+
+#: Grid moves of prioritized sweeping: the 16 neighbours of a neuron (king and knight moves).
+_MOVES = np.array(
+    [[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1],
+     [1, 2], [2, 1], [-1, 2], [-2, 1], [1, -2], [2, -1], [-1, -2], [-2, -1]],
+    dtype=np.int64,
+)  # fmt: skip
+
+
+@jit
+def plan(weights, net, prm, memory):
+    """Dyna planning by prioritized sweeping over the obstacle memory; returns the neurons reached.
+
+    The grid neurons form a graph whose edges are the 16 king and knight
+    moves between neighbours; an edge is cut when a remembered obstacle point
+    lies within ``robot_radius + ring_margin`` of it (unknown space counts as
+    free, as in the initial weights). Backups in order of increasing distance
+    from the target disc (Dijkstra's order, which makes every backup final)
+    give each neuron the shortest distance d_p over the graph, and its weight
+    becomes r gamma^(d_p / step length): the discounted return of the
+    remembered world. Neurons the target cannot reach get 0. The model comes
+    from the robot's own sensor readings only.
+    """
+    gnx = net.gnx
+    n = gnx * net.gny
+    step = prm.speed * prm.learning_interval
+    rho = prm.robot_radius + prm.ring_margin
+    ev = memory.evidence
+    g = memory.ev_geom
+    dist = np.full(n, INF)
+    heap = [(0.0, 0)]
+    heap.pop()
+    tr = prm.target_radius
+    for p in range(n):
+        d = math.hypot(net.centers[p, 0] - prm.target_x, net.centers[p, 1] - prm.target_y) - tr
+        if d <= 0.0:
+            dist[p] = 0.0
+            heapq.heappush(heap, (0.0, p))
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
+    if k < n and dist[k] > 0.0:
+        dist[k] = max(0.0, math.hypot(net.centers[k, 0] - prm.target_x,
+                                      net.centers[k, 1] - prm.target_y) - tr)  # fmt: skip
+        heapq.heappush(heap, (dist[k], k))
+    reached = 0
+    while len(heap) > 0:
+        d, p = heapq.heappop(heap)
+        if d > dist[p]:
+            continue
+        reached += 1
+        i = p % gnx
+        j = p // gnx
+        x = net.centers[p, 0]
+        y = net.centers[p, 1]
+        for m in range(_MOVES.shape[0]):
+            ii = i + _MOVES[m, 0]
+            jj = j + _MOVES[m, 1]
+            if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                continue
+            q = jj * gnx + ii
+            dx = net.centers[q, 0] - x
+            dy = net.centers[q, 1] - y
+            length = math.hypot(dx, dy)
+            nd = d + length
+            if nd >= dist[q]:
+                continue
+            if ev.shape[0] > 0 and evidence_blocked(x, y, dx / length, dy / length, length, rho, ev, g):
+                continue
+            dist[q] = nd
+            heapq.heappush(heap, (nd, q))
+    for p in range(n):
+        weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+    return reached
+
+
+@jit
+def sensed_step(x, y, psi, weights, net, geo, prm, learn, prev_k, reward, scratch, near, memory):
+    """A learning step with the options beyond the paper (``ring`` or ``lookahead`` set).
+
+    The ring sensors mark the free candidates; the greedy search takes the
+    best free one (:func:`best_candidate`). With ``lookahead`` the update is
+    the one-step backup at the current state, V(x) <- best score (plus the
+    step's negative reinforcement), and the step is remembered for replay;
+    without it, equation (6) updates the previous state's neuron as in the
+    paper. When no candidate is free the paper's step runs instead (the
+    reflex then turns the robot). Returns (heading, neuron for the next update
+    or -1).
+    """
+    free = memory.work
+    ring_scan(x, y, psi, geo, prm, near, free, memory, learn)
+    a, q, found = best_candidate(x, y, psi, weights, net, prm, free, scratch)
+    if not found:
+        return learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch)
+    if prm.lookahead == 0:
+        if learn and prev_k >= 0:
+            v = value_into(x, y, weights, net, scratch)
+            td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
+        return a, nearest_neuron(x, y, net)
+    if learn:
+        update_at(x, y, q + reward, weights, net, prm, scratch)
+        cap = memory.xy.shape[0]
+        if cap > 0:
+            i = memory.count[0] % cap
+            memory.xy[i, 0] = x
+            memory.xy[i, 1] = y
+            memory.xy[i, 2] = psi
+            for k in range(prm.n_candidates):
+                memory.free[i, k] = free[k]
+            memory.count[0] += 1
+    return a, -1
+
+
+@jit
+def replay(weights, net, prm, memory, sweeps):
+    """Dyna-style planning between episodes: ``sweeps`` passes of the lookahead backup over the memory.
+
+    Each pass visits the remembered learning steps newest first, so one pass
+    carries the target's value back along the last path; each backup uses
+    the ring readings remembered for that step, never the map.
+    """
+    scratch = np.empty((3, 2 * net.window + 1))
+    cap = memory.xy.shape[0]
+    total = memory.count[0]
+    n = min(total, cap)
+    for _ in range(sweeps):
+        for q in range(n):
+            i = (total - 1 - q) % cap
+            x = memory.xy[i, 0]
+            y = memory.xy[i, 1]
+            _, best, found = best_candidate(
+                x, y, memory.xy[i, 2], weights, net, prm, memory.free[i], scratch
+            )
+            if found:
+                update_at(x, y, best, weights, net, prm, scratch)
+
+
+@jit
+def choose_heading(x, y, psi, weights, net, geo, prm, scratch, near, memory):
+    """The greedy policy's heading at (x, y), with the ring sensors when configured (no learning)."""
+    if prm.ring == 0 and prm.lookahead == 0:
+        return greedy_heading(x, y, psi, weights, net, prm, scratch)
+    free = memory.work
+    ring_scan(x, y, psi, geo, prm, near, free, memory, False)
+    a, _, found = best_candidate(x, y, psi, weights, net, prm, free, scratch)
+    return a if found else greedy_heading(x, y, psi, weights, net, prm, scratch)
+
+
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
 S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS = 8, 9, 10, 11, 12
@@ -529,7 +877,7 @@ def new_state(x, y, psi, prm):
 
 
 @jit
-def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, stop_when_due):
+def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, memory, stop_when_due):
     """Run simulation steps t_s from state ``st`` until the target, the step cap or, with
     ``stop_when_due``, the moment the next learning step is due; returns REACHED, CAPPED or DUE.
 
@@ -567,10 +915,18 @@ def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, nea
                 break
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
-            psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
+            if prm.ring != 0 or prm.lookahead != 0:
+                psi, prev_k = sensed_step(
+                    x, y, psi, weights, net, geo, prm, learn, prev_k, r, scratch, near, memory
+                )
+            else:
+                psi, prev_k = learning_step(x, y, psi, weights, net, prm, learn, prev_k, r, scratch)
             penalised = False
             since = 0
             counters[0] += 1
+            if learn and prm.dyna_every > 0 and memory.evidence.shape[0] > 0:
+                if counters[0] % prm.dyna_every == 0:
+                    plan(weights, net, prm, memory)
             if prm.stuck_check > 0 and counters[0] % prm.stuck_check == 0:
                 # section 4.1: too little displacement since the last check -> escape
                 if math.hypot(x - ref_x, y - ref_y) < prm.stuck_threshold:
@@ -643,13 +999,14 @@ def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, nea
 
 
 @jit
-def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
+def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path, memory):
     """One episode from (x, y) with heading psi; returns (steps, path length, success, counters).
 
     ``weights`` change in place when ``learn``. ``path`` (``max_steps + 1``
     rows) receives the start in row 0 and the position after every
     simulation step. The counters are [learning steps, reflexes, bypasses,
-    stuck escapes]. See :func:`advance` for the loop itself.
+    stuck escapes]. ``memory`` (:func:`new_memory`) receives the learning
+    steps for replay when the lookahead update learns. See :func:`advance` for the loop itself.
     """
     counters = np.zeros(4, dtype=np.int64)
     scratch = np.empty((3, 2 * net.window + 1))
@@ -657,5 +1014,7 @@ def run_episode(x, y, psi, weights, net, geo, prm, learn, rng, path):
     st = new_state(x, y, psi, prm)
     path[0, 0] = x
     path[0, 1] = y
-    outcome = advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, False)
+    outcome = advance(
+        st, counters, weights, net, geo, prm, learn, rng, path, scratch, near, memory, False
+    )
     return int(st[S_STEPS]), st[S_LENGTH], outcome == REACHED, counters

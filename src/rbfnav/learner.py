@@ -58,14 +58,20 @@ def simulate(
     *,
     learn: bool,
     path: np.ndarray | None = None,
+    memory: kernels.Memory | None = None,
 ) -> tuple[int, float, bool, np.ndarray, np.ndarray]:
-    """Run one episode in the compiled kernel; returns steps, length, success, counters and the path."""
+    """Run one episode in the compiled kernel; returns steps, length, success, counters and the path.
+
+    ``memory`` receives the learning steps for replay (see :func:`rbfnav.kernels.new_memory`).
+    """
     cap = robot.step_cap(world, config)
     if path is None or path.shape[0] < cap + 1:
         path = np.empty((cap + 1, 2))
+    if memory is None:
+        memory = kernels.new_memory(0, config.n_candidates)
     steps, length, success, counters = kernels.run_episode(
         float(start[0]), float(start[1]), float(heading), prbf.weights, prbf.net,
-        robot.geometry(world, config), robot.params(world, config), learn, rng, path,
+        robot.geometry(world, config), robot.params(world, config), learn, rng, path, memory,
     )  # fmt: skip
     return int(steps), float(length), bool(success), counters, path[: steps + 1]
 
@@ -90,6 +96,17 @@ class TDLearner:
         self.episodes_done = 0
         self.history: list[Episode] = []
         self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
+        c = self.config
+        #: The learning steps remembered for replay (empty unless replay is on).
+        evidence = None
+        if c.dyna != "off":
+            xmin, ymin, xmax, ymax = world.bounds
+            nx = math.ceil((xmax - xmin) / c.memory_cell)
+            ny = math.ceil((ymax - ymin) / c.memory_cell)
+            evidence = (xmin, ymin, c.memory_cell, nx, ny)
+        self.memory = kernels.new_memory(
+            c.replay_memory if c.replay_sweeps else 0, c.n_candidates, evidence
+        )
 
     def episode(
         self, start: tuple[float, float] | None = None, *, learn: bool = True
@@ -102,8 +119,17 @@ class TDLearner:
         heading = 2.0 * math.pi * self.rng.random()
         steps, length, success, c, path = simulate(
             self.world, self.prbf, self.config, start, heading, self.rng,
-            learn=learn, path=self._path,
+            learn=learn, path=self._path, memory=self.memory,
         )  # fmt: skip
+        if learn and self.config.replay_sweeps:
+            kernels.replay(
+                self.prbf.weights, self.prbf.net, robot.params(self.world, self.config),
+                self.memory, self.config.replay_sweeps,
+            )  # fmt: skip
+        if learn and self.config.dyna != "off":
+            kernels.plan(
+                self.prbf.weights, self.prbf.net, robot.params(self.world, self.config), self.memory
+            )
         record = Episode(
             k, float(start[0]), float(start[1]), steps, length, success,
             int(c[0]), int(c[1]), int(c[2]), int(c[3]), radius,
@@ -114,12 +140,19 @@ class TDLearner:
         return record, path.copy()
 
     def training_state(self) -> dict:
-        """Everything beyond the weights that resuming needs: generator state, count, records."""
+        """Everything beyond the weights that resuming needs: generator state, count, records, memory."""
+        m = self.memory
         return {
             "seed": self.seed,
             "episodes_done": self.episodes_done,
             "rng_state": self.rng.bit_generator.state,
             "history": [r.as_row() for r in self.history],
+            "memory": {
+                "evidence": np.flatnonzero(m.evidence).tolist(),
+                "count": int(m.count[0]),
+                "xy": m.xy[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
+                "free": m.free[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
+            },
         }
 
     @classmethod
@@ -132,6 +165,17 @@ class TDLearner:
         learner.rng.bit_generator.state = state["rng_state"]
         learner.episodes_done = int(state["episodes_done"])
         learner.history = [Episode(**row) for row in state["history"]]
+        memory = state.get("memory")
+        if memory is not None:
+            m = learner.memory
+            m.evidence.reshape(-1)[np.asarray(memory["evidence"], dtype=np.int64)] = 1
+            n = len(memory["xy"])
+            if n > m.xy.shape[0]:
+                raise ValueError("the remembered steps do not fit this configuration")
+            if n:
+                m.xy[:n] = np.asarray(memory["xy"], dtype=np.float64)
+                m.free[:n] = np.asarray(memory["free"], dtype=np.uint8)
+            m.count[0] = int(memory["count"])
         if len(learner.history) != learner.episodes_done:
             raise ValueError("the episode records do not match the episode count")
         return learner

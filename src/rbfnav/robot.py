@@ -53,6 +53,9 @@ def params(world: World, config: Config) -> kernels.Params:
         bypass_min_steps=c.bypass_min_steps, bypass_max_steps=c.bypass_max_steps,
         target_x=world.target[0], target_y=world.target[1], target_radius=world.target_radius,
         xmin=xmin, ymin=ymin, xmax=xmax, ymax=ymax,
+        ring=int(c.candidate_filter == "ring"), ring_margin=c.ring_margin,
+        lookahead=int(c.update == "lookahead"), spread=int(c.spread == "phi"),
+        ring_range=c.ring_range, dyna_every=c.dyna_every if c.dyna != "off" else 0,
     )  # fmt: skip
 
 

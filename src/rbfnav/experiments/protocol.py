@@ -83,6 +83,11 @@ class RunResult:
     curve: list[CurvePoint] = field(default_factory=list)
     train_success: list[bool] = field(default_factory=list)
     seconds: float = 0.0
+    learning_steps: int = 0
+    """Training learning steps (environment steps of the Gymnasium task) done in all."""
+    learning_steps_to_criterion: int | None = None
+    learner: TDLearner | None = field(default=None, repr=False)
+    """The learner as the run left it (at the criterion, or after ``max_episodes``)."""
 
     @property
     def reached(self) -> bool:
@@ -130,6 +135,7 @@ def run_to_criterion(
             min(criterion.eval_every, criterion.max_episodes - result.episodes)
         ):
             steps += record.steps
+            result.learning_steps += record.learning_steps
             result.train_success.append(record.success)
         result.episodes = learner.episodes_done
         result.steps = steps
@@ -138,9 +144,11 @@ def run_to_criterion(
         if met and result.episodes_to_criterion is None:
             result.episodes_to_criterion = result.episodes
             result.steps_to_criterion = steps
+            result.learning_steps_to_criterion = result.learning_steps
             if stop_at_criterion:
                 break
     result.seconds = time.perf_counter() - t0
+    result.learner = learner
     return result
 
 

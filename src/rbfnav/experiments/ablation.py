@@ -1,0 +1,213 @@
+"""Ablations: named variants of the learner, each run to a criterion on several maps and seeds.
+
+    maps: [paper-fig3, paper-fig4, path/to/map.yaml]   # built-in names or paths (relative to the spec)
+    seeds: 20                                           # a count (0..19) or a list
+    base: fast                                          # optional: a preset the variants start from
+    criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
+    variants:                                           # name -> parameters over the base
+      fast: {}
+      no-dyna: {dyna: "off"}
+
+Every (map, variant, seed) job trains until the criterion is met (or
+``max_episodes``), then evaluates the learner as it stopped from the
+criterion's 100 starts in full, with clearance. ``results.csv`` has a row per
+job, ``summary.md`` a row per (map, variant).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..config import Config, from_mapping, load_preset
+from ..errors import ConfigError
+from ..evaluation import eval_starts, evaluate
+from ..maps import load_map
+from ..model import atomic_write
+from ..world import World
+from .backends import run_jobs
+from .protocol import Criterion, run_to_criterion, summarise
+
+_KEYS = {"maps", "seeds", "base", "criterion", "variants"}
+COLUMNS = (
+    "map", "variant", "seed", "episodes_to_criterion", "learning_steps_to_criterion",
+    "episodes", "learning_steps", "success_rate", "path_ratio_median", "min_clearance",
+    "train_seconds",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class AblationSpec:
+    """A parsed ablation: maps, seeds, the criterion and the variants' configurations."""
+
+    maps: list[tuple[str, World]]
+    seeds: list[int]
+    criterion: Criterion
+    variants: dict[str, Config]
+
+
+def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
+    """Read and check an ablation spec (see the module docstring); ``seeds`` overrides its count."""
+    path = Path(path)
+    src = str(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"cannot read: {exc.strerror or exc}", source=src) from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"malformed YAML: {str(exc).splitlines()[0]}", source=src) from None
+    if not isinstance(data, dict):
+        raise ConfigError("expected a mapping with maps, seeds and variants", source=src)
+    unknown = sorted(set(map(str, data)) - _KEYS)
+    if unknown:
+        raise ConfigError(f"unknown key(s): {', '.join(unknown)}", source=src)
+    for key in ("maps", "variants"):
+        if not data.get(key):
+            raise ConfigError(f"'{key}' is missing or empty", source=src)
+    if not isinstance(data["maps"], list) or not isinstance(data["variants"], dict):
+        raise ConfigError("'maps' must be a list and 'variants' a mapping", source=src)
+    raw_seeds = seeds if seeds is not None else data.get("seeds", 20)
+    if isinstance(raw_seeds, bool) or not isinstance(raw_seeds, int | list):
+        raise ConfigError("'seeds' must be a count or a list of integers", source=src)
+    seed_list = list(range(raw_seeds)) if isinstance(raw_seeds, int) else raw_seeds
+    if not seed_list or not all(isinstance(s, int) and not isinstance(s, bool) for s in seed_list):
+        raise ConfigError("'seeds' must be a positive count or a list of integers", source=src)
+    base = load_preset(str(data["base"])) if data.get("base") else Config()
+    crit = data.get("criterion") or {}
+    if not isinstance(crit, dict):
+        raise ConfigError("'criterion' must be a mapping", source=src)
+    try:
+        criterion = Criterion(**crit)
+    except TypeError as exc:
+        raise ConfigError(f"bad criterion: {exc}", source=src) from None
+    variants = {}
+    for name, params in data["variants"].items():
+        variants[str(name)] = from_mapping(params or {}, base, source=f"{src}: variant {name}")
+    maps = []
+    for m in data["maps"]:
+        m = str(m)
+        local = path.parent / m
+        maps.append((m, load_map(local if local.suffix and local.exists() else m)))
+    return AblationSpec(maps, seed_list, criterion, variants)
+
+
+def _run_job(job: dict) -> dict:
+    """One (map, variant, seed) run to the criterion and a full evaluation of where it stopped."""
+    world = World.from_dict(job["world"], job["grid"])
+    config = from_mapping(job["config"])
+    criterion = Criterion(**job["criterion"])
+    r = run_to_criterion(world, config, job["seed"], criterion)
+    starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
+    ev = evaluate(world, r.learner.prbf, config, starts=starts, seed=criterion.eval_seed,
+                  keep_paths=False).summary()  # fmt: skip
+    clearance = ev["min_clearance"]
+    return {
+        "map": job["map"], "variant": job["variant"], "seed": job["seed"],
+        "episodes_to_criterion": r.episodes_to_criterion,
+        "learning_steps_to_criterion": r.learning_steps_to_criterion,
+        "episodes": r.episodes, "learning_steps": r.learning_steps,
+        "success_rate": ev["success_rate"], "path_ratio_median": ev["path_ratio_median"],
+        "min_clearance": None if clearance is None else clearance - config.robot_radius,
+        "train_seconds": r.seconds,
+    }  # fmt: skip
+
+
+def jobs_of(spec: AblationSpec) -> list[dict]:
+    """The jobs in a fixed order: map, variant, seed."""
+    return [
+        {"map": name, "world": world.to_dict(), "grid": world.grid_array(), "variant": v,
+         "config": cfg.to_dict(), "seed": s, "criterion": spec.criterion.to_dict()}
+        for name, world in spec.maps for v, cfg in spec.variants.items() for s in spec.seeds
+    ]  # fmt: skip
+
+
+def _median(values: list[float | None]) -> float | None:
+    vals = [v for v in values if v is not None and math.isfinite(v)]
+    return float(np.median(vals)) if vals else None
+
+
+def summarise_rows(rows: list[dict]) -> list[dict]:
+    """One summary per (map, variant), in the rows' order."""
+    cells: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        cells.setdefault((r["map"], r["variant"]), []).append(r)
+    out = []
+    for (m, v), rs in cells.items():
+        ep = summarise([r["episodes_to_criterion"] for r in rs])
+        steps = summarise([r["learning_steps_to_criterion"] for r in rs])
+        clear = [r["min_clearance"] for r in rs if r["min_clearance"] is not None]
+        out.append({
+            "map": m, "variant": v, "seeds": len(rs), "reached": sum(r["episodes_to_criterion"] is not None for r in rs),
+            "episodes_median": ep["median"], "episodes_q1": ep["q1"], "episodes_q3": ep["q3"],
+            "learning_steps_median": steps["median"],
+            "success_rate_median": _median([r["success_rate"] for r in rs]),
+            "success_rate_min": min(r["success_rate"] for r in rs),
+            "path_ratio_median": _median([r["path_ratio_median"] for r in rs]),
+            "min_clearance": min(clear) if clear else None,
+            "seconds_median": _median([r["train_seconds"] for r in rs]),
+        })  # fmt: skip
+    return out
+
+
+def _f(v: Any, digits: int = 2) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float) and v.is_integer() and digits == 0:
+        return str(int(v))
+    return f"{v:.{digits}f}"
+
+
+def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> str:
+    """The ablation table: one row per (map, variant)."""
+    lines = [
+        f"Criterion: success rate >= {criterion.success_rate} and median path ratio <= "
+        f"{criterion.path_ratio_median} over {criterion.eval_starts} starts, evaluated every "
+        f"{criterion.eval_every} episodes, at most {criterion.max_episodes} episodes. "
+        "Success, path ratio and clearance: a full evaluation of the learner where it stopped "
+        "(medians over seeds; clearance = least body-to-obstacle distance over all runs, metres).",
+        "",
+        f"Command: `{command}`",
+        "",
+        "| map | variant | reached | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | clearance | seconds |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for c in cells:
+        iqr = f"{_f(c['episodes_median'], 0)} [{_f(c['episodes_q1'], 0)}, {_f(c['episodes_q3'], 0)}]"
+        lines.append(
+            f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} | {iqr} | "
+            f"{_f(c['learning_steps_median'], 0)} | {_f(c['success_rate_median'])} / "
+            f"{_f(c['success_rate_min'])} | {_f(c['path_ratio_median'], 3)} | "
+            f"{_f(c['min_clearance'], 3)} | {_f(c['seconds_median'], 1)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def ablate(
+    spec: AblationSpec, out: Path, command: str, *, backend: str = "local",
+    n_jobs: int | None = None, address: str | None = None, progress_bar: bool = True,
+) -> list[dict]:
+    """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``."""
+    rows = run_jobs(_run_job, jobs_of(spec), backend=backend, n_jobs=n_jobs, address=address,
+                    desc="ablation", progress_bar=progress_bar)  # fmt: skip
+    cells = summarise_rows(rows)
+    out.mkdir(parents=True, exist_ok=True)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
+    atomic_write(out / "results.csv", lambda f: f.write(buf.getvalue().encode()))
+    doc = {"criterion": spec.criterion.to_dict(), "command": command, "cells": cells,
+           "variants": {k: v.to_dict() for k, v in spec.variants.items()}}  # fmt: skip
+    atomic_write(out / "summary.json", lambda f: f.write(json.dumps(doc, indent=1).encode()))
+    md = summary_markdown(cells, spec.criterion, command)
+    atomic_write(out / "summary.md", lambda f: f.write(md.encode()))
+    return cells

@@ -1,0 +1,22 @@
+# The "fast" preset: the paper's setting (unknown map, known target, own sensors, a PRBF value
+# function), learned in tens of episodes instead of hundreds. Each line is measured on and off in
+# docs/beyond.md; `rbfnav train MAP --preset fast`, and flags or --config override any line.
+
+# A ring of range sensors, one per greedy candidate: candidates whose way is blocked (with the
+# body grown by ring_margin) are dropped from the greedy search, and the ring's readings (up to
+# ring_range) are remembered as obstacle points.
+candidate_filter: ring
+ring_margin: 0.1
+ring_range: 1.0
+# The learning step backs up the best free candidate into the current state (a one-step Bellman
+# backup, LRTA*-like), at full step size, moving the neurons near x in proportion to their share.
+update: lookahead
+eta: 1.0
+spread: phi
+# Dyna planning: prioritized sweeping over the remembered obstacle points after every episode and
+# every 25 learning steps within one.
+dyna: sweep
+dyna_every: 25
+# Neurons as fine as half a learning step, so that a thin wall separates values.
+grid_spacing: 0.1
+sigma: 0.05
