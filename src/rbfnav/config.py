@@ -116,6 +116,8 @@ class Config:
     """Dyna planning: also plan every this many learning steps within a training episode; 0 = between episodes only."""
     memory_cell: float = 0.05
     """Dyna planning: cell size (metres) of the obstacle memory."""
+    start_offers: int = 1
+    """Exploring starts: free start points offered per training episode; the learner takes the one farthest from where it has been (1 = the paper's random start)."""
 
     @property
     def step_length(self) -> float:
@@ -214,6 +216,7 @@ def validate(config: Config, source: str = "config") -> Config:
     _check(c.ring_margin >= 0, "ring_margin", f"must be >= 0, got {c.ring_margin}", source)
     _check(c.replay_sweeps >= 0, "replay_sweeps", f"must be >= 0, got {c.replay_sweeps}", source)
     _check(c.replay_memory >= 1, "replay_memory", f"must be >= 1, got {c.replay_memory}", source)
+    _check(c.start_offers >= 1, "start_offers", f"must be >= 1, got {c.start_offers}", source)
     _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
     _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
     _check(c.dyna in DYNA_MODES, "dyna", f"must be one of {', '.join(DYNA_MODES)}", source)

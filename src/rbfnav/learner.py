@@ -18,7 +18,7 @@ from tqdm.auto import tqdm
 from . import kernels, robot
 from .config import Config, validate
 from .prbf import PRBF
-from .starts import FreeSpace, sampler
+from .starts import FreeSpace, Novelty, sampler
 from .world import World
 
 
@@ -98,6 +98,8 @@ class TDLearner:
         self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
         c = self.config
         #: The learning steps remembered for replay (empty unless replay is on).
+        #: Where training has been, when starts are chosen for novelty.
+        self.novelty = Novelty(world) if c.start_offers > 1 else None
         evidence = None
         if c.dyna != "off":
             xmin, ymin, xmax, ymax = world.bounds
@@ -115,12 +117,18 @@ class TDLearner:
         k = self.episodes_done
         radius = self.starts.radius(k)
         if start is None:
-            start = self.starts(k, self.rng)
+            if learn and self.novelty is not None:
+                offers = [self.starts(k, self.rng) for _ in range(self.config.start_offers)]
+                start = offers[self.novelty.pick(offers)]
+            else:
+                start = self.starts(k, self.rng)
         heading = 2.0 * math.pi * self.rng.random()
         steps, length, success, c, path = simulate(
             self.world, self.prbf, self.config, start, heading, self.rng,
             learn=learn, path=self._path, memory=self.memory,
         )  # fmt: skip
+        if learn and self.novelty is not None:
+            self.novelty.visit(path)
         if learn and self.config.replay_sweeps:
             kernels.replay(
                 self.prbf.weights, self.prbf.net, robot.params(self.world, self.config),
@@ -152,6 +160,7 @@ class TDLearner:
                 "count": int(m.count[0]),
                 "xy": m.xy[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
                 "free": m.free[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
+                "visited": [] if self.novelty is None else np.flatnonzero(self.novelty.visited).tolist(),
             },
         }
 
@@ -176,6 +185,8 @@ class TDLearner:
                 m.xy[:n] = np.asarray(memory["xy"], dtype=np.float64)
                 m.free[:n] = np.asarray(memory["free"], dtype=np.uint8)
             m.count[0] = int(memory["count"])
+            if learner.novelty is not None:
+                learner.novelty.visited.reshape(-1)[np.asarray(memory["visited"], dtype=np.int64)] = True
         if len(learner.history) != learner.episodes_done:
             raise ValueError("the episode records do not match the episode count")
         return learner

@@ -123,3 +123,40 @@ def sampler(world: World, config: Config, free: FreeSpace | None = None):
     if config.gradual_r0 is not None:
         return GradualStarts(free, config.gradual_r0, config.gradual_dr)
     return UniformStarts(free)
+
+
+class Novelty:
+    """Where the robot has been, for choosing novel training starts (an exploring-starts curriculum).
+
+    The world's rectangle is cut into ``cell``-metre cells; :meth:`visit`
+    marks the cells a path went through (the robot knows its own position),
+    and :meth:`pick` takes, of several offered starts, the one farthest from
+    every visited cell. Nothing here reads the obstacles.
+    """
+
+    def __init__(self, world: World, cell: float = 0.25):
+        xmin, ymin, xmax, ymax = world.bounds
+        self.origin = (xmin, ymin)
+        self.cell = cell
+        self.visited = np.zeros(
+            (max(1, math.ceil((ymax - ymin) / cell)), max(1, math.ceil((xmax - xmin) / cell))),
+            dtype=bool,
+        )
+
+    def _index(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ny, nx = self.visited.shape
+        i = np.clip(((np.asarray(x) - self.origin[0]) / self.cell).astype(np.int64), 0, nx - 1)
+        j = np.clip(((np.asarray(y) - self.origin[1]) / self.cell).astype(np.int64), 0, ny - 1)
+        return j, i
+
+    def visit(self, path: np.ndarray) -> None:
+        """Mark the cells of a path (rows of x, y)."""
+        self.visited[self._index(path[:, 0], path[:, 1])] = True
+
+    def pick(self, offers: list[tuple[float, float]]) -> int:
+        """Index of the offered start farthest from every visited cell (the first if none is visited)."""
+        if not self.visited.any():
+            return 0
+        far = ndimage.distance_transform_edt(~self.visited)
+        j, i = self._index(np.array([p[0] for p in offers]), np.array([p[1] for p in offers]))
+        return int(np.argmax(far[j, i]))

@@ -40,8 +40,10 @@ _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
 COLUMNS = (
     "map", "variant", "seed", "episodes_to_criterion", "learning_steps_to_criterion",
     "episodes", "learning_steps", "success_rate", "path_ratio_median", "min_clearance",
-    "train_seconds",
+    "path_clearance", "train_seconds",
 )  # fmt: skip
+#: Metres from the start after which ``path_clearance`` counts.
+AWAY_FROM_START = 0.5
 
 
 @dataclass(frozen=True)
@@ -106,9 +108,16 @@ def _run_job(job: dict) -> dict:
     criterion = Criterion(**job["criterion"])
     r = run_to_criterion(world, config, job["seed"], criterion)
     starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
-    ev = evaluate(world, r.learner.prbf, config, starts=starts, seed=criterion.eval_seed,
-                  keep_paths=False).summary()  # fmt: skip
+    full = evaluate(world, r.learner.prbf, config, starts=starts, seed=criterion.eval_seed)
+    ev = full.summary()
     clearance = ev["min_clearance"]
+    # the body's least clearance once the robot is AWAY_FROM_START metres from its start (a start
+    # may lie closer to an obstacle than any path would go)
+    away = [
+        float(world.clearance(p[far, 0], p[far, 1]).min())
+        for p in full.paths
+        if (far := np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1]) > AWAY_FROM_START).any()
+    ]
     return {
         "map": job["map"], "variant": job["variant"], "seed": job["seed"],
         "episodes_to_criterion": r.episodes_to_criterion,
@@ -116,6 +125,7 @@ def _run_job(job: dict) -> dict:
         "episodes": r.episodes, "learning_steps": r.learning_steps,
         "success_rate": ev["success_rate"], "path_ratio_median": ev["path_ratio_median"],
         "min_clearance": None if clearance is None else clearance - config.robot_radius,
+        "path_clearance": min(away) - config.robot_radius if away else None,
         "train_seconds": r.seconds,
     }  # fmt: skip
 
@@ -144,6 +154,7 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
         ep = summarise([r["episodes_to_criterion"] for r in rs])
         steps = summarise([r["learning_steps_to_criterion"] for r in rs])
         clear = [r["min_clearance"] for r in rs if r["min_clearance"] is not None]
+        away = [r["path_clearance"] for r in rs if r["path_clearance"] is not None]
         out.append({
             "map": m, "variant": v, "seeds": len(rs), "reached": sum(r["episodes_to_criterion"] is not None for r in rs),
             "episodes_median": ep["median"], "episodes_q1": ep["q1"], "episodes_q3": ep["q3"],
@@ -152,6 +163,7 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
             "success_rate_min": min(r["success_rate"] for r in rs),
             "path_ratio_median": _median([r["path_ratio_median"] for r in rs]),
             "min_clearance": min(clear) if clear else None,
+            "path_clearance": min(away) if away else None,
             "seconds_median": _median([r["train_seconds"] for r in rs]),
         })  # fmt: skip
     return out
@@ -172,11 +184,13 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
         f"{criterion.path_ratio_median} over {criterion.eval_starts} starts, evaluated every "
         f"{criterion.eval_every} episodes, at most {criterion.max_episodes} episodes. "
         "Success, path ratio and clearance: a full evaluation of the learner where it stopped "
-        "(medians over seeds; clearance = least body-to-obstacle distance over all runs, metres).",
+        "(medians over seeds). Clearance: the least body-to-obstacle distance over all runs and "
+        f"rollouts, in metres, over whole paths and over the parts more than {AWAY_FROM_START} m "
+        "from the start (a start may lie closer to an obstacle than the path then goes).",
         "",
         f"Command: `{command}`",
         "",
-        "| map | variant | reached | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | clearance | seconds |",
+        "| map | variant | reached | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | clearance (path / away from start) | seconds |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cells:
@@ -185,7 +199,8 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
             f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} | {iqr} | "
             f"{_f(c['learning_steps_median'], 0)} | {_f(c['success_rate_median'])} / "
             f"{_f(c['success_rate_min'])} | {_f(c['path_ratio_median'], 3)} | "
-            f"{_f(c['min_clearance'], 3)} | {_f(c['seconds_median'], 1)} |"
+            f"{_f(c['min_clearance'], 3)} / {_f(c['path_clearance'], 3)} | "
+            f"{_f(c['seconds_median'], 1)} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -7,7 +7,7 @@
 # ring_range) are remembered as obstacle points.
 candidate_filter: ring
 ring_margin: 0.1
-ring_range: 1.0
+ring_range: 2.5
 # The learning step backs up the best free candidate into the current state (a one-step Bellman
 # backup, LRTA*-like), at full step size, moving the neurons near x in proportion to their share.
 update: lookahead
@@ -17,6 +17,9 @@ spread: phi
 # every 25 learning steps within one.
 dyna: sweep
 dyna_every: 25
+# Exploring starts: of 4 free start points offered per training episode, take the one farthest
+# from where the robot has been.
+start_offers: 4
 # Neurons as fine as half a learning step, so that a thin wall separates values.
 grid_spacing: 0.1
 sigma: 0.05

@@ -1,0 +1,140 @@
+"""Freshly made maps, of both formats, for the tests of the fast preset (docs/beyond.md).
+
+Each function writes one map into a folder and returns its path; ``seed``
+varies the layout. ``python -m tests.fresh_maps DIR`` writes the set the
+tests use (seed 0), so that the measurements in docs/beyond.md can be rerun.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+from PIL import Image
+
+
+def _write(path: Path, data: dict) -> Path:
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def _r(v: float) -> float:
+    """A plain float rounded to the millimetre (YAML-safe)."""
+    return round(float(v), 3)
+
+
+def _rect(x0: float, y0: float, x1: float, y1: float) -> dict:
+    return {"type": "rectangle", "min": [_r(x0), _r(y0)], "max": [_r(x1), _r(y1)]}
+
+
+def rooms_yaml(folder: Path, seed: int = 0) -> Path:
+    """Three rooms along the top of a 12 x 9 m hall, each with a door at a random place in its
+    bottom wall; the target is in the hall's bottom right."""
+    rng = np.random.default_rng([seed, 1])
+    t = 0.15
+    out = []
+    x = 0.0
+    for lo in (0.0, 4.0 + t, 8.0 + t):  # the rooms' bottom wall, with one door per room
+        width = rng.uniform(1.0, 1.4)
+        door = lo + rng.uniform(0.4, 4.0 - t - width - 0.4)
+        out.append(_rect(x, 5.0, door, 5.0 + t))
+        x = door + width
+    out.append(_rect(x, 5.0, 12.0, 5.0 + t))
+    out += [_rect(xw, 5.0, xw + t, 9.0) for xw in (4.0, 8.0)]  # the walls between the rooms
+    out.append(_rect(3.0, 1.5, 6.0, 2.5))  # a block in the hall
+    data = {"name": f"rooms-{seed}", "size": [12.0, 9.0], "target": [10.5, 1.5],
+            "target_radius": 0.3, "obstacles": out}  # fmt: skip
+    return _write(folder / f"rooms-{seed}.yaml", data)
+
+
+def u_trap_yaml(folder: Path, seed: int = 0) -> Path:
+    """A concave U whose opening faces the start side (left), between the starts and the target."""
+    rng = np.random.default_rng([seed, 2])
+    t = 0.2
+    cy = 5.0 + rng.uniform(-0.5, 0.5)
+    half = rng.uniform(1.8, 2.4)
+    depth = rng.uniform(2.0, 3.0)
+    x1 = 6.5
+    obstacles = [
+        _rect(x1 - t, cy - half, x1, cy + half),  # the U's bottom, facing the target
+        _rect(x1 - depth, cy + half - t, x1, cy + half),  # upper arm, open to the left
+        _rect(x1 - depth, cy - half, x1, cy - half + t),  # lower arm
+    ]
+    data = {"name": f"u-trap-{seed}", "size": [10.0, 10.0], "target": [8.8, _r(cy)],
+            "target_radius": 0.3, "obstacles": obstacles}  # fmt: skip
+    return _write(folder / f"u-trap-{seed}.yaml", data)
+
+
+def clutter_yaml(folder: Path, seed: int = 0) -> Path:
+    """A 10 x 10 m field of 14 random circles and 6 random triangles and quadrilaterals."""
+    rng = np.random.default_rng([seed, 3])
+    target = (8.5, 8.5)
+    obstacles: list[dict] = []
+    placed: list[tuple[float, float, float]] = []
+
+    def fits(x: float, y: float, r: float) -> bool:
+        if np.hypot(x - target[0], y - target[1]) < r + 1.0:
+            return False
+        return all(np.hypot(x - a, y - b) > r + c + 0.7 for a, b, c in placed)
+
+    while len(placed) < 14:
+        x, y, r = rng.uniform(0.8, 9.2), rng.uniform(0.8, 9.2), rng.uniform(0.2, 0.5)
+        if fits(x, y, r):
+            placed.append((x, y, r))
+            obstacles.append({"type": "circle", "center": [_r(x), _r(y)], "radius": _r(r)})
+    polys = 0
+    while polys < 6:
+        x, y, r = rng.uniform(1.0, 9.0), rng.uniform(1.0, 9.0), rng.uniform(0.4, 0.7)
+        if not fits(x, y, r):
+            continue
+        n = int(rng.integers(3, 5))
+        angles = np.sort(rng.uniform(0, 2 * np.pi, n))
+        if np.max(np.diff(np.r_[angles, angles[0] + 2 * np.pi])) > 0.8 * np.pi:
+            continue  # too thin a sliver
+        pts = [[_r(x + r * np.cos(a)), _r(y + r * np.sin(a))] for a in angles]
+        placed.append((x, y, r))
+        obstacles.append({"type": "polygon", "points": pts})
+        polys += 1
+    data = {"name": f"clutter-{seed}", "size": [10.0, 10.0], "target": list(target),
+            "target_radius": 0.3, "obstacles": obstacles}  # fmt: skip
+    return _write(folder / f"clutter-{seed}.yaml", data)
+
+
+def rooms_ros(folder: Path, seed: int = 0) -> Path:
+    """A ROS map_server map (PGM, 5 cm cells) of four rooms with doors in the walls between them."""
+    rng = np.random.default_rng([seed, 4])
+    res = 0.05
+    w, h = 200, 160  # 10 x 8 m
+    px = np.full((h, w), 254, dtype=np.uint8)
+    px[:, :2] = px[:, -2:] = 0
+    px[:2, :] = px[-2:, :] = 0
+    px[:, 98:102] = 0  # vertical wall at x = 4.9..5.1 m
+    px[78:82, :] = 0  # horizontal wall at y = 3.9..4.1 m (image rows count from the top)
+    for lo, hi, vertical in ((4, 76, True), (84, 156, True), (4, 96, False), (104, 196, False)):
+        size = int(rng.integers(22, 29))  # 1.1 .. 1.4 m doors
+        at = int(rng.integers(lo, hi - size))
+        if vertical:
+            px[at:at + size, 98:102] = 254
+        else:
+            px[78:82, at:at + size] = 254
+    px[20:40, 120:140] = 205  # a patch of unknown cells (an obstacle), x 6-7 m, y 6-7 m
+    Image.fromarray(px).save(folder / f"rooms-ros-{seed}.pgm")
+    data = {"image": f"rooms-ros-{seed}.pgm", "resolution": res, "origin": [0.0, 0.0, 0.0],
+            "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196, "target": [8.5, 6.5]}  # fmt: skip
+    return _write(folder / f"rooms-ros-{seed}.yaml", data)
+
+
+MAKERS = (rooms_yaml, u_trap_yaml, clutter_yaml, rooms_ros)
+
+
+def write_all(folder: Path, seed: int = 0) -> list[Path]:
+    """Every fresh map for ``seed`` into ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    return [make(folder, seed) for make in MAKERS]
+
+
+if __name__ == "__main__":
+    for p in write_all(Path(sys.argv[1]), int(sys.argv[2]) if len(sys.argv) > 2 else 0):
+        print(p)
