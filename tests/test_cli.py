@@ -7,6 +7,7 @@ import sys
 
 import pytest
 
+from rbfnav import load_model
 from rbfnav.cli import EPISODE_COLUMNS, main
 
 ROS_EXTRA = "target: [2.5, 2.0]\n"
@@ -84,6 +85,8 @@ BAD_INPUTS = {
     "bad gradual": (["train", "paper-fig3", "--gradual", "1"], "X,Y"),
     "zero episodes": (["train", "paper-fig3", "--episodes", "0"], "episodes"),
     "unknown flag": (["train", "paper-fig3", "--colour", "red"], "unrecognized"),
+    "unknown preset": (["train", "paper-fig3", "--preset", "slow"], "unknown preset"),
+    "dyna without ring": (["train", "paper-fig3", "--dyna", "sweep"], "candidate_filter"),
     "ros map without target": (["train", "ROS"], "no target"),
 }
 
@@ -139,6 +142,21 @@ def test_train_then_evaluate_on_every_builtin_map(tmp_path, name, capsys):
     assert main(["evaluate", str(out / "model.npz"), "--starts", "4", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["n_starts"] == 4 and 0.0 <= summary["success_rate"] <= 1.0
+
+
+def test_train_with_the_fast_preset_learns_paper_fig6_in_ten_episodes(tmp_path, capsys):
+    out = tmp_path / "fast"
+    assert main(["train", "paper-fig6", "--preset", "fast", "--out", str(out), "--episodes", "10",
+                 "--quiet", "--seed", "1"]) == 0  # fmt: skip
+    config = load_model(out / "model.npz").config
+    assert config.dyna == "sweep" and config.candidate_filter == "ring"
+    assert main(["evaluate", str(out / "model.npz"), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["success_rate"] >= 0.98 and summary["path_ratio_median"] <= 1.12
+    # flags override the preset
+    assert main(["train", "paper-fig3", "--preset", "fast", "--ring-range", "1.5", "--out",
+                 str(tmp_path / "o"), "--episodes", "1", "--quiet"]) == 0  # fmt: skip
+    assert load_model(tmp_path / "o" / "model.npz").config.ring_range == 1.5
 
 
 def test_internal_error_is_one_line_with_a_traceback_log(monkeypatch, capsys):

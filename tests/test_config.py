@@ -27,6 +27,10 @@ def test_every_field_has_a_docstring():
         {"init": "zeros"}, {"bypass_min_steps": 10, "bypass_max_steps": 5},
         {"sensor_range": 0.01}, {"gradual_r0": -1.0}, {"learning_interval": 0},
         {"max_steps": 1.5}, {"eta": True}, {"bypass": 3},
+        {"candidate_filter": "sonar"}, {"update": "mc"}, {"spread": "all"}, {"dyna": "vi"},
+        {"ring_margin": -0.1}, {"ring_range": 0.0}, {"replay_sweeps": -1}, {"replay_memory": 0},
+        {"replay_sweeps": 2}, {"dyna": "sweep"}, {"dyna_every": -1}, {"memory_cell": 0.0},
+        {"start_offers": 0},
     ],
 )  # fmt: skip
 def test_out_of_range_parameters_are_refused(changes):
@@ -59,3 +63,30 @@ def test_malformed_yaml_config(tmp_path):
     p.write_text("eta: [0.2\n")
     with pytest.raises(ConfigError, match="malformed YAML"):
         load_config(p)
+
+
+def test_the_fast_preset_is_a_readable_file_of_options():
+    from rbfnav.config import PRESETS_DIR, load_preset, preset_names
+
+    assert "fast" in preset_names()
+    fast = load_preset("fast")
+    assert fast.candidate_filter == "ring" and fast.dyna == "sweep" and fast.update == "lookahead"
+    # only the options beyond the paper and their settings change: the robot stays the paper's
+    for name in ("speed", "robot_radius", "sensor_range", "learning_interval", "n_candidates",
+                 "reward", "gamma", "reflex_steps"):  # fmt: skip
+        assert getattr(fast, name) == getattr(Config(), name), name
+    assert (PRESETS_DIR / "fast.yaml").read_text().count("#") >= 5  # commented for readers
+
+
+def test_unknown_preset_names_the_choices():
+    from rbfnav.config import load_preset
+
+    with pytest.raises(ConfigError, match=r"unknown preset 'slow'.*fast"):
+        load_preset("slow")
+
+
+def test_replay_and_dyna_name_what_they_need():
+    with pytest.raises(ConfigError, match="replay needs update='lookahead'"):
+        from_mapping({"replay_sweeps": 2})
+    with pytest.raises(ConfigError, match="needs candidate_filter='ring'"):
+        from_mapping({"dyna": "sweep"})

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from rbfnav import Config, Rectangle, TDLearner, World
 from rbfnav.learner import simulate
@@ -147,3 +148,84 @@ def test_unreachable_target_is_refused():
     cornered = World((0.0, 0.0, 6.0, 6.0), (0.04, 0.04), 0.05)
     with pytest.raises(ConfigError, match="cannot be reached"):
         TDLearner(cornered, Config())
+
+
+# --- beyond the paper ---------------------------------------------------------------------------
+
+
+def _fast(**changes):
+    from rbfnav.config import load_preset
+
+    return load_preset("fast").replace(**changes)
+
+
+def test_fast_preset_is_deterministic_and_resumes_bit_for_bit():
+    from rbfnav import load_map
+
+    world = load_map("paper-fig4")
+    c = _fast(max_steps=3000)
+    once = TDLearner(world, c, seed=5)
+    once.learn(6)
+    first = TDLearner(world, c, seed=5)
+    first.learn(3)
+    state = first.training_state()
+    assert state["memory"]["evidence"] and state["memory"]["visited"]  # it remembers
+    again = TDLearner.resume(world, c, PRBF(first.prbf.centers, first.prbf.weights.copy(),
+                                            first.prbf.sigma, first.prbf.grid), state)  # fmt: skip
+    again.learn(3)
+    np.testing.assert_array_equal(once.prbf.weights, again.prbf.weights)
+    np.testing.assert_array_equal(once.memory.evidence, again.memory.evidence)
+    assert [r.as_row() for r in once.history] == [r.as_row() for r in again.history]
+
+
+def test_exploring_starts_take_the_offer_farthest_from_where_training_has_been():
+    from rbfnav import load_map
+
+    world = load_map("paper-fig3")
+    learner = TDLearner(world, _fast(start_offers=6, max_steps=2000), seed=1)
+    learner.learn(3)
+    visited = learner.novelty.visited.copy()
+    state = learner.rng.bit_generator.state
+    offers = [learner.starts(learner.episodes_done, learner.rng) for _ in range(6)]
+    learner.rng.bit_generator.state = state
+    record, _ = learner.episode()
+    dist = ndimage.distance_transform_edt(~visited)
+    cell = learner.novelty.cell
+    far = [dist[int(y / cell), int(x / cell)] for x, y in offers]
+    assert (record.start_x, record.start_y) == offers[int(np.argmax(far))]
+
+
+def test_replay_sweeps_are_deterministic_and_change_what_is_learned():
+    from rbfnav import load_map
+
+    world = load_map("paper-fig3")
+    c = Config(candidate_filter="ring", update="lookahead", eta=1.0, max_steps=2000)
+    a = TDLearner(world, c.replace(replay_sweeps=2), seed=2)
+    b = TDLearner(world, c.replace(replay_sweeps=2), seed=2)
+    plain = TDLearner(world, c, seed=2)
+    for learner in (a, b, plain):
+        learner.learn(3)
+    np.testing.assert_array_equal(a.prbf.weights, b.prbf.weights)
+    # every learning step with a free candidate is remembered
+    assert 0 < a.memory.count[0] <= sum(r.learning_steps for r in a.history)
+    assert not np.array_equal(a.prbf.weights, plain.prbf.weights)
+
+
+def test_the_ring_keeps_the_greedy_policy_out_of_walls():
+    """In front of fig. 3's block, facing the target behind it, the paper's greedy heading runs into
+    the block; with the ring sensors it never does."""
+    from rbfnav import PRBFAgent, robot
+
+    agent = PRBFAgent("paper-fig3", seed=0, candidate_filter="ring")
+    paper = PRBFAgent("paper-fig3", seed=0)
+    world = agent.world
+    x, y = 4.25, 5.0
+    xmin, ymin, xmax, ymax = world.bounds
+    obs = np.array([2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1, 0, 0],
+                   dtype=np.float32)  # fmt: skip
+
+    def way(a):
+        heading = math.pi * float(a[0])
+        return robot.sense(world, agent.config, x, y, heading)
+    assert way(paper.predict(obs)[0]) < agent.config.step_length
+    assert way(agent.predict(obs)[0]) >= agent.config.step_length

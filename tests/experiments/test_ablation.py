@@ -1,0 +1,92 @@
+import csv
+
+import pytest
+
+from rbfnav import RbfnavError
+from rbfnav.cli import main
+from rbfnav.config import load_preset
+from rbfnav.experiments.ablation import ablate, jobs_of, load_ablation, summarise_rows
+
+SMALL = "size: [5, 4]\ntarget: [4, 2]\nobstacles:\n  - {type: rectangle, min: [2.4, 0.8], max: [2.6, 3.2]}\n"
+SPEC = """maps: [small.yaml]
+seeds: 2
+base: fast
+criterion: {max_episodes: 4, eval_every: 2, eval_starts: 5}
+variants:
+  fast: {}
+  no-dyna: {dyna: "off", max_steps: 1500}
+"""
+
+
+def write_spec(tmp_path, text=SPEC):
+    (tmp_path / "small.yaml").write_text(SMALL)
+    p = tmp_path / "spec.yaml"
+    p.write_text(text)
+    return p
+
+
+def test_spec_variants_start_from_the_base_preset(tmp_path):
+    spec = load_ablation(write_spec(tmp_path))
+    assert spec.variants["fast"] == load_preset("fast")
+    assert spec.variants["no-dyna"] == load_preset("fast").replace(dyna="off", max_steps=1500)
+    assert spec.criterion.max_episodes == 4 and spec.seeds == [0, 1]
+    assert [(j["variant"], j["seed"]) for j in jobs_of(spec)] == [
+        ("fast", 0), ("fast", 1), ("no-dyna", 0), ("no-dyna", 1)
+    ]
+    assert load_ablation(write_spec(tmp_path), seeds=3).seeds == [0, 1, 2]
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("maps: [paper-fig3]\n", "'variants' is missing"),
+        ("maps: [paper-fig3]\nvariants: {a: {eta: 2}}\n", "eta"),
+        ("maps: [paper-fig3]\nvariants: {a: {}}\ncolour: red\n", "unknown key"),
+        ("maps: [paper-fig3]\nvariants: {a: {}}\ncriterion: {speed: 2}\n", "bad criterion"),
+        ("maps: [paper-fig3]\nvariants: {a: {}}\nbase: slow\n", "unknown preset"),
+        ("maps: [nowhere.yaml]\nvariants: {a: {}}\n", "no such map"),
+        ("maps: [paper-fig3]\nvariants: {a: {}}\nseeds: [1, x]\n", "seeds"),
+        ("maps: [paper-fig3\n", "malformed YAML"),
+    ],
+)
+def test_bad_specs_are_refused_with_the_reason(tmp_path, text, match):
+    with pytest.raises(RbfnavError, match=match):
+        load_ablation(write_spec(tmp_path, text))
+
+
+def test_ablation_writes_one_row_per_job_and_one_cell_per_variant(tmp_path):
+    spec = load_ablation(write_spec(tmp_path))
+    cells = ablate(spec, tmp_path / "out", "rbfnav ablate spec.yaml", n_jobs=1, progress_bar=False)
+    rows = list(csv.DictReader((tmp_path / "out" / "results.csv").open()))
+    assert len(rows) == 4 and {r["variant"] for r in rows} == {"fast", "no-dyna"}
+    for r in rows:
+        assert 0.0 <= float(r["success_rate"]) <= 1.0
+        assert int(r["episodes"]) <= 4 and int(r["learning_steps"]) > 0
+    assert [c["variant"] for c in cells] == ["fast", "no-dyna"]
+    md = (tmp_path / "out" / "summary.md").read_text()
+    assert "rbfnav ablate spec.yaml" in md and md.count("| small.yaml |") == 2
+
+
+def test_summary_of_hand_made_rows():
+    def row(v, seed, ep, steps, success, ratio):
+        return {"map": "m", "variant": v, "seed": seed, "episodes_to_criterion": ep,
+                "learning_steps_to_criterion": steps, "success_rate": success,
+                "path_ratio_median": ratio, "min_clearance": 0.02 * (seed + 1),
+                "path_clearance": 0.1, "train_seconds": 1.0}  # fmt: skip
+
+    rows = [row("a", 0, 10, 300, 1.0, 1.01), row("a", 1, 20, 500, 0.99, 1.03),
+            row("a", 2, None, None, 0.5, 1.2)]  # fmt: skip
+    (cell,) = summarise_rows(rows)
+    assert cell["reached"] == 2 and cell["seeds"] == 3
+    assert cell["episodes_median"] == 20.0  # the unreached run counts as the largest
+    assert cell["learning_steps_median"] == 500.0
+    assert cell["success_rate_median"] == 0.99 and cell["success_rate_min"] == 0.5
+    assert cell["path_ratio_median"] == 1.03 and cell["min_clearance"] == 0.02
+
+
+def test_cli_ablate_bad_spec_is_one_line_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["ablate", str(write_spec(tmp_path, "maps: [x]\n")), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "variants" in err[0]
+    assert not out.exists()
