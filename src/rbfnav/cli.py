@@ -15,6 +15,7 @@ import math
 import signal
 import sys
 import tempfile
+import threading
 import traceback
 from dataclasses import fields
 from pathlib import Path
@@ -493,12 +494,19 @@ COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plo
             "draw": cmd_draw}  # fmt: skip
 
 
+def _terminate_as_interrupt(signum, frame) -> None:
+    """SIGTERM (a scheduler, ``kill``) ends a command as Ctrl-C does: checkpoint, workers stopped."""
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rbfnav`` command."""
     args = build_parser().parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")  # the commands only write image files
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     try:
         return COMMANDS[args.command](args)
     except RbfnavError as exc:

@@ -93,3 +93,37 @@ def test_ray_backend_gives_the_same_results(tmp_path):
     assert _untimed(_rows(tmp_path / "local" / "results.csv")) == _untimed(
         _rows(tmp_path / "ray" / "results.csv")
     )
+
+
+def test_sigterm_stops_a_local_sweep_and_its_workers(tmp_path):
+    """A killed sweep exits like Ctrl-C (130) and leaves no worker processes behind."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    spec = write_spec(tmp_path, SPEC.replace("episodes: 2", "episodes: 400"))
+    proc = subprocess.Popen([sys.executable, "-m", "rbfnav.cli", "sweep", str(spec), "--out",
+                             str(tmp_path / "out"), "--jobs", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    workers: list[int] = []
+    t0 = time.monotonic()
+    while len(workers) < 2 and time.monotonic() - t0 < 60:
+        time.sleep(0.2)
+        out = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True)
+        workers = [int(p) for p in out.stdout.split()]
+    assert len(workers) >= 2, "the pool did not start"
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and "interrupted" in err and "Traceback" not in err
+    time.sleep(0.5)
+    for pid in workers:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            continue
+        status = open(f"/proc/{pid}/stat").read().split()[2] if os.path.exists(f"/proc/{pid}/stat") else "X"
+        assert status == "Z", f"worker {pid} outlived the sweep"
+    assert not (tmp_path / "out" / "results.csv").exists()

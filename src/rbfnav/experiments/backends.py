@@ -11,7 +11,6 @@ from __future__ import annotations
 import multiprocessing
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
 from tqdm.auto import tqdm
@@ -64,12 +63,25 @@ def _run_local(fn, jobs, n_jobs: int, bar) -> list[Any]:
         return results
     # spawn: workers start clean (no inherited threads or locks) and load the numba cache
     ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(n_jobs, len(jobs)), mp_context=ctx) as pool:
-        futures = {pool.submit(fn, job): k for k, job in enumerate(jobs)}
-        for fut in as_completed(futures):
-            results[futures[fut]] = fut.result()
+    pool = ctx.Pool(min(n_jobs, len(jobs)))
+    try:
+        for k, result in pool.imap_unordered(_call, [(fn, k, job) for k, job in enumerate(jobs)]):
+            results[k] = result
             bar.update()
+    except BaseException:
+        pool.terminate()  # Ctrl-C, SIGTERM or a failed job: no worker outlives the run
+        raise
+    else:
+        pool.close()
+    finally:
+        pool.join()
     return results
+
+
+def _call(item: tuple[Callable[[Any], Any], int, Any]) -> tuple[int, Any]:
+    """Run one job in a worker: (index, result)."""
+    fn, k, job = item
+    return k, fn(job)
 
 
 def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar) -> list[Any]:
