@@ -11,3 +11,4 @@ variants:
   paper-basic: {candidate_filter: "off", ring_range: 1.0, update: td, eta: 0.1, spread: nearest,
                 dyna: "off", dyna_every: 0, grid_spacing: 0.5, sigma: 0.5, start_offers: 1}
   fast: {}
+  fast-uniform-starts: {start_offers: 1}
