@@ -39,7 +39,7 @@ def test_spec_variants_start_from_the_base_preset(tmp_path):
 @pytest.mark.parametrize(
     "text, match",
     [
-        ("maps: [paper-fig3]\n", "'variants' is missing"),
+        ("maps: [paper-fig3]\n", "variants"),
         ("maps: [paper-fig3]\nvariants: {a: {eta: 2}}\n", "eta"),
         ("maps: [paper-fig3]\nvariants: {a: {}}\ncolour: red\n", "unknown key"),
         ("maps: [paper-fig3]\nvariants: {a: {}}\ncriterion: {speed: 2}\n", "bad criterion"),

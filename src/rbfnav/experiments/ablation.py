@@ -25,16 +25,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from ..config import Config, from_mapping, load_preset
 from ..errors import ConfigError
 from ..evaluation import eval_starts, evaluate
-from ..maps import load_map
 from ..model import atomic_write
 from ..world import World
 from .backends import run_jobs
 from .protocol import Criterion, run_to_criterion, summarise
+from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
 COLUMNS = (
@@ -60,28 +59,10 @@ def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
     """Read and check an ablation spec (see the module docstring); ``seeds`` overrides its count."""
     path = Path(path)
     src = str(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"cannot read: {exc.strerror or exc}", source=src) from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"malformed YAML: {str(exc).splitlines()[0]}", source=src) from None
-    if not isinstance(data, dict):
-        raise ConfigError("expected a mapping with maps, seeds and variants", source=src)
-    unknown = sorted(set(map(str, data)) - _KEYS)
-    if unknown:
-        raise ConfigError(f"unknown key(s): {', '.join(unknown)}", source=src)
-    for key in ("maps", "variants"):
-        if not data.get(key):
-            raise ConfigError(f"'{key}' is missing or empty", source=src)
-    if not isinstance(data["maps"], list) or not isinstance(data["variants"], dict):
-        raise ConfigError("'maps' must be a list and 'variants' a mapping", source=src)
-    raw_seeds = seeds if seeds is not None else data.get("seeds", 20)
-    if isinstance(raw_seeds, bool) or not isinstance(raw_seeds, int | list):
-        raise ConfigError("'seeds' must be a count or a list of integers", source=src)
-    seed_list = list(range(raw_seeds)) if isinstance(raw_seeds, int) else raw_seeds
-    if not seed_list or not all(isinstance(s, int) and not isinstance(s, bool) for s in seed_list):
-        raise ConfigError("'seeds' must be a positive count or a list of integers", source=src)
+    data = read_spec(path, _KEYS, ("maps", "variants"))
+    if not isinstance(data["variants"], dict) or not data["variants"]:
+        raise ConfigError("expected a mapping of name -> parameters", source=src, field="variants")
+    seed_list = spec_seeds(seeds if seeds is not None else data.get("seeds", 20), src)
     base = load_preset(str(data["base"])) if data.get("base") else Config()
     crit = data.get("criterion") or {}
     if not isinstance(crit, dict):
@@ -93,12 +74,7 @@ def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
     variants = {}
     for name, params in data["variants"].items():
         variants[str(name)] = from_mapping(params or {}, base, source=f"{src}: variant {name}")
-    maps = []
-    for m in data["maps"]:
-        m = str(m)
-        local = path.parent / m
-        maps.append((m, load_map(local if local.suffix and local.exists() else m)))
-    return AblationSpec(maps, seed_list, criterion, variants)
+    return AblationSpec(spec_maps(data["maps"], path), seed_list, criterion, variants)
 
 
 def _run_job(job: dict) -> dict:

@@ -74,9 +74,8 @@ def _int(value: Any, source: str, field: str, least: int) -> int:
     return value
 
 
-def load_spec(path: str | Path) -> Spec:
-    """Read and check a sweep spec; every configuration it makes is validated before anything runs."""
-    path = Path(path)
+def read_spec(path: Path, keys: set[str], required: tuple[str, ...]) -> dict[str, Any]:
+    """A spec file's mapping, with only ``keys`` and every ``required`` key (else ConfigError)."""
     src = str(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -85,30 +84,46 @@ def load_spec(path: str | Path) -> Spec:
     except yaml.YAMLError as exc:
         raise ConfigError(f"malformed YAML: {getattr(exc, 'problem', exc)}", source=src) from None
     if not isinstance(data, dict):
-        raise ConfigError("expected a mapping with keys maps, seeds, episodes", source=src)
-    unknown = set(map(str, data)) - _KEYS
+        raise ConfigError(f"expected a mapping with keys {', '.join(required)}", source=src)
+    unknown = set(map(str, data)) - keys
     if unknown:
         raise ConfigError(f"unknown key(s): {', '.join(sorted(unknown))}", source=src)
-    for key in ("maps", "seeds", "episodes"):
+    for key in required:
         if key not in data:
             raise ConfigError("missing required key", source=src, field=key)
-    if not isinstance(data["maps"], list) or not data["maps"]:
+    return data
+
+
+def spec_maps(value: Any, path: Path) -> list[tuple[str, World]]:
+    """A spec's ``maps``: built-in names or paths relative to the spec file, each loaded."""
+    src = str(path)
+    if not isinstance(value, list) or not value:
         raise ConfigError("expected a non-empty list of maps", source=src, field="maps")
     maps = []
-    for m in data["maps"]:
+    for m in value:
         if not isinstance(m, str):
             raise ConfigError(f"expected a map name or path, got {m!r}", source=src, field="maps")
         candidate = path.parent / m
         maps.append((m, load_map(candidate if candidate.exists() else m)))
-    seeds = data["seeds"]
-    if isinstance(seeds, int) and not isinstance(seeds, bool):
-        seeds = list(range(_int(seeds, src, "seeds", 1)))
-    elif isinstance(seeds, list) and seeds:
-        seeds = [_int(s, src, "seeds", 0) for s in seeds]
-    else:
-        raise ConfigError(
-            "expected a count or a non-empty list of seeds", source=src, field="seeds"
-        )
+    return maps
+
+
+def spec_seeds(value: Any, src: str) -> list[int]:
+    """A spec's ``seeds``: a count N (0..N-1) or a non-empty list of seeds."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return list(range(_int(value, src, "seeds", 1)))
+    if isinstance(value, list) and value:
+        return [_int(s, src, "seeds", 0) for s in value]
+    raise ConfigError("expected a count or a non-empty list of seeds", source=src, field="seeds")
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and check a sweep spec; every configuration it makes is validated before anything runs."""
+    path = Path(path)
+    src = str(path)
+    data = read_spec(path, _KEYS, ("maps", "seeds", "episodes"))
+    maps = spec_maps(data["maps"], path)
+    seeds = spec_seeds(data["seeds"], src)
     grid = data.get("grid") or {}
     if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
         raise ConfigError(
