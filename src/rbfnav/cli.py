@@ -256,7 +256,7 @@ def _start_or_resume(args):
             )
         try:
             learner = TDLearner.resume(model.world, model.config, model.prbf, state)
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
             raise ConfigError(
                 f"corrupt checkpoint: {exc}", source=str(args.resume / "checkpoint.npz")
             ) from None

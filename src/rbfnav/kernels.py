@@ -558,12 +558,13 @@ def new_memory(
 def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
     """The ring of range sensors: ``out[k]`` = 1 when candidate k's way is free, else 0.
 
-    Sensor k points at candidate k (heading psi + 2 pi k / K) and reports how
-    far the body, grown by ``ring_margin``, can move that way, up to
-    ``ring_range``; the way is free when that is at least one step length.
-    With ``record`` and an obstacle memory, a reading below the range marks
-    the point just ahead of the grown body where it would touch. Without the
-    ring every way counts as free (the paper's greedy search).
+    Sensor k points at candidate k (heading psi + 2 pi k / K) and reports two
+    readings: how far the body, grown by ``ring_margin``, can move that way
+    (the way is free when that is at least one step length), and the range
+    along its ray to the nearest obstacle. With ``record`` and an obstacle
+    memory, a ray range below ``ring_range`` marks the cell of the point it
+    hit. Without the ring every way counts as free (the paper's greedy
+    search).
     """
     step = prm.speed * prm.learning_interval
     if prm.ring == 0:
@@ -819,7 +820,7 @@ def sensed_step(x, y, psi, weights, net, geo, prm, learn, prev_k, reward, scratc
 
 @jit
 def replay(weights, net, prm, memory, sweeps):
-    """Dyna-style planning between episodes: ``sweeps`` passes of the lookahead backup over the memory.
+    """Replay between episodes: ``sweeps`` passes of the lookahead backup over the remembered steps.
 
     Each pass visits the remembered learning steps newest first, so one pass
     carries the target's value back along the last path; each backup uses
@@ -889,7 +890,10 @@ def advance(st, counters, weights, net, geo, prm, learn, rng, path, scratch, nea
     learning-step state, then the greedy search for a new heading. ``path``
     receives the position after every simulation step (row = step count).
     ``st`` and ``counters`` ([learning steps, reflexes, bypasses, stuck
-    escapes]) are updated in place, so a caller can stop and go on.
+    escapes]) are updated in place, so a caller can stop and go on. With the
+    options beyond the paper the learning step is :func:`sensed_step`, which
+    records into ``memory``, and Dyna planning (:func:`plan`) runs every
+    ``dyna_every`` learning steps.
     """
     x = st[S_X]
     y = st[S_Y]

@@ -97,8 +97,7 @@ class TDLearner:
         self.history: list[Episode] = []
         self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
         c = self.config
-        #: The learning steps remembered for replay (empty unless replay is on).
-        #: Where training has been, when starts are chosen for novelty.
+        #: Where training has been, when starts are chosen for novelty (exploring starts).
         self.novelty = Novelty(world) if c.start_offers > 1 else None
         evidence = None
         if c.dyna != "off":
@@ -106,6 +105,8 @@ class TDLearner:
             nx = math.ceil((xmax - xmin) / c.memory_cell)
             ny = math.ceil((ymax - ymin) / c.memory_cell)
             evidence = (xmin, ymin, c.memory_cell, nx, ny)
+        #: The learning steps remembered for replay and the obstacle memory of Dyna planning
+        #: (both empty unless those options are on).
         self.memory = kernels.new_memory(
             c.replay_memory if c.replay_sweeps else 0, c.n_candidates, evidence
         )
