@@ -418,18 +418,8 @@ class MapBaseline:
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """All the evaluation starts (no early stop), steering the environment's robot."""
-        from .. import baselines
-
         t0 = time.perf_counter()
-        planner = getattr(baselines, self.planner)(world)
-        xmin, ymin, xmax, ymax = world.bounds
-
-        def policy(obs: np.ndarray):
-            xs = xmin + (obs[:, 0].astype(np.float64) + 1) / 2 * (xmax - xmin)
-            ys = ymin + (obs[:, 1].astype(np.float64) + 1) / 2 * (ymax - ymin)
-            return [np.array([planner.heading(x, y) / math.pi], dtype=np.float32)
-                    for x, y in zip(xs, ys, strict=True)]  # fmt: skip
-
+        policy = planner_policy(world, self.planner)
         evaluator = EnvEvaluator(world, "rbfnav/Navigation-v0", settings.criterion,
                                  chunk=settings.eval_chunk)  # fmt: skip
         try:
@@ -439,6 +429,24 @@ class MapBaseline:
         seconds = time.perf_counter() - t0
         return PeerRun(self.name, self.kind, world.name, seed, 0, 0 if met else None, 0, 0,
                        seconds, seconds, rate, ratio, complete, [[0, rate, ratio, complete, met]])  # fmt: skip
+
+
+def planner_policy(world: World, planner: str) -> Policy:
+    """The environment policy of a planner of :mod:`rbfnav.baselines` (its heading at the observed position)."""
+    from .. import baselines
+
+    heading = getattr(baselines, planner)(world).heading
+    xmin, ymin, xmax, ymax = world.bounds
+
+    def policy(obs: np.ndarray) -> list[np.ndarray]:
+        xs = xmin + (obs[:, 0].astype(np.float64) + 1) / 2 * (xmax - xmin)
+        ys = ymin + (obs[:, 1].astype(np.float64) + 1) / 2 * (ymax - ymin)
+        return [
+            np.array([heading(x, y) / math.pi], dtype=np.float32)
+            for x, y in zip(xs, ys, strict=True)
+        ]
+
+    return policy
 
 
 Contender = SB3Peer | OurLearner | MapBaseline
@@ -710,6 +718,10 @@ def _num(v: float | None, fmt: str) -> str:
     return "" if v is None else format(v, fmt)
 
 
+def _secs(v: float | None) -> str:
+    return "" if v is None else format(v, ".1f" if v < 10 else ",.0f")
+
+
 def summary_markdown(summary: dict) -> str:
     """The summary as a markdown table per map, with the SB3-over-ours ratios."""
     c = summary["criterion"]
@@ -739,13 +751,11 @@ def summary_markdown(summary: dict) -> str:
         for r in rows:
             if r["kind"] == "baseline":
                 reached = "met" if r["reached"] else "not met"
-                steps, wall = "0 (knows the map)", _num(r["median_seconds"], ".1f")
+                steps, wall = "0 (knows the map)", _secs(r["median_seconds"])
             else:
                 reached = f"{r['reached']} / {r['seeds']}"
                 steps = _steps(r["median_steps"], r["budget"])
-                wall = (
-                    f"{_num(r['median_train_seconds'], '.0f')} / {_num(r['median_seconds'], '.0f')}"
-                )
+                wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
             vs = r.get("vs_ours")
             if vs is None:
                 ratio = ""

@@ -1,0 +1,227 @@
+"""The peers benchmark on tiny budgets: result shapes, step units, summary arithmetic, cache, bad input."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+
+from rbfnav import Config, TDLearner, load_map
+from rbfnav.experiments import peers
+from rbfnav.experiments.peers_plot import plot_success
+from rbfnav.experiments.protocol import Criterion
+
+matplotlib.use("Agg")
+
+TINY = peers.PeerSettings(
+    criterion=Criterion(eval_every=5, eval_starts=6), sb3_eval_every=256, progress_bar=False
+)
+
+
+@pytest.fixture(scope="module")
+def fig3():
+    return load_map("paper-fig3")
+
+
+def script():
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "peers.py"
+    spec = importlib.util.spec_from_file_location("peers_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def assert_well_formed(run: peers.PeerRun, every: int):
+    assert run.curve, "at least one evaluation"
+    steps = [p[0] for p in run.curve]
+    assert steps == sorted(steps) and steps[-1] == run.steps
+    for point in run.curve[:-1]:
+        assert point[0] % every == 0 and not point[4]
+    for _, rate, ratio, complete, met in run.curve:
+        assert 0.0 <= rate <= 1.0 and (ratio is None or ratio > 0.5)
+        assert not met or (complete and rate >= 0.95 and ratio <= 1.25)
+    last = run.curve[-1]
+    assert (run.success_rate, run.path_ratio_median, run.complete) == tuple(last[1:4])
+    if run.reached:
+        assert last[4] and run.steps_to_criterion == run.steps
+    else:  # SB3 stops at the budget exactly, our learner at the end of the episode that spends it
+        assert not last[4] and run.steps >= run.budget
+        assert run.kind != "sb3" or run.steps == run.budget
+    assert run.seconds >= run.eval_seconds > 0 and run.episodes >= 1
+
+
+def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
+    c = peers.SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", 600,
+                      {"n_steps": 128, "batch_size": 32, "n_epochs": 1})  # fmt: skip
+    a, b = c.run(fig3, 0, TINY), c.run(fig3, 0, TINY)
+    assert_well_formed(a, 256)
+    assert [p[0] for p in a.curve][:2] == [256, 512]
+    assert a.curve == b.curve and a.steps == b.steps and a.episodes == b.episodes
+
+
+@pytest.mark.parametrize(
+    ("algo", "env_id"), [("DQN", "rbfnav/NavigationDiscrete-v0"), ("SAC", "rbfnav/Navigation-v0")]
+)
+def test_dqn_and_sac_tiny_runs(fig3, algo, env_id):
+    run = peers.SB3Peer(algo.lower(), algo, env_id, 300, {"learning_starts": 50}).run(fig3, 1, TINY)
+    assert_well_formed(run, 256)
+
+
+@pytest.mark.parametrize(("name", "budget"), [("paper-fig3", 1500), ("paper-fig5", 300)])
+def test_our_learner_counts_learning_steps(name, budget):
+    world = load_map(name)
+    run = peers.OurLearner("basic", {}, budget=budget).run(world, 3, TINY)
+    assert_well_formed(run, 1)
+    # the same learner, seed and episodes, without the evaluations in between
+    records = TDLearner(world, Config(), seed=3).learn(run.episodes)
+    cumulative = np.cumsum([r.learning_steps for r in records])
+    assert run.steps == cumulative[-1]
+    assert run.sim_steps == sum(r.steps for r in records) > 5 * run.steps
+    expected = [int(cumulative[min(5 * (i + 1), run.episodes) - 1]) for i in range(len(run.curve))]
+    assert [p[0] for p in run.curve] == expected
+    if not run.reached:  # training stopped at the episode that spent the budget
+        assert cumulative[-2] < budget <= cumulative[-1]
+
+
+def test_evaluator_early_stop_does_not_depend_on_the_chunk(fig3):
+    crit = Criterion(eval_starts=12, path_ratio_median=1.0)  # every rollout is "slow"
+    policy = peers.planner_policy(fig3, "GeodesicDescent")
+    results = []
+    for chunk in (1, 5, 12):
+        ev = peers.EnvEvaluator(fig3, "rbfnav/Navigation-v0", crit, chunk=chunk)
+        results.append(ev.rollouts(policy))
+    assert results[0] == results[1] == results[2]
+    done, complete = results[0]
+    assert not complete and len(done) == crit.max_slow + 1 and all(s for s, _ in done)
+    full, complete = ev.rollouts(policy, early_stop=False)
+    assert complete and len(full) == 12 and full[: len(done)] == done
+
+
+def hand_made(contender, kind, seed, steps, budget, map_="m", success=1.0, seconds=10.0):
+    reached = steps is not None
+    last = steps if reached else budget
+    return peers.PeerRun(contender, kind, map_, seed, budget, steps, last, 3, seconds, 1.0,
+                         success, 1.1, True, [[last // 2, 0.5, 1.3, True, False],
+                                              [last, success, 1.1, True, reached]])  # fmt: skip
+
+
+CONTENDERS = [
+    peers.MapBaseline("geodesic", "GeodesicDescent"),
+    peers.OurLearner("basic", {}),
+    peers.OurLearner("bypass-random", {"bypass": "random"}),
+    peers.SB3Peer("dqn", "DQN", "rbfnav/NavigationDiscrete-v0", 300_000),
+    peers.SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", 300_000),
+    peers.SB3Peer("sac", "SAC", "rbfnav/Navigation-v0", 100_000),
+]
+
+
+def test_summary_and_ratios_on_hand_made_results(tmp_path):
+    table = {
+        "basic": ("ours", [1000, 2000, None], 300_000),
+        "bypass-random": ("ours", [500, 700, 600], 300_000),
+        "ppo": ("sb3", [30_000, 10_000, 20_000], 300_000),
+        "sac": ("sb3", [None, None, None], 100_000),
+        "dqn": ("sb3", [None, None, 5000], 300_000),
+    }
+    runs = [hand_made("geodesic", "baseline", 0, 0, 0, seconds=2.0)]
+    for name, (kind, steps, budget) in table.items():
+        runs += [hand_made(name, kind, s, v, budget, seconds=10.0 * (s + 1))
+                 for s, v in enumerate(steps)]  # fmt: skip
+    runs += [hand_made("basic", "ours", 0, None, 300_000, map_="n", success=0.5),
+             hand_made("ppo", "sb3", 0, 4000, 300_000, map_="n")]  # fmt: skip
+    s = peers.summarise_peers(runs, CONTENDERS, ["m", "n"], 3)
+    rows = {(r["map"], r["contender"]): r for r in s["rows"]}
+    assert s["best_ours"] == {"m": "bypass-random", "n": None}
+    assert rows["m", "basic"]["median_steps"] == 2000 and rows["m", "basic"]["reached"] == 2
+    assert rows["m", "bypass-random"]["median_steps"] == 600
+    assert rows["m", "dqn"]["median_steps"] is None and rows["m", "dqn"]["reached"] == 1
+    assert rows["m", "ppo"]["median_seconds"] == 20.0
+    assert rows["m", "ppo"]["median_train_seconds"] == 19.0
+    assert s["ratios"]["m"]["ppo"] == {"ours": "bypass-random", "ratio": pytest.approx(20_000 / 600),
+                                       "at_least": None}  # fmt: skip
+    assert s["ratios"]["m"]["sac"]["at_least"] == pytest.approx(100_000 / 600)
+    assert s["ratios"]["m"]["dqn"]["at_least"] == pytest.approx(300_000 / 600)
+    assert s["ratios"]["n"]["ppo"] == {"ours": None, "ratio": None, "at_least": None}
+    assert rows["n", "basic"]["final_success"] == 0.5 and ("m", "geodesic") in rows
+    md = peers.summary_markdown(s)
+    assert "| ppo | 3 / 3 | 20,000 | 19 / 20 | 1.00 | 1.10 | 33.3 |" in md
+    assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "> 166.7" in md
+    assert "| geodesic | met | 0 (knows the map) |" in md
+    assert "*ours* = bypass-random" in md and "n/a (ours did not reach)" in md
+    plot_success(s, tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+
+
+def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):
+    geo = peers.MapBaseline("geodesic", "GeodesicDescent")
+    basic = peers.OurLearner("basic", {}, budget=400)
+    out = tmp_path / "o"
+    first = peers.run_peers(["paper-fig3"], 2, out, [geo, basic], settings=TINY)
+    files = sorted(p.name for p in (out / "runs").iterdir())
+    assert files == ["paper-fig3__basic__seed0.json", "paper-fig3__basic__seed1.json",
+                     "paper-fig3__geodesic__seed0.json"]  # fmt: skip
+    geo_file = out / "runs" / "paper-fig3__geodesic__seed0.json"
+    stamp = geo_file.stat().st_mtime_ns, geo_file.read_text()
+    basic_file = out / "runs" / "paper-fig3__basic__seed0.json"
+    basic_before = basic_file.stat().st_mtime_ns
+    again = peers.run_peers(["paper-fig3"], 2, out, [geo, basic], only=["basic"], settings=TINY,
+                            force=True)  # fmt: skip
+    assert (geo_file.stat().st_mtime_ns, geo_file.read_text()) == stamp
+    assert basic_file.stat().st_mtime_ns != basic_before
+    before = next(r for r in first["runs"] if r["contender"] == "basic" and r["seed"] == 0)
+    assert json.loads(basic_file.read_text())["curve"] == before["curve"]  # rerun, same numbers
+    assert {r["contender"] for r in again["rows"]} == {"geodesic", "basic"}
+    # nothing to do: everything is cached, no file is rewritten
+    stamp_basic = basic_file.stat().st_mtime_ns
+    peers.run_peers(["paper-fig3"], 2, out, [geo, basic], settings=TINY)
+    assert basic_file.stat().st_mtime_ns == stamp_basic
+    # a changed contender does not match its cache: rerun when selected, left out otherwise
+    longer = peers.OurLearner("basic", {}, budget=800)
+    left = peers.run_peers(["paper-fig3"], 2, out, [geo, longer], only=["geodesic"], settings=TINY)
+    assert {r["contender"] for r in left["rows"]} == {"geodesic"}
+    assert basic_file.stat().st_mtime_ns == stamp_basic
+    redone = peers.run_peers(["paper-fig3"], 2, out, [geo, longer], settings=TINY)
+    assert json.loads(basic_file.read_text())["budget"] == 800
+    assert {r["contender"] for r in redone["rows"]} == {"geodesic", "basic"}
+    on_disk = json.loads((out / "summary.json").read_text())
+    assert on_disk["rows"] == json.loads(json.dumps(redone["rows"]))
+    assert "| basic | " in (out / "summary.md").read_text()
+
+
+def test_ours_spec_adds_a_contender(tmp_path):
+    cfg = tmp_path / "fast.yaml"
+    cfg.write_text("bypass: random\neta: 0.2\n")
+    c = peers.parse_ours(f"fast={cfg}")
+    assert c.name == "fast" and c.config == {"bypass": "random", "eta": 0.2}
+    assert c.spec()["config"]["eta"] == 0.2 and c.budget == peers.PPO_DQN_BUDGET
+
+
+def bad_inputs(tmp_path):
+    good, bad = tmp_path / "good.yaml", tmp_path / "bad.yaml"
+    good.write_text("eta: 0.2\n")
+    bad.write_text("etaa: 0.2\n")
+    return [
+        (["--maps", "no-such-map"], "no-such-map"),
+        (["--ours", "fast"], "NAME=CONFIG.yaml"),
+        (["--ours", f"fast={tmp_path / 'missing.yaml'}"], "cannot read"),
+        (["--ours", f"fast={bad}"], "unknown parameter"),
+        (["--ours", f"bad/name={good}"], "bad name"),
+        (["--ours", f"basic={good}"], "two contenders are called 'basic'"),
+        (["--only", "nobody"], "unknown contender 'nobody'"),
+        (["--seeds", "0"], "--seeds"),
+    ]
+
+
+def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
+    main = script().main
+    out = tmp_path / "out"
+    for argv, words in bad_inputs(tmp_path):
+        assert main([*argv, "--out", str(out)]) == 2, argv
+        err = capsys.readouterr().err
+        assert err.startswith("peers: error:") and words in err, (argv, err)
+        assert err.count("\n") == 1 and "Traceback" not in err
+        assert not out.exists()
