@@ -52,6 +52,7 @@ def assert_well_formed(run: peers.PeerRun, every: int):
         assert not last[4] and run.steps >= run.budget
         assert run.kind != "sb3" or run.steps == run.budget
     assert run.seconds >= run.eval_seconds > 0 and run.episodes >= 1
+    assert run.sim_steps > run.steps  # ten simulation steps per environment step, or more
 
 
 def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
@@ -106,7 +107,8 @@ def hand_made(contender, kind, seed, steps, budget, map_="m", success=1.0, secon
     last = steps if reached else budget
     return peers.PeerRun(contender, kind, map_, seed, budget, steps, last, 3, seconds, 1.0,
                          success, 1.1, True, [[last // 2, 0.5, 1.3, True, False],
-                                              [last, success, 1.1, True, reached]])  # fmt: skip
+                                              [last, success, 1.1, True, reached]],
+                         sim_steps=10 * last)  # fmt: skip
 
 
 CONTENDERS = [
@@ -148,7 +150,7 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert s["ratios"]["n"]["ppo"] == {"ours": None, "ratio": None, "at_least": None}
     assert rows["n", "basic"]["final_success"] == 0.5 and ("m", "geodesic") in rows
     md = peers.summary_markdown(s)
-    assert "| ppo | 3 / 3 | 20,000 | 19 / 20 | 1.00 | 1.10 | 33.3 |" in md
+    assert "| ppo | 3 / 3 | 20,000 | 200,000 | 19 / 20 | 1.00 | 1.10 | 33.3 |" in md
     assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "> 166.7" in md
     assert "| geodesic | met | 0 (knows the map) |" in md
     assert "*ours* = bypass-random" in md and "n/a (ours did not reach)" in md

@@ -111,7 +111,8 @@ class PeerRun:
     curve: list[list] = field(default_factory=list)
     """Every evaluation: [steps, success rate, median path ratio, complete, met]."""
     sim_steps: int = 0
-    """Simulation steps (ours only; ten per learning step unless the reflex or bypass ran)."""
+    """Simulation steps of the robot in training (ten per environment step, more when the reflex or
+    the bypass ran inside one); 0 for the baselines."""
     key: dict = field(default_factory=dict)
     """Everything the result depends on: a cached file is reused only if its key matches."""
 
@@ -305,6 +306,9 @@ class SB3Peer:
             def _on_step(self) -> bool:
                 steps = self.num_timesteps
                 dones = np.asarray(self.locals.get("dones", [False]))
+                run.sim_steps += sum(
+                    int(i.get("sim_steps", 0)) for i in self.locals.get("infos", [])
+                )
                 run.episodes += int(ended[0])  # this step began an episode
                 ended[0] = bool(dones.any())
                 if steps % 1000 == 0:
@@ -675,6 +679,7 @@ def summarise_peers(
                 "seeds": len(mine), "reached": sum(r.reached for r in mine),
                 "steps_to_criterion": to_crit, "median_steps": stats["median"],
                 "q1_steps": stats["q1"], "q3_steps": stats["q3"],
+                "median_sim_steps": summarise([r.sim_steps if r.reached else None for r in mine])["median"],
                 "median_seconds": _median([r.seconds for r in mine]),
                 "median_train_seconds": _median([r.train_seconds for r in mine]),
                 "final_success": _median([r.success_rate for r in mine]),
@@ -744,17 +749,19 @@ def summary_markdown(summary: dict) -> str:
             "",
             f"## {label}",
             "",
-            "| contender | reached / seeds | median steps to criterion | median wall s (learning / all) "
-            "| last success | last path ratio | steps vs ours |",
-            "|---|---|---|---|---|---|---|",
+            "| contender | reached / seeds | median steps to criterion | median simulation steps "
+            "| median wall s (learning / all) | last success | last path ratio | steps vs ours |",
+            "|---|---|---|---|---|---|---|---|",
         ]
         for r in rows:
             if r["kind"] == "baseline":
                 reached = "met" if r["reached"] else "not met"
                 steps, wall = "0 (knows the map)", _secs(r["median_seconds"])
+                sim = ""
             else:
                 reached = f"{r['reached']} / {r['seeds']}"
                 steps = _steps(r["median_steps"], r["budget"])
+                sim = _num(r["median_sim_steps"], ",.0f")
                 wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
             vs = r.get("vs_ours")
             if vs is None:
@@ -765,7 +772,7 @@ def summary_markdown(summary: dict) -> str:
                 ratio = f"> {vs['at_least']:.1f}"
             else:
                 ratio = "n/a (ours did not reach)"
-            lines.append(f"| {r['contender']} | {reached} | {steps} | {wall} | "
+            lines.append(f"| {r['contender']} | {reached} | {steps} | {sim} | {wall} | "
                          f"{_num(r['final_success'], '.2f')} | {_num(r['final_path_ratio'], '.2f')} "
                          f"| {ratio} |")  # fmt: skip
         best = summary["best_ours"].get(label)
