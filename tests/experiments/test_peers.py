@@ -10,6 +10,7 @@ import matplotlib
 import numpy as np
 import pytest
 
+import rbfnav
 from rbfnav import Config, TDLearner, load_map
 from rbfnav.experiments import peers
 from rbfnav.experiments.peers_plot import plot_success
@@ -88,6 +89,14 @@ def test_our_learner_counts_learning_steps(name, budget):
         assert cumulative[-2] < budget <= cumulative[-1]
 
 
+def test_untrained_is_the_initial_policy_on_every_start(fig3):
+    crit = Criterion(eval_starts=8)
+    run = peers.Untrained("untrained").run(fig3, 0, peers.PeerSettings(criterion=crit))
+    ev = rbfnav.evaluate(fig3, TDLearner(fig3, Config(), seed=0).prbf, Config(), n_starts=8)
+    assert run.success_rate == ev.success_rate and run.complete and run.steps == 0
+    assert run.reached == (ev.success_rate >= 0.95 and ev.path_ratio_median <= 1.25)
+
+
 def test_evaluator_early_stop_does_not_depend_on_the_chunk(fig3):
     crit = Criterion(eval_starts=12, path_ratio_median=1.0)  # every rollout is "slow"
     policy = peers.planner_policy(fig3, "GeodesicDescent")
@@ -152,7 +161,7 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     md = peers.summary_markdown(s)
     assert "| ppo | 3 / 3 | 20,000 | 200,000 | 19 / 20 | 1.00 | 1.10 | 33.3 |" in md
     assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "> 166.7" in md
-    assert "| geodesic | met | 0 (knows the map) |" in md
+    assert "| geodesic | met | 0 (no learning) |" in md
     assert "*ours* = bypass-random" in md and "n/a (ours did not reach)" in md
     plot_success(s, tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 10_000

@@ -42,7 +42,7 @@ from tqdm.auto import tqdm
 
 from ..config import Config, load_config
 from ..errors import ConfigError
-from ..evaluation import eval_starts, geodesic
+from ..evaluation import eval_starts, evaluate, geodesic
 from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
 from ..model import atomic_write
@@ -435,6 +435,45 @@ class MapBaseline:
                        seconds, seconds, rate, ratio, complete, [[0, rate, ratio, complete, met]])  # fmt: skip
 
 
+@dataclass(frozen=True)
+class Untrained:
+    """Our learner's greedy policy before any learning (its initial value function): one full evaluation.
+
+    With the default ``init: target`` the value falls with the straight-line
+    distance to the target, so this is how far the learner starts from the
+    criterion before its first evaluation (after ``eval_every`` episodes).
+    """
+
+    name: str
+    """The contender's name in the results."""
+    config: dict[str, Any] = field(default_factory=dict)
+    """Fields of :class:`rbfnav.Config` that differ from the defaults."""
+
+    kind: ClassVar[str] = "baseline"
+    budget: ClassVar[int] = 0
+
+    def spec(self) -> dict[str, Any]:
+        """The contender as plain data (part of the cache key): the whole configuration."""
+        return {"name": self.name, "kind": self.kind, "untrained": True,
+                "config": Config().replace(**self.config).to_dict()}  # fmt: skip
+
+    def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
+        """All the evaluation starts (no early stop), as :func:`protocol.check` runs them."""
+        t0 = time.perf_counter()
+        crit = settings.criterion
+        config = Config().replace(**self.config)
+        learner = TDLearner(world, config, seed=seed)
+        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
+        ev = evaluate(world, learner.prbf, config, starts=starts, seed=crit.eval_seed,
+                      keep_paths=False, clearance=False)  # fmt: skip
+        rate = ev.success_rate
+        ratio = ev.path_ratio_median if math.isfinite(ev.path_ratio_median) else None
+        met = rate >= crit.success_rate and ratio is not None and ratio <= crit.path_ratio_median
+        seconds = time.perf_counter() - t0
+        return PeerRun(self.name, self.kind, world.name, seed, 0, 0 if met else None, 0, 0,
+                       seconds, seconds, rate, ratio, True, [[0, rate, ratio, True, met]])  # fmt: skip
+
+
 def planner_policy(world: World, planner: str) -> Policy:
     """The environment policy of a planner of :mod:`rbfnav.baselines` (its heading at the observed position)."""
     from .. import baselines
@@ -453,7 +492,7 @@ def planner_policy(world: World, planner: str) -> Policy:
     return policy
 
 
-Contender = SB3Peer | OurLearner | MapBaseline
+Contender = SB3Peer | OurLearner | MapBaseline | Untrained
 
 PPO_DQN_BUDGET = 300_000
 """Environment steps for PPO, DQN and our learner."""
@@ -466,6 +505,7 @@ def default_contenders() -> list[Contender]:
     return [
         MapBaseline("geodesic", "GeodesicDescent"),
         MapBaseline("potential", "PotentialField"),
+        Untrained("untrained"),
         OurLearner("basic", {}),
         OurLearner("negative+stuck", {"negative_reward": 1e-4, "stuck_check": 500}),
         OurLearner("bypass-random", {"bypass": "random"}),
@@ -756,7 +796,7 @@ def summary_markdown(summary: dict) -> str:
         for r in rows:
             if r["kind"] == "baseline":
                 reached = "met" if r["reached"] else "not met"
-                steps, wall = "0 (knows the map)", _secs(r["median_seconds"])
+                steps, wall = "0 (no learning)", _secs(r["median_seconds"])
                 sim = ""
             else:
                 reached = f"{r['reached']} / {r['seeds']}"
