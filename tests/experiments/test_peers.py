@@ -157,12 +157,19 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert s["ratios"]["m"]["sac"]["at_least"] == pytest.approx(100_000 / 600)
     assert s["ratios"]["m"]["dqn"]["at_least"] == pytest.approx(300_000 / 600)
     assert s["ratios"]["n"]["ppo"] == {"ours": None, "ratio": None, "at_least": None}
+    vs_basic = s["ratios_vs_reference"]
+    assert vs_basic["m"]["ppo"]["ratio"] == pytest.approx(10.0)
+    assert vs_basic["m"]["dqn"]["at_least"] == pytest.approx(150.0)
+    assert vs_basic["n"]["ppo"] == {"ours": "basic", "ratio": None, "at_least": None}
     assert rows["n", "basic"]["final_success"] == 0.5 and ("m", "geodesic") in rows
     md = peers.summary_markdown(s)
-    assert "| ppo | 3 / 3 | 20,000 | 200,000 | 19 / 20 | 1.00 | 1.10 | 33.3 |" in md
-    assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "> 166.7" in md
+    assert "| ppo | 3 / 3 | 20,000 | 200,000 | 19 / 20 | 1.00 | 1.10 | 33.3 | 10.0 |" in md
+    assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "| > 167 | > 50.0 |" in md
     assert "| geodesic | met | 0 (no learning) |" in md
-    assert "*ours* = bypass-random" in md and "n/a (ours did not reach)" in md
+    assert (
+        "*ours* = bypass-random" in md
+        and "n/a (ours did not reach) | n/a (basic did not reach) |" in md
+    )
     plot_success(s, tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 10_000
 

@@ -688,12 +688,28 @@ def _map_info(m: MapEntry | str) -> dict[str, str]:
     return {"label": str(m)}
 
 
+def _ratio(peer: dict, ours: dict | None) -> dict[str, Any]:
+    """A peer's median steps over ``ours``'s: the ratio, or a lower bound when the peer did not reach."""
+    entry: dict[str, Any] = {"ours": None, "ratio": None, "at_least": None}
+    if ours is None:
+        return entry
+    entry["ours"] = ours["contender"]
+    if ours["median_steps"] is None or ours["median_steps"] <= 0:
+        return entry
+    if peer["median_steps"] is not None:
+        entry["ratio"] = peer["median_steps"] / ours["median_steps"]
+    else:
+        entry["at_least"] = peer["budget"] / ours["median_steps"]
+    return entry
+
+
 def summarise_peers(
     runs: Sequence[PeerRun],
     contenders: Sequence[Contender],
     maps: Sequence[MapEntry] | Sequence[str],
     seeds: int,
     settings: PeerSettings | None = None,
+    reference: str = "basic",
 ) -> dict:
     """Per map and contender: seeds reached, median steps, wall times, last evaluation; and the ratios.
 
@@ -702,10 +718,12 @@ def summarise_peers(
     median falls among them. Per map, *ours* is the contender of our
     learner with the smallest median; each SB3 peer's median is divided by
     it, and a peer without a median gets the lower bound budget / ours.
+    The same against ``reference`` (the paper's learner as specified) when
+    it is among the contenders.
     """
     settings = settings or PeerSettings()
     labels = [m.label if isinstance(m, MapEntry) else str(m) for m in maps]
-    rows, ratios, best = [], {}, {}
+    rows, ratios, ratios_ref, best = [], {}, {}, {}
     for label in labels:
         for c in contenders:
             mine = sorted((r for r in runs if r.map == label and r.contender == c.name),
@@ -730,18 +748,14 @@ def summarise_peers(
                 and r["median_steps"] is not None]  # fmt: skip
         top = min(ours, key=lambda r: r["median_steps"]) if ours else None
         best[label] = top["contender"] if top else None
-        ratios[label] = {}
+        ref = next((r for r in rows if r["map"] == label and r["kind"] == "ours"
+                    and r["contender"] == reference), None)  # fmt: skip
+        ratios[label], ratios_ref[label] = {}, {}
         for r in rows:
-            if r["map"] != label or r["kind"] != "sb3":
-                continue
-            entry: dict[str, Any] = {"ours": best[label], "ratio": None, "at_least": None}
-            if top is not None and top["median_steps"] > 0:
-                if r["median_steps"] is not None:
-                    entry["ratio"] = r["median_steps"] / top["median_steps"]
-                else:
-                    entry["at_least"] = r["budget"] / top["median_steps"]
-            ratios[label][r["contender"]] = entry
-            r["vs_ours"] = entry
+            if r["map"] == label and r["kind"] == "sb3":
+                ratios[label][r["contender"]] = r["vs_ours"] = _ratio(r, top)
+                if ref is not None:
+                    ratios_ref[label][r["contender"]] = r["vs_reference"] = _ratio(r, ref)
     return {
         "criterion": settings.criterion.to_dict(),
         "sb3_eval_every": settings.sb3_eval_every,
@@ -751,6 +765,8 @@ def summarise_peers(
         "rows": rows,
         "best_ours": best,
         "ratios": ratios,
+        "reference": reference,
+        "ratios_vs_reference": ratios_ref,
         "runs": [{k: v for k, v in r.to_dict().items() if k != "key"} for r in runs],
     }
 
@@ -765,6 +781,16 @@ def _num(v: float | None, fmt: str) -> str:
 
 def _secs(v: float | None) -> str:
     return "" if v is None else format(v, ".1f" if v < 10 else ",.0f")
+
+
+def _ratio_text(vs: dict | None) -> str:
+    if vs is None:
+        return ""
+    if vs["ratio"] is not None:
+        return format(vs["ratio"], ".1f" if vs["ratio"] < 100 else ",.0f")
+    if vs["at_least"] is not None:
+        return "> " + format(vs["at_least"], ".1f" if vs["at_least"] < 100 else ",.0f")
+    return "n/a (ours did not reach)" if vs["ours"] is None else f"n/a ({vs['ours']} did not reach)"
 
 
 def summary_markdown(summary: dict) -> str:
@@ -790,8 +816,9 @@ def summary_markdown(summary: dict) -> str:
             f"## {label}",
             "",
             "| contender | reached / seeds | median steps to criterion | median simulation steps "
-            "| median wall s (learning / all) | last success | last path ratio | steps vs ours |",
-            "|---|---|---|---|---|---|---|---|",
+            "| median wall s (learning / all) | last success | last path ratio | steps vs ours "
+            f"| steps vs {summary['reference']} |",
+            "|---|---|---|---|---|---|---|---|---|",
         ]
         for r in rows:
             if r["kind"] == "baseline":
@@ -803,18 +830,10 @@ def summary_markdown(summary: dict) -> str:
                 steps = _steps(r["median_steps"], r["budget"])
                 sim = _num(r["median_sim_steps"], ",.0f")
                 wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
-            vs = r.get("vs_ours")
-            if vs is None:
-                ratio = ""
-            elif vs["ratio"] is not None:
-                ratio = f"{vs['ratio']:.1f}"
-            elif vs["at_least"] is not None:
-                ratio = f"> {vs['at_least']:.1f}"
-            else:
-                ratio = "n/a (ours did not reach)"
+            vs, vs_ref = _ratio_text(r.get("vs_ours")), _ratio_text(r.get("vs_reference"))
             lines.append(f"| {r['contender']} | {reached} | {steps} | {sim} | {wall} | "
                          f"{_num(r['final_success'], '.2f')} | {_num(r['final_path_ratio'], '.2f')} "
-                         f"| {ratio} |")  # fmt: skip
+                         f"| {vs} | {vs_ref} |")  # fmt: skip
         best = summary["best_ours"].get(label)
         lines += ["", f"*ours* = {best}, the fastest of our learner's contenders that reached"
                   if best else "*ours*: none of our learner's contenders reached the criterion"]  # fmt: skip

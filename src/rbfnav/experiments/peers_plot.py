@@ -1,4 +1,4 @@
-"""The peers benchmark's picture: success rate against environment steps, one axis per map.
+"""The peers benchmark's picture: success rate (and median path ratio) against environment steps.
 
 Kept apart from :mod:`rbfnav.experiments.peers` so that the benchmark's logic
 does not import matplotlib; the caller chooses the backend.
@@ -10,66 +10,97 @@ from pathlib import Path
 
 import numpy as np
 
+_RATIO_TOP = 2.0
+"""Upper limit of the path-ratio axis (larger values are drawn at the edge)."""
 
-def _curve_on(grid: np.ndarray, run: dict) -> np.ndarray:
-    """A run's success rate at each grid step: that of the last evaluation at or before it.
 
-    Before the first evaluation NaN; after the run's end the last value if it
-    met the criterion (it stopped because it had learned), else NaN.
+def _curve_on(grid: np.ndarray, run: dict, column: int = 1) -> np.ndarray:
+    """A run's ``column`` of its curve (1: success rate, 2: median path ratio) at each grid step.
+
+    The value is that of the last evaluation at or before the step. Before
+    the first evaluation NaN; after the run's end the last value if it met the
+    criterion (it stopped because it had learned), else NaN.
     """
     steps = np.array([p[0] for p in run["curve"]], dtype=np.float64)
-    rate = np.array([p[1] for p in run["curve"]], dtype=np.float64)
+    value = np.array([np.nan if p[column] is None else p[column] for p in run["curve"]],
+                     dtype=np.float64)  # fmt: skip
     idx = np.searchsorted(steps, grid, side="right") - 1
-    out = np.where(idx >= 0, rate[np.clip(idx, 0, None)], np.nan)
+    out = np.where(idx >= 0, value[np.clip(idx, 0, None)], np.nan)
     if run["steps_to_criterion"] is None:
         out[grid > steps[-1]] = np.nan
     return out
 
 
+def _band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Median, minimum and maximum over the rows (seeds), NaN where no row has a value."""
+    seen = np.isfinite(values).any(axis=0)
+    med, low, high = (np.full(values.shape[1], np.nan) for _ in range(3))
+    cols = values[:, seen]
+    med[seen] = np.nanmedian(cols, axis=0)
+    low[seen], high[seen] = np.nanmin(cols, axis=0), np.nanmax(cols, axis=0)
+    return med, low, high
+
+
+def _baseline_label(spec: dict) -> str:
+    return f"{spec['name']} (no learning)" if spec.get("untrained") else (
+        f"{spec['name']} (knows the map)"
+    )
+
+
 def plot_success(summary: dict, path: str | Path) -> None:
-    """Write ``path``: per map, each learner's success rate (median over seeds, band from min to max)
-    against environment steps on a log axis, the map-knowing baselines as dashed lines, and the
-    criterion's success threshold dotted."""
+    """Write ``path`` from a :func:`peers.summarise_peers` summary: one column per map; top, each
+    learner's success rate, bottom its median path ratio, median over seeds with a band from the
+    lowest to the highest seed, against environment steps on a log axis; the contenders that do
+    not learn as dashed lines and the criterion's thresholds dotted."""
     import matplotlib.pyplot as plt
 
     maps = [m["label"] for m in summary["maps"]]
-    names = [c["name"] for c in summary["contenders"]]
-    kinds = {c["name"]: c["kind"] for c in summary["contenders"]}
-    colours = {n: plt.get_cmap("tab10")(i % 10) for i, n in enumerate(names)}
-    fig, axes = plt.subplots(1, len(maps), figsize=(6.5 * len(maps), 4.8), squeeze=False,
-                             sharey=True)  # fmt: skip
-    threshold = summary["criterion"]["success_rate"]
-    for ax, label in zip(axes[0], maps, strict=True):
+    specs = {c["name"]: c for c in summary["contenders"]}
+    colours = {n: plt.get_cmap("tab10")(i % 10) for i, n in enumerate(specs)}
+    styles = {n: ("-", "--", "-.", ":")[i % 4] for i, n in
+              enumerate(n for n, c in specs.items() if c["kind"] == "ours")}  # fmt: skip
+    fig, axes = plt.subplots(2, len(maps), figsize=(6.5 * len(maps), 8.0), squeeze=False,
+                             sharex="col", sharey="row", height_ratios=[3, 2])  # fmt: skip
+    crit = summary["criterion"]
+    for col, label in enumerate(maps):
+        top, bottom = axes[0][col], axes[1][col]
         runs = [r for r in summary["runs"] if r["map"] == label]
         learned = [p[0] for r in runs if r["kind"] != "baseline" for p in r["curve"] if p[0] > 0]
         lo, hi = (min(learned), max(learned)) if learned else (1.0, 10.0)
         grid = np.geomspace(lo, max(hi, lo * 1.01), 400)
-        for name in names:
+        for name, spec in specs.items():
             mine = [r for r in runs if r["contender"] == name]
             if not mine:
                 continue
-            if kinds[name] == "baseline":
-                ax.axhline(mine[0]["success_rate"], color=colours[name], ls="--", lw=1.2,
-                           label=f"{name} (knows the map)")  # fmt: skip
+            colour = colours[name]
+            if spec["kind"] == "baseline":
+                kw = {"color": colour, "ls": (0, (5, 3)), "lw": 1.0}
+                top.axhline(mine[0]["success_rate"], label=_baseline_label(spec), **kw)
+                if mine[0]["path_ratio_median"] is not None:
+                    bottom.axhline(min(mine[0]["path_ratio_median"], _RATIO_TOP), **kw)
                 continue
-            values = np.vstack([_curve_on(grid, r) for r in mine])
-            seen = np.isfinite(values).any(axis=0)
-            if not seen.any():
-                continue
-            med, low, high = (np.full(grid.shape, np.nan) for _ in range(3))
-            cols = values[:, seen]
-            med[seen] = np.nanmedian(cols, axis=0)
-            low[seen], high[seen] = np.nanmin(cols, axis=0), np.nanmax(cols, axis=0)
-            ax.plot(grid, med, color=colours[name], lw=1.6, label=f"{name} ({len(mine)} seeds)")
-            ax.fill_between(grid, low, high, color=colours[name], alpha=0.18, lw=0)
-        ax.axhline(threshold, color="0.3", ls=":", lw=1)
-        ax.set_xscale("log")
-        ax.set_ylim(-0.02, 1.02)
-        ax.set_title(label)
-        ax.set_xlabel("environment steps (learning steps for our learner)")
-        ax.grid(alpha=0.3, which="both")
+            ls = styles.get(name, "-")
+            lw = 2.2 if spec["kind"] == "ours" else 1.6
+            for ax, column in ((top, 1), (bottom, 2)):
+                values = np.vstack([_curve_on(grid, r, column) for r in mine])
+                if column == 2:
+                    values = np.minimum(values, _RATIO_TOP)
+                med, low, high = _band(values)
+                ax.plot(grid, med, color=colour, ls=ls, lw=lw,
+                        label=f"{name} ({len(mine)} seeds)" if column == 1 else None)  # fmt: skip
+                ax.fill_between(grid, low, high, color=colour, alpha=0.15, lw=0)
+        top.axhline(crit["success_rate"], color="0.3", ls=":", lw=1)
+        bottom.axhline(crit["path_ratio_median"], color="0.3", ls=":", lw=1)
+        top.set_title(label)
+        top.set_ylim(-0.02, 1.02)
+        bottom.set_ylim(0.95, _RATIO_TOP + 0.05)
+        bottom.set_xscale("log")
+        bottom.set_xlabel("environment steps (learning steps for our learner)")
+        for ax in (top, bottom):
+            ax.grid(alpha=0.3, which="both")
     axes[0][0].set_ylabel("success rate of the greedy evaluation")
-    axes[0][-1].legend(fontsize=7, loc="lower right")
+    axes[1][0].set_ylabel("median path ratio (successful rollouts)")
+    axes[0][-1].legend(fontsize=7, loc="center left")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
