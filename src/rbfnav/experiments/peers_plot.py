@@ -42,9 +42,8 @@ def _band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _baseline_label(spec: dict) -> str:
-    return f"{spec['name']} (no learning)" if spec.get("untrained") else (
-        f"{spec['name']} (knows the map)"
-    )
+    note = "no learning" if spec.get("untrained") else "knows the map"
+    return f"{spec['name']} ({note})"
 
 
 def plot_success(summary: dict, path: str | Path) -> None:
