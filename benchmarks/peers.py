@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         settings = peers.PeerSettings(progress_bar=not args.no_progress)
         summary = peers.run_peers(
             args.maps, args.seeds, out, contenders, only=args.only, settings=settings,
-            force=args.force, on_update=lambda s: plot_success(s, out / "success.png"),
+            force=args.force, on_update=lambda s, runs: plot_success(s, runs, out / "success.png"),
         )  # fmt: skip
     except RbfnavError as exc:
         print(f"peers: error: {exc}", file=sys.stderr)

@@ -170,7 +170,8 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
         "*ours* = bypass-random" in md
         and "n/a (ours did not reach) | n/a (basic did not reach) |" in md
     )
-    plot_success(s, tmp_path / "s.png")
+    assert all("curve" not in r for r in s["runs"]) and len(s["runs"]) == len(runs)
+    plot_success(s, [r.to_dict() for r in runs], tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 10_000
 
 
@@ -191,7 +192,10 @@ def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):
     assert (geo_file.stat().st_mtime_ns, geo_file.read_text()) == stamp
     assert basic_file.stat().st_mtime_ns != basic_before
     before = next(r for r in first["runs"] if r["contender"] == "basic" and r["seed"] == 0)
-    assert json.loads(basic_file.read_text())["curve"] == before["curve"]  # rerun, same numbers
+    after = json.loads(basic_file.read_text())
+    assert {k: after[k] for k in before if "seconds" not in k} == {  # rerun, same numbers
+        k: v for k, v in before.items() if "seconds" not in k
+    }
     assert {r["contender"] for r in again["rows"]} == {"geodesic", "basic"}
     # nothing to do: everything is cached, no file is rewritten
     stamp_basic = basic_file.stat().st_mtime_ns

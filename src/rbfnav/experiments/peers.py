@@ -607,14 +607,15 @@ def run_peers(
     only: Sequence[str] | None = None,
     settings: PeerSettings | None = None,
     force: bool = False,
-    on_update: Callable[[dict], None] | None = None,
+    on_update: Callable[[dict, list[dict]], None] | None = None,
 ) -> dict:
     """Run the benchmark into ``out`` and return the summary (also written as summary.json and .md).
 
     A contender in ``only`` (all when None) is run for every map and seed
     unless ``out`` already holds its result with the same settings (or
     ``force``); the others are taken from ``out`` when there and left out
-    otherwise. The summary is rewritten, and ``on_update(summary)`` called,
+    otherwise. The summary is rewritten, and ``on_update(summary, runs)`` called
+    (``runs``: every result as plain data, with its curve),
     after every finished run, so an interrupted benchmark keeps what it did.
     """
     settings = settings or PeerSettings()
@@ -649,7 +650,7 @@ def run_peers(
         text = summary_markdown(summary)
         atomic_write(out / "summary.md", lambda f: f.write(text.encode()))
         if on_update is not None:
-            on_update(summary)
+            on_update(summary, [r.to_dict() for r in runs.values()])
         return summary
 
     summary = update()
@@ -767,7 +768,8 @@ def summarise_peers(
         "ratios": ratios,
         "reference": reference,
         "ratios_vs_reference": ratios_ref,
-        "runs": [{k: v for k, v in r.to_dict().items() if k != "key"} for r in runs],
+        # every run's figures; the curves are in the run files
+        "runs": [{k: v for k, v in r.to_dict().items() if k not in ("key", "curve")} for r in runs],
     }
 
 
@@ -815,7 +817,7 @@ def summary_markdown(summary: dict) -> str:
             "",
             f"## {label}",
             "",
-            "| contender | reached / seeds | median steps to criterion | median simulation steps "
+            "| contender | reached / seeds | median steps to criterion | median simulation steps to criterion "
             "| median wall s (learning / all) | last success | last path ratio | steps vs ours "
             f"| steps vs {summary['reference']} |",
             "|---|---|---|---|---|---|---|---|---|",

@@ -6,6 +6,7 @@ does not import matplotlib; the caller chooses the backend.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -46,8 +47,9 @@ def _baseline_label(spec: dict) -> str:
     return f"{spec['name']} ({note})"
 
 
-def plot_success(summary: dict, path: str | Path) -> None:
-    """Write ``path`` from a :func:`peers.summarise_peers` summary: one column per map; top, each
+def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
+    """Write ``path`` from a :func:`peers.summarise_peers` summary and the runs (``PeerRun.to_dict()``,
+    with their curves): one column per map; top, each
     learner's success rate, bottom its median path ratio, median over seeds with a band from the
     lowest to the highest seed, against environment steps on a log axis; the contenders that do
     not learn as dashed lines and the criterion's thresholds dotted."""
@@ -63,12 +65,12 @@ def plot_success(summary: dict, path: str | Path) -> None:
     crit = summary["criterion"]
     for col, label in enumerate(maps):
         top, bottom = axes[0][col], axes[1][col]
-        runs = [r for r in summary["runs"] if r["map"] == label]
-        learned = [p[0] for r in runs if r["kind"] != "baseline" for p in r["curve"] if p[0] > 0]
+        here = [r for r in runs if r["map"] == label]
+        learned = [p[0] for r in here if r["kind"] != "baseline" for p in r["curve"] if p[0] > 0]
         lo, hi = (min(learned), max(learned)) if learned else (1.0, 10.0)
         grid = np.geomspace(lo, max(hi, lo * 1.01), 400)
         for name, spec in specs.items():
-            mine = [r for r in runs if r["contender"] == name]
+            mine = [r for r in here if r["contender"] == name]
             if not mine:
                 continue
             colour = colours[name]
