@@ -40,7 +40,7 @@ from typing import Any, ClassVar
 import numpy as np
 from tqdm.auto import tqdm
 
-from ..config import Config, load_config
+from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
 from ..evaluation import eval_starts, evaluate, geodesic
 from ..learner import TDLearner
@@ -510,10 +510,17 @@ def default_contenders() -> list[Contender]:
         OurLearner("negative+stuck", {"negative_reward": 1e-4, "stuck_check": 500}),
         OurLearner("bypass-random", {"bypass": "random"}),
         OurLearner("gradual", {"gradual_r0": 0.5}),
+        OurLearner("fast", _preset_changes("fast")),
         SB3Peer("dqn", "DQN", "rbfnav/NavigationDiscrete-v0", PPO_DQN_BUDGET),
         SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", PPO_DQN_BUDGET),
         SB3Peer("sac", "SAC", "rbfnav/Navigation-v0", SAC_BUDGET),
     ]
+
+
+def _preset_changes(name: str) -> dict[str, Any]:
+    """The fields a shipped preset changes from the paper's defaults."""
+    default = Config().to_dict()
+    return {k: v for k, v in load_preset(name).to_dict().items() if v != default[k]}
 
 
 def parse_ours(spec: str, budget: int = PPO_DQN_BUDGET) -> OurLearner:
