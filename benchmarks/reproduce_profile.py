@@ -42,9 +42,7 @@ def profile_run(world, config: Config, seed: int, criterion: Criterion) -> dict:
         out["train_steps"] += sum(r.steps for r in records)
         out["eval_steps"] += sum(r.steps for r in ev.rollouts)
         out["episodes"] = learner.episodes_done
-        ratio = ev.path_ratio_median
-        if (ev.complete and ev.success_rate >= criterion.success_rate
-                and ratio <= criterion.path_ratio_median):  # fmt: skip
+        if criterion.met(ev.success_rate, ev.path_ratio_median, ev.complete):
             break
     return out
 

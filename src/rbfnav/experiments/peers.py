@@ -227,14 +227,7 @@ class EnvEvaluator:
         rate = float(np.mean([s for s, _ in done]))
         ratios = [r for s, r in done if s]
         ratio = float(np.median(ratios)) if ratios else None
-        c = self.criterion
-        met = (
-            complete
-            and rate >= c.success_rate
-            and ratio is not None
-            and ratio <= c.path_ratio_median
-        )
-        return met, rate, ratio, complete
+        return self.criterion.met(rate, ratio, complete), rate, ratio, complete
 
     def close(self) -> None:
         for env in self.envs:
@@ -468,7 +461,7 @@ class Untrained:
                       keep_paths=False, clearance=False)  # fmt: skip
         rate = ev.success_rate
         ratio = ev.path_ratio_median if math.isfinite(ev.path_ratio_median) else None
-        met = rate >= crit.success_rate and ratio is not None and ratio <= crit.path_ratio_median
+        met = crit.met(rate, ratio)
         seconds = time.perf_counter() - t0
         return PeerRun(self.name, self.kind, world.name, seed, 0, 0 if met else None, 0, 0,
                        seconds, seconds, rate, ratio, True, [[0, rate, ratio, True, met]])  # fmt: skip

@@ -40,6 +40,17 @@ class Criterion:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    def met(self, success_rate: float, path_ratio_median: float | None, complete: bool = True) -> bool:
+        """Whether an evaluation with these figures meets the criterion (None or NaN: no success)."""
+        ratio = path_ratio_median
+        return (
+            complete
+            and success_rate >= self.success_rate
+            and ratio is not None
+            and math.isfinite(ratio)
+            and ratio <= self.path_ratio_median
+        )
+
     @property
     def max_failures(self) -> int:
         """Failures after which the success rate can no longer reach the threshold."""
@@ -106,13 +117,7 @@ def check(
     )  # fmt: skip
     ratio = ev.path_ratio_median
     ratio = None if not math.isfinite(ratio) else ratio
-    met = (
-        ev.complete
-        and ev.success_rate >= criterion.success_rate
-        and ratio is not None
-        and ratio <= criterion.path_ratio_median
-    )
-    return met, ev.success_rate, ratio, ev.complete
+    return criterion.met(ev.success_rate, ratio, ev.complete), ev.success_rate, ratio, ev.complete
 
 
 def run_to_criterion(
