@@ -19,7 +19,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -32,7 +31,7 @@ from ..evaluation import eval_starts, evaluate
 from ..model import atomic_write
 from ..world import World
 from .backends import run_jobs
-from .protocol import Criterion, run_to_criterion, summarise
+from .protocol import Criterion, finite_median, run_to_criterion, summarise
 from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
@@ -115,11 +114,6 @@ def jobs_of(spec: AblationSpec) -> list[dict]:
     ]  # fmt: skip
 
 
-def _median(values: list[float | None]) -> float | None:
-    vals = [v for v in values if v is not None and math.isfinite(v)]
-    return float(np.median(vals)) if vals else None
-
-
 def summarise_rows(rows: list[dict]) -> list[dict]:
     """One summary per (map, variant), in the rows' order."""
     cells: dict[tuple[str, str], list[dict]] = {}
@@ -135,12 +129,12 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
             "map": m, "variant": v, "seeds": len(rs), "reached": sum(r["episodes_to_criterion"] is not None for r in rs),
             "episodes_median": ep["median"], "episodes_q1": ep["q1"], "episodes_q3": ep["q3"],
             "learning_steps_median": steps["median"],
-            "success_rate_median": _median([r["success_rate"] for r in rs]),
+            "success_rate_median": finite_median([r["success_rate"] for r in rs]),
             "success_rate_min": min(r["success_rate"] for r in rs),
-            "path_ratio_median": _median([r["path_ratio_median"] for r in rs]),
+            "path_ratio_median": finite_median([r["path_ratio_median"] for r in rs]),
             "min_clearance": min(clear) if clear else None,
             "path_clearance": min(away) if away else None,
-            "seconds_median": _median([r["train_seconds"] for r in rs]),
+            "seconds_median": finite_median([r["train_seconds"] for r in rs]),
         })  # fmt: skip
     return out
 

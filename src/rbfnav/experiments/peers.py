@@ -47,7 +47,7 @@ from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
 from ..model import atomic_write
 from ..world import World
-from .protocol import Criterion, check, summarise
+from .protocol import Criterion, check, finite_median, summarise
 
 FORMAT = 1
 """Version of the result files' layout; a file of another version is recomputed."""
@@ -678,11 +678,6 @@ def run_peers(
 # --- the summary -----------------------------------------------------------------------------
 
 
-def _median(values: Sequence[float | None]) -> float | None:
-    vals = [v for v in values if v is not None and math.isfinite(v)]
-    return float(np.median(vals)) if vals else None
-
-
 def _map_info(m: MapEntry | str) -> dict[str, str]:
     if isinstance(m, MapEntry):
         return {"label": m.label, "spec": m.spec, "sha256": m.sha256}
@@ -739,10 +734,10 @@ def summarise_peers(
                 "steps_to_criterion": to_crit, "median_steps": stats["median"],
                 "q1_steps": stats["q1"], "q3_steps": stats["q3"],
                 "median_sim_steps": summarise([r.sim_steps if r.reached else None for r in mine])["median"],
-                "median_seconds": _median([r.seconds for r in mine]),
-                "median_train_seconds": _median([r.train_seconds for r in mine]),
-                "final_success": _median([r.success_rate for r in mine]),
-                "final_path_ratio": _median([r.path_ratio_median for r in mine]),
+                "median_seconds": finite_median([r.seconds for r in mine]),
+                "median_train_seconds": finite_median([r.train_seconds for r in mine]),
+                "final_success": finite_median([r.success_rate for r in mine]),
+                "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
                 "final_complete": all(r.complete for r in mine),
             })  # fmt: skip
         ours = [r for r in rows if r["map"] == label and r["kind"] == "ours"

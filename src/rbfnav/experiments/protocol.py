@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+
+import numpy as np
 
 from ..config import Config
 from ..evaluation import eval_starts, evaluate
@@ -155,6 +158,12 @@ def run_to_criterion(
     result.seconds = time.perf_counter() - t0
     result.learner = learner
     return result
+
+
+def finite_median(values: Sequence[float | None]) -> float | None:
+    """Median of the values that are given and finite; None when there are none."""
+    vals = [v for v in values if v is not None and math.isfinite(v)]
+    return float(np.median(vals)) if vals else None
 
 
 def summarise(values: list[int | None]) -> dict:
