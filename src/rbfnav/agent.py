@@ -17,6 +17,7 @@ import numpy as np
 
 from . import kernels, robot
 from .config import Config, from_mapping
+from .envs import observed_position
 from .errors import ModelError
 from .learner import Episode, TDLearner
 from .maps import load_map
@@ -71,10 +72,8 @@ class PRBFAgent:
         return self
 
     def _position(self, obs: np.ndarray) -> tuple[float, float]:
-        xmin, ymin, xmax, ymax = self.world.bounds
-        return xmin + (float(obs[0]) + 1) / 2 * (xmax - xmin), ymin + (float(obs[1]) + 1) / 2 * (
-            ymax - ymin
-        )
+        x, y = observed_position(self.world, obs)
+        return float(x), float(y)
 
     def _action(self, heading: float):
         if self.discrete:

@@ -21,6 +21,15 @@ from .starts import FreeSpace
 from .world import World
 
 
+def observed_position(world: World, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The robot's (x, y) from observations (one of shape (4,) or a batch (n, 4)): the inverse of
+    the environment's position scaling."""
+    obs = np.asarray(obs, dtype=np.float64)
+    xmin, ymin, xmax, ymax = world.bounds
+    return (xmin + (obs[..., 0] + 1) / 2 * (xmax - xmin),
+            ymin + (obs[..., 1] + 1) / 2 * (ymax - ymin))  # fmt: skip
+
+
 class NavigationEnv(gym.Env):
     """The mobile robot of Pluciński's paper, reaching a known target among unknown obstacles.
 

@@ -470,13 +470,12 @@ class Untrained:
 def planner_policy(world: World, planner: str) -> Policy:
     """The environment policy of a planner of :mod:`rbfnav.baselines` (its heading at the observed position)."""
     from .. import baselines
+    from ..envs import observed_position
 
     heading = getattr(baselines, planner)(world).heading
-    xmin, ymin, xmax, ymax = world.bounds
 
     def policy(obs: np.ndarray) -> list[np.ndarray]:
-        xs = xmin + (obs[:, 0].astype(np.float64) + 1) / 2 * (xmax - xmin)
-        ys = ymin + (obs[:, 1].astype(np.float64) + 1) / 2 * (ymax - ymin)
+        xs, ys = observed_position(world, obs)
         return [
             np.array([heading(x, y) / math.pi], dtype=np.float32)
             for x, y in zip(xs, ys, strict=True)
