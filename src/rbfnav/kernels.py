@@ -521,10 +521,17 @@ def learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch):
     ``prev_k`` < 0 means there is no previous state (the episode's first
     step). Returns the new heading and the neuron nearest to (x, y).
     """
-    if learn and prev_k >= 0:
-        v = value_into(x, y, weights, net, scratch)
-        td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
+    if learn:
+        td_previous(x, y, weights, net, prm, prev_k, reward, scratch)
     return greedy_heading(x, y, psi, weights, net, prm, scratch), nearest_neuron(x, y, net)
+
+
+@jit
+def td_previous(x, y, weights, net, prm, prev_k, reward, scratch):
+    """Equation (6) for the previous learning-step state's neuron, bootstrapped from V at (x, y)."""
+    if prev_k >= 0:
+        v = value_into(x, y, weights, net, scratch)
+        td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)
 
 
 @jit
@@ -800,9 +807,8 @@ def sensed_step(x, y, psi, weights, net, geo, prm, learn, prev_k, reward, scratc
     if not found:
         return learning_step(x, y, psi, weights, net, prm, learn, prev_k, reward, scratch)
     if prm.lookahead == 0:
-        if learn and prev_k >= 0:
-            v = value_into(x, y, weights, net, scratch)
-            td_update(weights, prev_k, reward + prm.gamma * v, prm.eta)  # eq. (6)
+        if learn:
+            td_previous(x, y, weights, net, prm, prev_k, reward, scratch)
         return a, nearest_neuron(x, y, net)
     if learn:
         update_at(x, y, q + reward, weights, net, prm, scratch)

@@ -97,6 +97,7 @@ class TDLearner:
         self.history: list[Episode] = []
         self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
         c = self.config
+        self._prm = robot.params(world, c)  # the kernel's parameters, for replay and planning
         #: Where training has been, when starts are chosen for novelty (exploring starts).
         self.novelty = Novelty(world) if c.start_offers > 1 else None
         evidence = None
@@ -132,13 +133,10 @@ class TDLearner:
             self.novelty.visit(path)
         if learn and self.config.replay_sweeps:
             kernels.replay(
-                self.prbf.weights, self.prbf.net, robot.params(self.world, self.config),
-                self.memory, self.config.replay_sweeps,
+                self.prbf.weights, self.prbf.net, self._prm, self.memory, self.config.replay_sweeps,
             )  # fmt: skip
         if learn and self.config.dyna != "off":
-            kernels.plan(
-                self.prbf.weights, self.prbf.net, robot.params(self.world, self.config), self.memory
-            )
+            kernels.plan(self.prbf.weights, self.prbf.net, self._prm, self.memory)
         record = Episode(
             k, float(start[0]), float(start[1]), steps, length, success,
             int(c[0]), int(c[1]), int(c[2]), int(c[3]), radius,
@@ -151,6 +149,7 @@ class TDLearner:
     def training_state(self) -> dict:
         """Everything beyond the weights that resuming needs: generator state, count, records, memory."""
         m = self.memory
+        kept = min(int(m.count[0]), m.xy.shape[0])  # replayable steps held (a ring buffer)
         return {
             "seed": self.seed,
             "episodes_done": self.episodes_done,
@@ -159,8 +158,8 @@ class TDLearner:
             "memory": {
                 "evidence": np.flatnonzero(m.evidence).tolist(),
                 "count": int(m.count[0]),
-                "xy": m.xy[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
-                "free": m.free[: min(int(m.count[0]), m.xy.shape[0])].tolist(),
+                "xy": m.xy[:kept].tolist(),
+                "free": m.free[:kept].tolist(),
                 "visited": [] if self.novelty is None else np.flatnonzero(self.novelty.visited).tolist(),
             },
         }
