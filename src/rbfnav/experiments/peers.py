@@ -125,6 +125,18 @@ class PeerRun:
         """Wall time spent learning (evaluations excluded)."""
         return self.seconds - self.eval_seconds
 
+    @classmethod
+    def begin(cls, contender: str, kind: str, map_label: str, seed: int, budget: int) -> PeerRun:
+        """A run that has taken no step yet."""
+        return cls(contender, kind, map_label, seed, budget, None, 0, 0, 0.0, 0.0, None, None, False)
+
+    def finish(self, t0: float) -> PeerRun:
+        """Take the last evaluation's figures and the wall time since ``t0``; returns the run."""
+        last = self.curve[-1]
+        self.success_rate, self.path_ratio_median, self.complete = last[1], last[2], last[3]
+        self.seconds = time.perf_counter() - t0
+        return self
+
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
@@ -284,8 +296,7 @@ class SB3Peer:
         env.reset(seed=seed)
         algo = getattr(stable_baselines3, self.algo)
         model = algo("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **self.hyperparameters)
-        run = PeerRun(self.name, self.kind, world.name, seed, self.budget, None, 0, 0, 0.0, 0.0,
-                      None, None, False)  # fmt: skip
+        run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
         bar = _bar(settings, total=self.budget, desc=f"{self.name} {world.name} seed {seed}",
                    unit="step", leave=False)  # fmt: skip
 
@@ -324,10 +335,7 @@ class SB3Peer:
             evaluator.close()
             env.close()
         run.steps = int(model.num_timesteps)
-        last = run.curve[-1]
-        run.success_rate, run.path_ratio_median, run.complete = last[1], last[2], last[3]
-        run.seconds = time.perf_counter() - t0
-        return run
+        return run.finish(t0)
 
 
 @dataclass(frozen=True)
@@ -365,8 +373,7 @@ class OurLearner:
         config = self.full_config()
         learner = TDLearner(world, config, seed=seed)
         starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
-        run = PeerRun(self.name, self.kind, world.name, seed, self.budget, None, 0, 0, 0.0, 0.0,
-                      None, None, False)  # fmt: skip
+        run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
         bar = _bar(settings, total=self.budget, desc=f"{self.name} {world.name} seed {seed}",
                    unit="step", leave=False)  # fmt: skip
 
@@ -391,10 +398,7 @@ class OurLearner:
                     break
         finally:
             bar.close()
-        last = run.curve[-1]
-        run.success_rate, run.path_ratio_median, run.complete = last[1], last[2], last[3]
-        run.seconds = time.perf_counter() - t0
-        return run
+        return run.finish(t0)
 
 
 @dataclass(frozen=True)
