@@ -13,7 +13,7 @@ def rollout(env, policy, start, seed):
     env.reset(seed=seed, options={"start": list(start)})
     world = env.unwrapped.world
     while True:
-        x, y = env.unwrapped._state[0], env.unwrapped._state[1]
+        x, y = env.unwrapped.position
         heading = policy.heading(x, y)
         _, _, terminated, truncated, info = env.step(np.array([heading / np.pi], dtype=np.float32))
         if terminated or truncated:

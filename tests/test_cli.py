@@ -8,7 +8,8 @@ import sys
 import pytest
 
 from rbfnav import load_model
-from rbfnav.cli import EPISODE_COLUMNS, main
+from rbfnav.cli import main
+from rbfnav.training import EPISODE_COLUMNS
 
 ROS_EXTRA = "target: [2.5, 2.0]\n"
 

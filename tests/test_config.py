@@ -2,7 +2,8 @@ from dataclasses import fields
 
 import pytest
 
-from rbfnav.config import Config, field_docs, from_mapping, load_config
+from rbfnav import variants
+from rbfnav.config import Config, field_docs, from_mapping, load_config, load_preset
 from rbfnav.errors import ConfigError
 
 
@@ -85,8 +86,42 @@ def test_unknown_preset_names_the_choices():
         load_preset("slow")
 
 
-def test_replay_and_dyna_name_what_they_need():
-    with pytest.raises(ConfigError, match="replay needs update='lookahead'"):
-        from_mapping({"replay_sweeps": 2})
-    with pytest.raises(ConfigError, match="needs candidate_filter='ring'"):
-        from_mapping({"dyna": "sweep"})
+#: For each rule of the variant table, a setting that makes it bite.
+ACTIVE = {"dyna": "sweep", "replay_sweeps": 2, "spread": "phi"}
+
+
+def test_every_rule_of_the_variant_table_is_covered():
+    assert {r.option for r in variants.RULES} == set(ACTIVE)
+
+
+@pytest.mark.parametrize("rule", variants.RULES, ids=lambda r: f"{r.option}-needs-{r.needs}")
+def test_each_rule_refuses_its_combination_naming_both_options(rule):
+    other = next(v for v in variants.OPTIONS[rule.needs] if v not in rule.allowed)
+    with pytest.raises(ConfigError) as err:
+        from_mapping({rule.option: ACTIVE[rule.option], rule.needs: other}, source="x.yaml")
+    message = str(err.value)
+    assert message.startswith(f"x.yaml: {rule.option}: ")
+    assert f"{rule.needs}={rule.allowed[0]!r}" in message and f"got {rule.needs}={other!r}" in message
+    assert "\n" not in message
+    # with an allowed value of the other option the setting is accepted (with what it needs)
+    fine = {rule.option: ACTIVE[rule.option], rule.needs: rule.allowed[0]}
+    if rule.option == "dyna" or rule.needs == "candidate_filter":
+        fine["candidate_filter"] = "ring"
+    if rule.needs == "update":
+        fine["eta"] = 1.0
+    assert getattr(from_mapping(fine), rule.option) == ACTIVE[rule.option]
+
+
+def test_phi_with_td_is_refused_not_ignored():
+    """The combination the switchboard used to accept and silently ignore."""
+    with pytest.raises(ConfigError, match="spread='phi' needs update='lookahead'"):
+        from_mapping({"spread": "phi"})
+    with pytest.raises(ConfigError, match="spread"):
+        load_preset("fast").replace(update="td")
+    assert load_preset("fast").replace(update="td", spread="nearest").update == "td"
+
+
+@pytest.mark.parametrize("option", sorted(variants.OPTIONS))
+def test_unknown_option_values_name_the_option_and_its_choices(option):
+    with pytest.raises(ConfigError, match=f"{option}: must be one of {', '.join(variants.OPTIONS[option])}"):
+        from_mapping({option: "nonsense"})

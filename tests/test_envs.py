@@ -52,7 +52,7 @@ def test_start_radius_and_seeding():
     target = np.array([9.0, 5.0])
     for seed in range(5):
         env.reset(seed=seed, options={"start_radius": 1.0})
-        start = env.unwrapped._path[0]
+        start = env.unwrapped.path[0]
         assert np.hypot(*(start - target)) <= 1.0 + 0.03
     np.testing.assert_array_equal(env.reset(seed=7)[0], env.reset(seed=7)[0])
     env.action_space.seed(3)

@@ -7,9 +7,8 @@ import pytest
 from scipy import ndimage
 
 from rbfnav import Config, Rectangle, TDLearner, World
-from rbfnav.learner import simulate
 from rbfnav.prbf import PRBF
-from tests.test_kernels import direct_value
+from tests.helpers import direct_value, run, sense
 
 
 def test_equation_6_on_a_hand_computed_case(empty_world):
@@ -20,13 +19,11 @@ def test_equation_6_on_a_hand_computed_case(empty_world):
     start = (1.1, 1.9)
     k = net.nearest(*start)
     # step 1: learning step at the start (heading chosen), then one move of `speed`
-    simulate(empty_world, net, c, start, 0.0, np.random.default_rng(0), learn=True)
+    run(empty_world, net, c, start, 0.0, np.random.default_rng(0), learn=True)
     np.testing.assert_array_equal(net.weights, before)  # no previous state yet: nothing learned
     c2 = c.replace(max_steps=2)
     net2 = PRBF.for_world(empty_world, c2, np.random.default_rng(0))
-    _, _, _, _, path2 = simulate(
-        empty_world, net2, c2, start, 0.0, np.random.default_rng(0), learn=True
-    )
+    path2 = run(empty_world, net2, c2, start, 0.0, np.random.default_rng(0), learn=True).path
     x1, y1 = path2[1]
     v1 = direct_value(x1, y1, before, net.centers, c.sigma)
     expected = (1 - 0.25) * before[k] + 0.25 * (0.0 + 0.8 * v1)
@@ -37,11 +34,10 @@ def test_equation_6_on_a_hand_computed_case(empty_world):
 
 def test_reaching_the_target_gives_the_reward():
     w = World((0.0, 0.0, 4.0, 2.0), (2.0, 1.0), 0.3)
-    c = Config(init="constant", init_scale=0.0, eta=0.5, n_candidates=4)
+    c = Config(init="constant", init_scale=1e-12, eta=0.5, n_candidates=4)
     net = PRBF.for_world(w, c, np.random.default_rng(0))
-    _, length, success, _, path = simulate(
-        w, net, c, (1.0, 1.0), 0.0, np.random.default_rng(0), learn=True
-    )
+    r = run(w, net, c, (1.0, 1.0), 0.0, np.random.default_rng(0), learn=True)
+    length, success, path = r.path_length, r.success, r.path
     assert success and np.hypot(*(path[-1] - (2.0, 1.0))) <= 0.3
     assert length == pytest.approx(0.7 + c.speed, abs=c.speed)
     # the last learning-step state's neuron got eta * r
@@ -174,7 +170,7 @@ def test_fast_preset_is_deterministic_and_resumes_bit_for_bit():
                                             first.prbf.sigma, first.prbf.grid), state)  # fmt: skip
     again.learn(3)
     np.testing.assert_array_equal(once.prbf.weights, again.prbf.weights)
-    np.testing.assert_array_equal(once.memory.evidence, again.memory.evidence)
+    np.testing.assert_array_equal(once.sim.memory.evidence, again.sim.memory.evidence)
     assert [r.as_row() for r in once.history] == [r.as_row() for r in again.history]
 
 
@@ -207,14 +203,14 @@ def test_replay_sweeps_are_deterministic_and_change_what_is_learned():
         learner.learn(3)
     np.testing.assert_array_equal(a.prbf.weights, b.prbf.weights)
     # every learning step with a free candidate is remembered
-    assert 0 < a.memory.count[0] <= sum(r.learning_steps for r in a.history)
+    assert 0 < a.sim.memory.count[0] <= sum(r.learning_steps for r in a.history)
     assert not np.array_equal(a.prbf.weights, plain.prbf.weights)
 
 
 def test_the_ring_keeps_the_greedy_policy_out_of_walls():
     """In front of fig. 3's block, facing the target behind it, the paper's greedy heading runs into
     the block; with the ring sensors it never does."""
-    from rbfnav import PRBFAgent, robot
+    from rbfnav import PRBFAgent
 
     agent = PRBFAgent("paper-fig3", seed=0, candidate_filter="ring")
     paper = PRBFAgent("paper-fig3", seed=0)
@@ -226,6 +222,6 @@ def test_the_ring_keeps_the_greedy_policy_out_of_walls():
 
     def way(a):
         heading = math.pi * float(a[0])
-        return robot.sense(world, agent.config, x, y, heading)
+        return sense(world, agent.config, x, y, heading)
     assert way(paper.predict(obs)[0]) < agent.config.step_length
     assert way(agent.predict(obs)[0]) >= agent.config.step_length

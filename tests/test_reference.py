@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from rbfnav import Config, TDLearner, load_map, reference
-from rbfnav.learner import simulate
 
 TOL = 1e-9
 
@@ -31,9 +30,9 @@ def test_kernel_matches_reference(case):
     for _ in range(4):
         start = compiled.free.sample(starts)
         heading = float(starts.uniform(0, 2 * math.pi))
-        steps, length, success, counters, path = simulate(
-            world, compiled.prbf, config, start, heading, rng_c, learn=True
-        )
+        got = compiled.sim.episode(start, heading, rng_c, learn=True)
+        steps, length, success, path = got.steps, got.path_length, got.success, got.path
+        counters = [got.learning_steps, got.reflexes, got.bypasses, got.escapes]
         r_steps, r_length, r_success, r_counters, r_path = reference.run_episode(
             world, oracle.prbf, config, start, heading, rng_r, learn=True
         )
@@ -46,7 +45,7 @@ def test_kernel_matches_reference(case):
 
 
 def test_reference_value_and_cast_agree_with_the_kernel(wall_world):
-    from rbfnav import kernels
+    from rbfnav.core import sensors
 
     learner = TDLearner(wall_world, Config(init="random"), seed=0)
     rng = np.random.default_rng(1)
@@ -55,7 +54,7 @@ def test_reference_value_and_cast_agree_with_the_kernel(wall_world):
         psi = rng.uniform(0, 2 * math.pi)
         u = np.array([math.cos(psi), math.sin(psi)])
         if wall_world.clearance(x, y)[0] > 0.1:
-            full = kernels.cast_disc(x, y, u[0], u[1], 0.1, wall_world.segments, wall_world.circles)
+            full = sensors.cast_disc(x, y, u[0], u[1], 0.1, wall_world.segments, wall_world.circles)
             assert reference.cast(wall_world, np.array([x, y]), u, 0.1) == pytest.approx(
                 full, abs=1e-12
             )

@@ -16,19 +16,18 @@ from rbfnav import (
     Rectangle,
     TDLearner,
     World,
-    robot,
 )
-from rbfnav.learner import simulate
 from rbfnav.prbf import PRBF
 from rbfnav.robot import step_cap
+from tests.helpers import blocked, run, sense
 
 
 def test_sensor_reads_the_free_distance(empty_world):
     c = Config()
     # 6 m wide world, robot radius 0.1: from x = 1 heading east the body meets the wall at x = 5.9
-    assert robot.sense(empty_world, c, 1.0, 2.0, 0.0) == 4.9
-    assert not robot.blocked(empty_world, c, 1.0, 2.0, 0.0)
-    assert robot.blocked(empty_world, c, 5.85, 2.0, 0.0)
+    assert sense(empty_world, c, 1.0, 2.0, 0.0) == 4.9
+    assert not blocked(empty_world, c, 1.0, 2.0, 0.0)
+    assert blocked(empty_world, c, 5.85, 2.0, 0.0)
 
 
 def test_reflex_turns_by_135_degrees():
@@ -38,10 +37,9 @@ def test_reflex_turns_by_135_degrees():
     prbf = PRBF.for_world(w, c, np.random.default_rng(0))
     turns = set()
     for seed in range(12):
-        _, _, _, counters, path = simulate(
-            w, prbf, c, (1.0, 1.0), 0.0, np.random.default_rng(seed), learn=False
-        )
-        assert counters[1] >= 1
+        r = run(w, prbf, c, (1.0, 1.0), 0.0, np.random.default_rng(seed), learn=False)
+        path = r.path
+        assert r.reflexes >= 1
         d = np.diff(path, axis=0)
         moving = np.hypot(d[:, 0], d[:, 1]) > 0
         headings = np.arctan2(d[moving, 1], d[moving, 0])

@@ -17,4 +17,4 @@ variants:
   fast-coarse-grid: {<<: *fast, grid_spacing: 0.5, sigma: 0.5}
   fast-short-ring: {<<: *fast, ring_range: 1.0}
   fast-nearest: {<<: *fast, spread: nearest}
-  fast-td: {<<: *fast, update: td, eta: 0.1}
+  fast-td: {<<: *fast, update: td, eta: 0.1, spread: nearest}

@@ -1,9 +1,11 @@
-"""An agent with Stable-Baselines3's shape over the paper's learner: learn, predict, save, load.
+"""An agent shaped like Stable-Baselines3's over the paper's learner: learn, predict, save, load.
 
-``PRBFAgent("paper-fig3").learn(100)`` trains the PRBF value function exactly
-as ``rbfnav train`` does (the same :class:`rbfnav.TDLearner`), and
+``PRBFAgent(env).learn(total_timesteps=5000)`` trains the PRBF value
+function exactly as ``rbfnav train`` does (the same :class:`rbfnav.TDLearner`),
+counting environment steps as SB3 does (one environment step of
+:class:`rbfnav.NavigationEnv` is one learning step), and
 ``predict(obs)`` gives the greedy heading as an action of the Gymnasium
-environment, so the agent and deep-RL agents can be run on the same task.
+environment, so a loop written for an SB3 model runs unchanged with it.
 """
 
 from __future__ import annotations
@@ -14,44 +16,52 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm.auto import tqdm
 
-from . import kernels, robot
 from .config import Config, from_mapping
 from .envs import observed_position
-from .errors import ModelError
+from .errors import ConfigError
 from .learner import Episode, TDLearner
 from .maps import load_map
-from .model import Model, load_model, save_model
+from .training import load_checkpoint, save_checkpoint
 from .world import World
 
 
 class PRBFAgent:
-    """The paper's learner (Pluciński, section 3, eq. 6) behind an SB3-like API.
+    """The paper's learner behind SB3's API (M. Pluciński, "Some improvements in the reinforcement
+    learning of a mobile robot": a PRBF value function learned by TD, eq. 6, with greedy steering).
 
-    ``env_or_map`` is a built-in map name, a map file, a :class:`rbfnav.World`,
-    or an ``rbfnav`` Gymnasium environment (whose map, parameters and action
-    space it then uses). ``config`` are fields of :class:`rbfnav.Config`.
+    ``env`` is an ``rbfnav`` Gymnasium environment (whose map, parameters and
+    action space the agent then uses), a built-in map name, a map file or a
+    :class:`rbfnav.World`. ``config`` are fields of :class:`rbfnav.Config`
+    over the environment's. ``seed`` seeds the learner's one generator.
+
+    Unlike SB3's agents, this one learns from whole episodes that it runs
+    itself (the paper's section 3, with the reflex or bypass inside), not
+    from the environment's steps; the environment gives it the task and the
+    action space its predictions are for.
     """
 
-    def __init__(self, env_or_map: Any, seed: int | None = None, **config: Any):
-        env = getattr(env_or_map, "unwrapped", None)
-        if env is not None and hasattr(env, "world"):
-            world, base = env.world, env.config
-            discrete, n_headings = bool(env.discrete), int(env.n_headings)
-        else:
-            world = env_or_map if isinstance(env_or_map, World) else load_map(env_or_map)
-            base, discrete, n_headings = Config(), False, 8
+    def __init__(self, env: Any, seed: int | None = None, **config: Any):
+        world, base, env_obj = _task(env)
         learner = TDLearner(world, from_mapping(config, base, source="agent"), seed=seed)
-        self._attach(learner, discrete, n_headings)
+        self._setup(learner, env_obj)
 
-    def _attach(self, learner: TDLearner, discrete: bool, n_headings: int) -> None:
+    def _setup(self, learner: TDLearner, env: Any) -> None:
         self.learner = learner
-        self.discrete, self.n_headings = discrete, n_headings
-        self._prm = robot.params(learner.world, learner.config)
-        self._geo = robot.geometry(learner.world, learner.config)
-        self._near = kernels.gather_buffer(self._geo)
-        self._memory = kernels.new_memory(0, learner.config.n_candidates)
-        self._scratch = np.empty((3, 2 * learner.prbf.window + 1))
+        #: Environment steps (learning steps) of training so far, as SB3 counts them.
+        self.num_timesteps = sum(r.learning_steps for r in learner.history)
+        self.env = None
+        self.discrete, self.n_headings = False, 8
+        if env is not None:
+            self.set_env(env)
+
+    @classmethod
+    def from_learner(cls, learner: TDLearner, env: Any = None) -> PRBFAgent:
+        """An agent over an existing learner (its weights, memory and generator, shared)."""
+        agent = cls.__new__(cls)
+        agent._setup(learner, env)
+        return agent
 
     @property
     def world(self) -> World:
@@ -61,60 +71,108 @@ class PRBFAgent:
     def config(self) -> Config:
         return self.learner.config
 
+    # --- SB3's API --------------------------------------------------------------------
     def learn(
         self,
-        total_episodes: int,
-        progress_bar: bool = True,
+        total_timesteps: int,
         callback: Callable[[Episode, np.ndarray], bool | None] | None = None,
+        progress_bar: bool = False,
+        reset_num_timesteps: bool = True,
     ) -> PRBFAgent:
-        """Train for ``total_episodes`` more episodes; ``callback(record, path)`` returning False stops."""
-        self.learner.learn(total_episodes, progress_bar=progress_bar, callback=callback)
+        """Train until ``num_timesteps`` reaches ``total_timesteps`` environment (learning) steps.
+
+        As in SB3, ``reset_num_timesteps`` restarts the count (the weights go
+        on learning either way) and, when False, ``total_timesteps`` more are
+        run. Episodes are whole: the last one may run past the total, as SB3's
+        PPO finishes its rollout. ``callback(record, path)`` runs after each
+        episode; returning False stops training.
+        """
+        if total_timesteps < 0:
+            raise ConfigError(f"must be >= 0, got {total_timesteps}", field="total_timesteps")
+        if reset_num_timesteps:
+            self.num_timesteps = 0
+        else:
+            total_timesteps += self.num_timesteps
+        bar = tqdm(total=total_timesteps, initial=min(self.num_timesteps, total_timesteps),
+                   desc="training", unit="step", disable=not progress_bar)  # fmt: skip
+        try:
+            while self.num_timesteps < total_timesteps:
+                record, path = self.learner.episode()
+                self.num_timesteps += record.learning_steps
+                bar.update(min(self.num_timesteps, total_timesteps) - bar.n)
+                if callback is not None and callback(record, path) is False:
+                    break
+        finally:
+            bar.close()
         return self
 
-    def _position(self, obs: np.ndarray) -> tuple[float, float]:
-        x, y = observed_position(self.world, obs)
-        return float(x), float(y)
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[Any, Any]:
+        """The greedy action for an observation (or a batch of them); returns ``(action, state)``.
 
+        The policy is greedy to V (section 3), so ``deterministic`` changes
+        nothing; ``state`` and ``episode_start`` (of recurrent policies) are
+        passed through.
+        """
+        obs = np.asarray(observation)
+        if obs.ndim == 2:
+            actions = [self.predict(o)[0] for o in obs]
+            return (np.array(actions) if self.discrete else np.stack(actions)), state
+        x, y = observed_position(self.world, obs)
+        return self._action(self.learner.sim.heading_at(float(x), float(y))), state
+
+    def get_env(self) -> Any:
+        """The environment the agent acts in (None when it was made from a map)."""
+        return self.env
+
+    def set_env(self, env: Any) -> None:
+        """Act in ``env``: an ``rbfnav`` environment on the same map; its action space is taken."""
+        inner = getattr(env, "unwrapped", env)
+        if not hasattr(inner, "world") or not hasattr(inner, "discrete"):
+            raise ConfigError("needs an rbfnav environment (rbfnav/Navigation-v0 or "
+                              "rbfnav/NavigationDiscrete-v0)", field="env")  # fmt: skip
+        w = inner.world
+        if w.bounds != self.world.bounds or w.target != self.world.target:
+            raise ConfigError(f"the environment's map ({w.name}) is not the agent's "
+                              f"({self.world.name})", field="env")  # fmt: skip
+        self.env = env
+        self.discrete, self.n_headings = bool(inner.discrete), int(inner.n_headings)
+
+    def save(self, path: str | Path) -> None:
+        """Write the agent (weights, configuration, map and training state) to ``path`` (.npz)."""
+        meta = {"agent": {"discrete": self.discrete, "n_headings": self.n_headings,
+                          "num_timesteps": self.num_timesteps}}  # fmt: skip
+        save_checkpoint(self.learner, path, planned=self.learner.episodes_done, meta=meta)
+
+    @classmethod
+    def load(cls, path: str | Path, env: Any = None) -> PRBFAgent:
+        """Read an agent written by :meth:`save` (or any checkpoint); ``env`` as in :meth:`set_env`."""
+        learner, _, meta = load_checkpoint(path)
+        agent = cls.from_learner(learner)
+        spec = meta.get("agent", {})
+        agent.discrete, agent.n_headings = bool(spec.get("discrete", False)), int(spec.get("n_headings", 8))
+        agent.num_timesteps = int(spec.get("num_timesteps", agent.num_timesteps))
+        if env is not None:
+            agent.set_env(env)
+        return agent
+
+    # --- actions ---------------------------------------------------------------------
     def _action(self, heading: float):
         if self.discrete:
             return round(heading / (2 * math.pi) * self.n_headings) % self.n_headings
         a = math.remainder(heading, 2 * math.pi) / math.pi
         return np.array([min(1.0, max(-1.0, a))], dtype=np.float32)
 
-    def predict(self, obs: np.ndarray, deterministic: bool = True):
-        """The greedy action for an observation (or a batch of them); returns (action, None)."""
-        obs = np.asarray(obs)
-        if obs.ndim == 2:
-            actions = [self.predict(o, deterministic)[0] for o in obs]
-            return np.stack(actions) if not self.discrete else np.array(actions), None
-        x, y = self._position(obs)
-        prbf = self.learner.prbf
-        heading = kernels.choose_heading(
-            x, y, 0.0, prbf.weights, prbf.net, self._geo, self._prm, self._scratch, self._near,
-            self._memory,
-        )  # fmt: skip
-        return self._action(heading), None
 
-    def save(self, path: str | Path) -> None:
-        """Write the agent (weights, configuration, map and training state) to ``path`` (.npz)."""
-        meta = {
-            "episodes": self.learner.episodes_done, "seed": self.learner.seed,
-            "agent": {"discrete": self.discrete, "n_headings": self.n_headings},
-            "training": {**self.learner.training_state(), "planned": self.learner.episodes_done},
-        }  # fmt: skip
-        save_model(Model(self.world, self.config, self.learner.prbf, meta), path)
-
-    @classmethod
-    def load(cls, path: str | Path) -> PRBFAgent:
-        """Read an agent written by :meth:`save` (or any model file with a training state)."""
-        model = load_model(path)
-        state = model.meta.get("training")
-        if not isinstance(state, dict):
-            raise ModelError("the file holds no training state to continue from", source=str(path))
-        spec = model.meta.get("agent", {})
-        agent = cls.__new__(cls)
-        agent._attach(
-            TDLearner.resume(model.world, model.config, model.prbf, state),
-            bool(spec.get("discrete", False)), int(spec.get("n_headings", 8)),
-        )  # fmt: skip
-        return agent
+def _task(env: Any) -> tuple[World, Config, Any]:
+    """The world, the base configuration and the environment (or None) of ``env``."""
+    inner = getattr(env, "unwrapped", None)
+    if inner is not None and hasattr(inner, "world"):
+        return inner.world, inner.config, env
+    world = env if isinstance(env, World) else load_map(env)
+    return world, Config(), None

@@ -19,11 +19,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import kernels, reference, robot
+from . import reference
 from .config import Config
-from .learner import TDLearner, simulate
+from .learner import TDLearner
 from .maps import load_map
 from .prbf import PRBF
+from .robot import step_cap
+from .sim import Simulation
 from .world import World
 
 
@@ -58,15 +60,15 @@ def _episodes(world: World, config: Config, n_steps: int, run, seed: int = 0) ->
     while done < n_steps:
         start = learner.free.sample(starts)
         heading = float(starts.uniform(0.0, 2.0 * math.pi))
-        done += run(learner.prbf, start, heading, rng)
+        done += run(learner, start, heading, rng)
     return done, time.perf_counter() - t0
 
 
 def sim_rate(world: World, config: Config, n_steps: int, repeats: int) -> list[float]:
     """Compiled simulation steps per second with learning on (one per repeat)."""
 
-    def run(prbf, start, heading, rng):
-        return simulate(world, prbf, config, start, heading, rng, learn=True)[0]
+    def run(learner, start, heading, rng):
+        return learner.sim.episode(start, heading, rng, learn=True).steps
 
     _episodes(world, config, 1000, run)  # warm-up: compile or load the kernels
     rates = []
@@ -78,10 +80,10 @@ def sim_rate(world: World, config: Config, n_steps: int, repeats: int) -> list[f
 
 def reference_rate(world: World, config: Config, n_steps: int, repeats: int) -> list[float]:
     """The numpy reference's simulation steps per second, on the same kind of episodes."""
-    capped = config.replace(max_steps=min(robot.step_cap(world, config), n_steps))
+    capped = config.replace(max_steps=min(step_cap(world, config), n_steps))
 
-    def run(prbf, start, heading, rng):
-        return reference.run_episode(world, prbf, capped, start, heading, rng, learn=True)[0]
+    def run(learner, start, heading, rng):
+        return reference.run_episode(world, learner.prbf, capped, start, heading, rng, learn=True)[0]
 
     rates = []
     for k in range(repeats):
@@ -126,18 +128,18 @@ def learning_step_seconds(
     config = Config(grid_spacing=spacing, sigma=spacing)
     prbf = PRBF.for_world(world, config, np.random.default_rng(0))
     assert prbf.shape[1] == n_side
-    prm = robot.params(world, config)
+    sim = Simulation(world, config, prbf)
     rng = np.random.default_rng(1)
     if random_positions:
         xs = rng.uniform(xmin + 0.3, xmax - 0.3, n_steps)
         ys = rng.uniform(ymin + 0.3, ymax - 0.3, n_steps)
     else:
         xs, ys = walk(world, n_steps, Config().step_length, rng)
-    kernels.time_learning_steps(xs[:10], ys[:10], prbf.weights, prbf.net, prm)
+    sim.learning_steps_at(xs[:10], ys[:10])
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        kernels.time_learning_steps(xs, ys, prbf.weights, prbf.net, prm)
+        sim.learning_steps_at(xs, ys)
         times.append((time.perf_counter() - t0) / n_steps)
     return times
 

@@ -8,8 +8,6 @@ error (one line, plus the path of a full traceback log).
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import math
 import signal
@@ -21,32 +19,13 @@ from dataclasses import fields
 from pathlib import Path
 
 from . import __version__
-from .config import (
-    BYPASS_MODES,
-    DYNA_MODES,
-    FILTER_MODES,
-    INIT_MODES,
-    SPREAD_MODES,
-    UPDATE_MODES,
-    Config,
-    field_docs,
-    from_mapping,
-    load_config,
-    load_preset,
-    preset_names,
-)
+from .config import Config, field_docs, from_mapping, load_config, load_preset, preset_names
 from .errors import ConfigError, RbfnavError
+from .variants import OPTIONS
 
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
-_CHOICES = {
-    "bypass": BYPASS_MODES, "init": INIT_MODES, "candidate_filter": FILTER_MODES,
-    "update": UPDATE_MODES, "spread": SPREAD_MODES, "dyna": DYNA_MODES,
-}  # fmt: skip
-EPISODE_COLUMNS = (
-    "episode", "start_x", "start_y", "steps", "path_length", "success", "learning_steps",
-    "reflexes", "bypasses", "escapes", "start_radius",
-)  # fmt: skip
+_CHOICES = OPTIONS
 
 
 class _Parser(argparse.ArgumentParser):
@@ -224,22 +203,11 @@ def cmd_maps(args) -> int:
     return 0
 
 
-def _episodes_csv(records) -> bytes:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(EPISODE_COLUMNS)
-    for r in records:
-        row = r.as_row()
-        row["success"] = int(row["success"])
-        writer.writerow([row[c] for c in EPISODE_COLUMNS])
-    return buf.getvalue().encode()
-
-
 def _start_or_resume(args):
     """The learner to train, its output folder, the total episodes planned, and the map's name."""
     from .learner import TDLearner
     from .maps import load_map
-    from .model import load_model
+    from .training import load_checkpoint
 
     if args.resume is not None:
         given = [f"--{f.name.replace('_', '-')}" for f in fields(Config) if f.name not in _SPECIAL
@@ -248,21 +216,10 @@ def _start_or_resume(args):
             raise ConfigError("--resume continues a run as it was: give no MAP, --config, --target "
                               "or parameters", source="command line")  # fmt: skip
         out = args.out or args.resume
-        model = load_model(args.resume / "checkpoint.npz")
-        state = model.meta.get("training")
-        if not isinstance(state, dict):
-            raise ConfigError(
-                "not a checkpoint (no training state)", source=str(args.resume / "checkpoint.npz")
-            )
-        try:
-            learner = TDLearner.resume(model.world, model.config, model.prbf, state)
-        except (KeyError, TypeError, ValueError, IndexError) as exc:
-            raise ConfigError(
-                f"corrupt checkpoint: {exc}", source=str(args.resume / "checkpoint.npz")
-            ) from None
-        done = learner.episodes_done
-        planned = done + args.episodes if args.episodes is not None else max(state["planned"], done)
-        return learner, out, planned, model.meta.get("map", model.world.name)
+        learner, planned, meta = load_checkpoint(args.resume / "checkpoint.npz")
+        if args.episodes is not None:
+            planned = learner.episodes_done + args.episodes
+        return learner, out, planned, meta.get("map", learner.world.name)
     if args.map is None or args.out is None:
         raise ConfigError("give a MAP and --out (or --resume DIR)", source="command line")
     config = _config_from_args(args)
@@ -274,7 +231,8 @@ def _start_or_resume(args):
 
 
 def cmd_train(args) -> int:
-    from .model import Model, atomic_write, save_model
+    from .model import Model, save_model
+    from .training import save_checkpoint, write_episodes
 
     if args.episodes is not None:
         _positive(args.episodes, "--episodes")
@@ -283,18 +241,10 @@ def cmd_train(args) -> int:
     learner, out, planned, map_name = _start_or_resume(args)
     out.mkdir(parents=True, exist_ok=True)
 
-    def meta(training: bool) -> dict:
-        m = {"episodes": learner.episodes_done, "seed": learner.seed, "map": map_name,
-             "rbfnav": __version__}  # fmt: skip
-        if training:
-            m["training"] = {**learner.training_state(), "planned": planned}
-        return m
-
     def checkpoint() -> None:
-        save_model(
-            Model(learner.world, learner.config, learner.prbf, meta(True)), out / "checkpoint.npz"
-        )
-        atomic_write(out / "episodes.csv", lambda f: f.write(_episodes_csv(learner.history)))
+        save_checkpoint(learner, out / "checkpoint.npz", planned=planned,
+                        meta={"map": map_name, "rbfnav": __version__})  # fmt: skip
+        write_episodes(out / "episodes.csv", learner.history)
 
     stop: list[int] = []
     previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.append(signum))
@@ -315,7 +265,9 @@ def cmd_train(args) -> int:
         print(f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "
               f"resume with: rbfnav train --resume {out}", file=sys.stderr)  # fmt: skip
         return 130
-    save_model(Model(learner.world, learner.config, learner.prbf, meta(False)), out / "model.npz")
+    meta = {"episodes": learner.episodes_done, "seed": learner.seed, "map": map_name,
+            "rbfnav": __version__}  # fmt: skip
+    save_model(Model(learner.world, learner.config, learner.prbf, meta), out / "model.npz")
     if not args.quiet:
         records = learner.history[first:]
         wins = sum(r.success for r in records)
@@ -328,7 +280,8 @@ def cmd_train(args) -> int:
 
 def cmd_evaluate(args) -> int:
     from .evaluation import evaluate
-    from .model import atomic_write, load_model
+    from .io import atomic_write
+    from .model import load_model
 
     _positive(args.starts, "--starts")
     if args.trajectories is not None:
@@ -443,7 +396,8 @@ def cmd_ablate(args) -> int:
 
 def cmd_animate(args) -> int:
     from .experiments.replay import replay_training
-    from .model import atomic_write, load_model
+    from .io import atomic_write
+    from .model import load_model
     from .plotting import learning_animation
 
     _positive(args.every, "--every")

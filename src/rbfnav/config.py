@@ -21,14 +21,8 @@ from typing import Any
 
 import yaml
 
+from . import variants
 from .errors import ConfigError
-
-INIT_MODES = ("target", "constant", "random")
-BYPASS_MODES = ("off", "random", "fixed")
-FILTER_MODES = ("off", "ring")
-UPDATE_MODES = ("td", "lookahead")
-SPREAD_MODES = ("nearest", "phi")
-DYNA_MODES = ("off", "sweep")
 
 
 @dataclass(frozen=True)
@@ -209,25 +203,13 @@ def validate(config: Config, source: str = "config") -> Config:
            f"is a magnitude and must be >= 0, got {c.negative_reward}", source)  # fmt: skip
     _check(c.stuck_check >= 0, "stuck_check", f"must be >= 0, got {c.stuck_check}", source)
     _check(c.n_candidates >= 3, "n_candidates", f"must be >= 3, got {c.n_candidates}", source)
-    _check(c.candidate_filter in FILTER_MODES, "candidate_filter",
-           f"must be one of {', '.join(FILTER_MODES)}", source)  # fmt: skip
-    _check(c.update in UPDATE_MODES, "update", f"must be one of {', '.join(UPDATE_MODES)}", source)
-    _check(c.spread in SPREAD_MODES, "spread", f"must be one of {', '.join(SPREAD_MODES)}", source)
     _check(c.ring_margin >= 0, "ring_margin", f"must be >= 0, got {c.ring_margin}", source)
     _check(c.replay_sweeps >= 0, "replay_sweeps", f"must be >= 0, got {c.replay_sweeps}", source)
     _check(c.replay_memory >= 1, "replay_memory", f"must be >= 1, got {c.replay_memory}", source)
     _check(c.start_offers >= 1, "start_offers", f"must be >= 1, got {c.start_offers}", source)
     _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
     _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
-    _check(c.dyna in DYNA_MODES, "dyna", f"must be one of {', '.join(DYNA_MODES)}", source)
     _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
-    _check(c.dyna == "off" or c.candidate_filter == "ring", "dyna",
-           "Dyna planning needs candidate_filter='ring' (its model comes from the ring sensors)",
-           source)  # fmt: skip
-    _check(c.replay_sweeps == 0 or c.update == "lookahead", "replay_sweeps",
-           "replay needs update='lookahead' (it replays lookahead backups)", source)  # fmt: skip
-    _check(c.init in INIT_MODES, "init", f"must be one of {', '.join(INIT_MODES)}", source)
-    _check(c.bypass in BYPASS_MODES, "bypass", f"must be one of {', '.join(BYPASS_MODES)}", source)
     _check(c.bypass_max_steps >= c.bypass_min_steps, "bypass_max_steps",
            f"must be >= bypass_min_steps ({c.bypass_min_steps})", source)  # fmt: skip
     _check(c.sensor_range >= c.speed, "sensor_range",
@@ -236,6 +218,7 @@ def validate(config: Config, source: str = "config") -> Config:
     if c.gradual_r0 is not None:
         _check(c.gradual_r0 > 0, "gradual_r0", f"must be > 0, got {c.gradual_r0}", source)
     _check(c.gradual_dr >= 0, "gradual_dr", f"must be >= 0, got {c.gradual_dr}", source)
+    variants.check(c, source)  # the option values and the combinations of the variant table
     _check(c.sigma <= 20 * c.grid_spacing and c.sigma >= 0.05 * c.grid_spacing, "sigma",
            "must lie within [0.05, 20] x grid_spacing, or the network degenerates", source)  # fmt: skip
     return c

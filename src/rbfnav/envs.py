@@ -13,10 +13,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from . import kernels, robot
 from .config import Config, from_mapping
 from .maps import load_map
-from .prbf import PRBF
+from .sim import Simulation
 from .starts import FreeSpace
 from .world import World
 
@@ -95,24 +94,15 @@ class NavigationEnv(gym.Env):
         self.observation_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
         self._free = FreeSpace(self.world, self.config.robot_radius)
         self._free.mask  # noqa: B018 - fail early if the target cannot be reached
-        self._prm = robot.params(self.world, self.config)
-        self._geo = robot.geometry(self.world, self.config)
-        self._cap = robot.step_cap(self.world, self.config)
-        self._path = np.zeros((self._cap + 1, 2))
-        # The agent chooses every heading: the loop stops whenever a learning step is due, so this
-        # network (which the kernel's signature needs) is never consulted or changed.
-        self._prbf = PRBF.for_world(self.world, self.config, np.random.default_rng(0))
-        self._scratch = np.empty((3, 2 * self._prbf.window + 1))
-        self._near = kernels.gather_buffer(self._geo)
-        self._counters = np.zeros(4, dtype=np.int64)
-        self._memory = kernels.new_memory(0, self.config.n_candidates)
-        self._state: np.ndarray | None = None
+        # The agent chooses every heading, so the simulation needs no value function.
+        self._sim = Simulation(self.world, self.config)
+        self._started = False
         self._figure = None
 
     # --- the task ----------------------------------------------------------------
     def _obs(self) -> np.ndarray:
         xmin, ymin, xmax, ymax = self.world.bounds
-        x, y = self._state[kernels.S_X], self._state[kernels.S_Y]
+        x, y = self._sim.position
         diag = math.hypot(xmax - xmin, ymax - ymin)
         tx, ty = self.world.target
         obs = [2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1,
@@ -138,46 +128,47 @@ class NavigationEnv(gym.Env):
         else:
             start = self._free.sample(self.np_random, float(options.get("start_radius", math.inf)))
         heading = 2.0 * math.pi * self.np_random.random()
-        self._state = kernels.new_state(start[0], start[1], heading, self._prm)
-        self._counters[:] = 0
-        self._path[0] = start
+        self._sim.begin(start, heading)
+        self._started = True
         if self.render_mode == "human":
             self.render()
         return self._obs(), {"steps": 0}
 
     def step(self, action):
-        if self._state is None:
+        if not self._started:
             raise RuntimeError("call reset() before step()")
-        st = self._state
-        st[kernels.S_PSI] = self._heading(action)
-        st[kernels.S_SINCE] = 0  # the agent's choice is this learning step
-        st[kernels.S_PENALISED] = 0.0
-        steps_before = int(st[kernels.S_STEPS])
-        outcome = kernels.advance(
-            st, self._counters, self._prbf.weights, self._prbf.net, self._geo, self._prm, False,
-            self.np_random, self._path, self._scratch, self._near, self._memory, True,
-        )  # fmt: skip
-        reward = self.config.reward if outcome == kernels.REACHED else 0.0
-        if st[kernels.S_PENALISED]:
+        sim = self._sim
+        drive = sim.drive(self._heading(action), self.np_random)
+        reward = self.config.reward if drive.reached else 0.0
+        if drive.sensed_obstacle:
             reward -= self.config.negative_reward
-        terminated = outcome == kernels.REACHED
-        truncated = outcome == kernels.CAPPED and not terminated
-        info = {"steps": int(st[kernels.S_STEPS]), "sim_steps": int(st[kernels.S_STEPS]) - steps_before,
-                "path_length": float(st[kernels.S_LENGTH])}  # fmt: skip
+        terminated = drive.reached
+        truncated = drive.capped and not terminated
+        info = {"steps": sim.steps, "sim_steps": drive.sim_steps, "path_length": sim.path_length}
         if self.render_mode == "human":
             self.render()
         return self._obs(), float(reward), bool(terminated), bool(truncated), info
 
+    @property
+    def position(self) -> tuple[float, float]:
+        """The robot's (x, y) now (after :meth:`reset`)."""
+        return self._sim.position
+
+    @property
+    def path(self) -> np.ndarray:
+        """The robot's positions so far in this episode, the start first (a copy)."""
+        return self._sim.path[: self._sim.steps + 1].copy()
+
     # --- pictures ------------------------------------------------------------------
     def render(self):
-        if self.render_mode is None or self._state is None:
+        if self.render_mode is None or not self._started:
             return None
         from . import plotting
 
-        n = int(self._state[kernels.S_STEPS]) + 1
+        path = self._sim.path[: self._sim.steps + 1]
         if self.render_mode == "rgb_array":
-            return plotting.render_env_frame(self.world, self._path[:n])
-        self._figure = plotting.show_env_frame(self.world, self._path[:n], self._figure,
+            return plotting.render_env_frame(self.world, path)
+        self._figure = plotting.show_env_frame(self.world, path, self._figure,
                                                1.0 / self.metadata["render_fps"])  # fmt: skip
         return None
 

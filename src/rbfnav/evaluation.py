@@ -18,9 +18,8 @@ import skfmm
 from tqdm.auto import tqdm
 
 from .config import Config
-from .learner import simulate
 from .prbf import PRBF
-from .robot import step_cap
+from .sim import Simulation
 from .starts import FreeSpace
 from .world import World
 
@@ -179,7 +178,7 @@ def evaluate(
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed)
     geo = geodesic(world)
-    buf = np.empty((step_cap(world, config) + 1, 2))
+    sim = Simulation(world, config, prbf)
     rollouts, paths = [], []
     failures = slow = 0
     for k, start in enumerate(
@@ -187,9 +186,8 @@ def evaluate(
     ):
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
-        steps, length, success, _, path = simulate(
-            world, prbf, config, start, heading, rng, learn=False, path=buf
-        )
+        run = sim.episode(start, heading, rng, learn=False)
+        steps, length, success, path = run.steps, run.path_length, run.success, run.path
         g = geo(*start)
         ratio = length / g if success and g > 0 else math.nan
         clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan

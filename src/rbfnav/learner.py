@@ -15,9 +15,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from tqdm.auto import tqdm
 
-from . import kernels, robot
 from .config import Config, validate
 from .prbf import PRBF
+from .sim import Simulation
 from .starts import FreeSpace, Novelty, sampler
 from .world import World
 
@@ -48,34 +48,6 @@ class Episode:
         return asdict(self)
 
 
-def simulate(
-    world: World,
-    prbf: PRBF,
-    config: Config,
-    start: tuple[float, float],
-    heading: float,
-    rng: np.random.Generator,
-    *,
-    learn: bool,
-    path: np.ndarray | None = None,
-    memory: kernels.Memory | None = None,
-) -> tuple[int, float, bool, np.ndarray, np.ndarray]:
-    """Run one episode in the compiled kernel; returns steps, length, success, counters and the path.
-
-    ``memory`` receives the learning steps for replay (see :func:`rbfnav.kernels.new_memory`).
-    """
-    cap = robot.step_cap(world, config)
-    if path is None or path.shape[0] < cap + 1:
-        path = np.empty((cap + 1, 2))
-    if memory is None:
-        memory = kernels.new_memory(0, config.n_candidates)
-    steps, length, success, counters = kernels.run_episode(
-        float(start[0]), float(start[1]), float(heading), prbf.weights, prbf.net,
-        robot.geometry(world, config), robot.params(world, config), learn, rng, path, memory,
-    )  # fmt: skip
-    return int(steps), float(length), bool(success), counters, path[: steps + 1]
-
-
 class TDLearner:
     """The paper's learner: a PRBF value function trained by TD (eq. 6) while the robot steers greedily.
 
@@ -95,22 +67,10 @@ class TDLearner:
         self.starts = sampler(world, self.config, self.free)
         self.episodes_done = 0
         self.history: list[Episode] = []
-        self._path = np.empty((robot.step_cap(world, self.config) + 1, 2))
-        c = self.config
-        self._prm = robot.params(world, c)  # the kernel's parameters, for replay and planning
         #: Where training has been, when starts are chosen for novelty (exploring starts).
-        self.novelty = Novelty(world) if c.start_offers > 1 else None
-        evidence = None
-        if c.dyna != "off":
-            xmin, ymin, xmax, ymax = world.bounds
-            nx = math.ceil((xmax - xmin) / c.memory_cell)
-            ny = math.ceil((ymax - ymin) / c.memory_cell)
-            evidence = (xmin, ymin, c.memory_cell, nx, ny)
-        #: The learning steps remembered for replay and the obstacle memory of Dyna planning
-        #: (both empty unless those options are on).
-        self.memory = kernels.new_memory(
-            c.replay_memory if c.replay_sweeps else 0, c.n_candidates, evidence
-        )
+        self.novelty = Novelty(world) if self.config.start_offers > 1 else None
+        #: The robot, its value function and its memory in the compiled core.
+        self.sim = Simulation(world, self.config, self.prbf, remember=True)
 
     def episode(
         self, start: tuple[float, float] | None = None, *, learn: bool = True
@@ -125,43 +85,29 @@ class TDLearner:
             else:
                 start = self.starts(k, self.rng)
         heading = 2.0 * math.pi * self.rng.random()
-        steps, length, success, c, path = simulate(
-            self.world, self.prbf, self.config, start, heading, self.rng,
-            learn=learn, path=self._path, memory=self.memory,
-        )  # fmt: skip
-        if learn and self.novelty is not None:
-            self.novelty.visit(path)
-        if learn and self.config.replay_sweeps:
-            kernels.replay(
-                self.prbf.weights, self.prbf.net, self._prm, self.memory, self.config.replay_sweeps,
-            )  # fmt: skip
-        if learn and self.config.dyna != "off":
-            kernels.plan(self.prbf.weights, self.prbf.net, self._prm, self.memory)
+        run = self.sim.episode(start, heading, self.rng, learn=learn)
+        if learn:
+            if self.novelty is not None:
+                self.novelty.visit(run.path)
+            self.sim.after_episode()
         record = Episode(
-            k, float(start[0]), float(start[1]), steps, length, success,
-            int(c[0]), int(c[1]), int(c[2]), int(c[3]), radius,
+            k, float(start[0]), float(start[1]), run.steps, run.path_length, run.success,
+            run.learning_steps, run.reflexes, run.bypasses, run.escapes, radius,
         )  # fmt: skip
         if learn:
             self.episodes_done += 1
             self.history.append(record)
-        return record, path.copy()
+        return record, run.path.copy()
 
     def training_state(self) -> dict:
         """Everything beyond the weights that resuming needs: generator state, count, records, memory."""
-        m = self.memory
-        kept = min(int(m.count[0]), m.xy.shape[0])  # replayable steps held (a ring buffer)
+        visited = [] if self.novelty is None else np.flatnonzero(self.novelty.visited).tolist()
         return {
             "seed": self.seed,
             "episodes_done": self.episodes_done,
             "rng_state": self.rng.bit_generator.state,
             "history": [r.as_row() for r in self.history],
-            "memory": {
-                "evidence": np.flatnonzero(m.evidence).tolist(),
-                "count": int(m.count[0]),
-                "xy": m.xy[:kept].tolist(),
-                "free": m.free[:kept].tolist(),
-                "visited": [] if self.novelty is None else np.flatnonzero(self.novelty.visited).tolist(),
-            },
+            "memory": {**self.sim.memory_state(), "visited": visited},
         }
 
     @classmethod
@@ -171,20 +117,13 @@ class TDLearner:
         if prbf.weights.shape != learner.prbf.weights.shape:
             raise ValueError("the weights do not fit this map and configuration")
         learner.prbf = prbf
+        learner.sim = Simulation(world, learner.config, prbf, remember=True)
         learner.rng.bit_generator.state = state["rng_state"]
         learner.episodes_done = int(state["episodes_done"])
         learner.history = [Episode(**row) for row in state["history"]]
         memory = state.get("memory")
         if memory is not None:
-            m = learner.memory
-            m.evidence.reshape(-1)[np.asarray(memory["evidence"], dtype=np.int64)] = 1
-            n = len(memory["xy"])
-            if n > m.xy.shape[0]:
-                raise ValueError("the remembered steps do not fit this configuration")
-            if n:
-                m.xy[:n] = np.asarray(memory["xy"], dtype=np.float64)
-                m.free[:n] = np.asarray(memory["free"], dtype=np.uint8)
-            m.count[0] = int(memory["count"])
+            learner.sim.load_memory_state(memory)
             if learner.novelty is not None:
                 learner.novelty.visited.reshape(-1)[np.asarray(memory["visited"], dtype=np.int64)] = True
         if len(learner.history) != learner.episodes_done:

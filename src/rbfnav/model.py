@@ -7,8 +7,6 @@ never runs code. It carries a format version.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +16,7 @@ import numpy as np
 
 from .config import Config, from_mapping
 from .errors import ModelError, RbfnavError
+from .io import atomic_write
 from .prbf import PRBF
 from .world import World
 
@@ -33,28 +32,6 @@ class Model:
     config: Config
     prbf: PRBF
     meta: dict[str, Any] = field(default_factory=dict)
-
-
-def atomic_write(path: str | Path, write) -> None:
-    """Write a file through ``write(file_object)`` to a temporary name, then rename it into place."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def save_model(model: Model, path: str | Path) -> None:

@@ -16,7 +16,8 @@ import numpy as np
 from matplotlib import patches
 from matplotlib.figure import Figure
 
-from .model import Model, atomic_write
+from .io import atomic_write
+from .model import Model
 from .world import Circle, Polygon, Rectangle, World
 
 OBSTACLE_COLOR = "0.35"

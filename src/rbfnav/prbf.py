@@ -4,7 +4,7 @@
 
 The centres c_p are fixed: a uniform grid over the whole world plus one
 neuron at the target (section 3, Fig. 1). Only the output weights y_p are
-learned, by equation (6) in :mod:`rbfnav.kernels`.
+learned, by equation (6) in :mod:`rbfnav.core.value`.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from . import kernels
+from . import sim
 from .config import Config
 from .errors import ConfigError
 from .world import World
@@ -72,17 +72,10 @@ class PRBF:
         self.sigma = float(sigma)
         #: ``(x0, y0, hx, hy, nx, ny)`` of the grid part, for O(1) nearest-neuron look-ups.
         self.grid = tuple(grid)
-        x0, y0, hx, hy, nx, ny = self.grid
+        hx, hy = self.grid[2], self.grid[3]
         #: Half-width (cells) of the window V is summed over; by default the
         #: smallest that keeps the truncation below TRUNCATION_TOLERANCE.
         self.window = window_for(min(hx, hy), self.sigma) if window is None else int(window)
-        inv = 1.0 / (2.0 * self.sigma**2)
-        j = np.arange(-self.window, self.window + 1, dtype=np.float64)
-        #: The network's fixed part, as the compiled kernels take it.
-        self.net = kernels.Net(
-            self.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny),
-            self.window, np.exp(-(j * hx) ** 2 * inv), np.exp(-(j * hy) ** 2 * inv),
-        )  # fmt: skip
 
     @classmethod
     def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
@@ -111,15 +104,15 @@ class PRBF:
         shape = np.broadcast(x, y).shape
         xs = np.ascontiguousarray(np.broadcast_to(x, shape).ravel())
         ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
-        return kernels.values(xs, ys, self.weights, self.net).reshape(shape)
+        return sim.values(self, xs, ys).reshape(shape)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the neuron closest to (x, y): the one equation (6) updates."""
-        return int(kernels.nearest_neuron(x, y, self.net))
+        return sim.nearest_neuron(self, x, y)
 
     def value_full(self, x: float, y: float) -> float:
         """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
-        return float(kernels.value_full(x, y, self.weights, self.centers, self.net.inv_two_sigma2))
+        return sim.value_full(self, x, y)
 
     @property
     def shape(self) -> tuple[int, int]:

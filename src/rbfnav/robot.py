@@ -1,8 +1,7 @@
 """The robot: a round body moving at constant speed, a forward range sensor, the reflex and the bypass.
 
 The motion and the behaviours run inside the compiled episode loop
-(:func:`rbfnav.kernels.run_episode`); this module is their Python face. The
-robot model:
+(:mod:`rbfnav.core.loop`, through :class:`rbfnav.sim.Simulation`). The robot model:
 
 * **Motion.** Each simulation step t_s the centre moves ``speed`` metres along
   the heading psi, never closer to an obstacle than its ``robot_radius``.
@@ -19,16 +18,11 @@ robot model:
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
-from . import kernels
-from .config import Config
-from .world import World
-
-_BYPASS = {
-    "off": kernels.BYPASS_OFF,
-    "random": kernels.BYPASS_RANDOM,
-    "fixed": kernels.BYPASS_FIXED,
-}
+if TYPE_CHECKING:
+    from .config import Config
+    from .world import World
 
 
 def step_cap(world: World, config: Config) -> int:
@@ -37,43 +31,3 @@ def step_cap(world: World, config: Config) -> int:
         return config.max_steps
     xmin, ymin, xmax, ymax = world.bounds
     return math.ceil(10.0 * math.hypot(xmax - xmin, ymax - ymin) / config.speed)
-
-
-def params(world: World, config: Config) -> kernels.Params:
-    """The kernel's parameter tuple for ``config`` in ``world``."""
-    c = config
-    xmin, ymin, xmax, ymax = world.bounds
-    return kernels.Params(
-        speed=c.speed, robot_radius=c.robot_radius, sensor_range=c.sensor_range,
-        reflex_steps=c.reflex_steps, learning_interval=c.learning_interval,
-        n_candidates=c.n_candidates, max_steps=step_cap(world, c), reward=c.reward, eta=c.eta,
-        gamma=c.gamma, negative_reward=c.negative_reward, stuck_check=c.stuck_check,
-        stuck_threshold=c.stuck_threshold, stuck_escape_steps=c.stuck_escape_steps,
-        bypass=_BYPASS[c.bypass], bypass_steps=c.bypass_steps,
-        bypass_min_steps=c.bypass_min_steps, bypass_max_steps=c.bypass_max_steps,
-        target_x=world.target[0], target_y=world.target[1], target_radius=world.target_radius,
-        xmin=xmin, ymin=ymin, xmax=xmax, ymax=ymax,
-        ring=int(c.candidate_filter == "ring"), ring_margin=c.ring_margin,
-        lookahead=int(c.update == "lookahead"), spread=int(c.spread == "phi"),
-        ring_range=c.ring_range, dyna_every=c.dyna_every if c.dyna != "off" else 0,
-    )  # fmt: skip
-
-
-def geometry(world: World, config: Config) -> kernels.Geometry:
-    """The world's obstacles indexed for the sensor: cells as large as the farthest reading needed."""
-    _, reach = kernels.follow_reach(params(world, config))
-    return world.geometry(reach)
-
-
-def sense(world: World, config: Config, x: float, y: float, psi: float) -> float:
-    """The forward sensor: how far the body at (x, y) can move along heading psi (metres)."""
-    return float(
-        kernels.cast_disc(
-            x, y, math.cos(psi), math.sin(psi), config.robot_radius, world.segments, world.circles
-        )
-    )
-
-
-def blocked(world: World, config: Config, x: float, y: float, psi: float) -> bool:
-    """True when the sensor sees an obstacle on the way within ``sensor_range``: the reflex fires."""
-    return sense(world, config, x, y, psi) <= config.sensor_range

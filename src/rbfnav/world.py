@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 from scipy import ndimage
 
-from . import kernels
+from . import sim
 from .errors import MapError
 
 #: Fine raster cell size (metres) used for start sampling and fast marching.
@@ -130,42 +130,6 @@ def _runs(mask: np.ndarray):
     yield from zip(rows_s.tolist(), starts.tolist(), ends.tolist(), strict=True)
 
 
-def _index(segs: np.ndarray, circles: np.ndarray, bounds, cell: float) -> kernels.Geometry:
-    """Bucket every segment and circle into the cells of a uniform grid its bounding box overlaps."""
-    xmin, ymin, xmax, ymax = bounds
-    nx = max(1, math.ceil((xmax - xmin) / cell))
-    ny = max(1, math.ceil((ymax - ymin) / cell))
-    if nx * ny > MAX_RASTER_CELLS:
-        raise MapError(f"the obstacle index would need {nx * ny} cells")
-
-    def buckets(lo_x, lo_y, hi_x, hi_y):
-        i0 = np.clip(np.floor((lo_x - xmin) / cell).astype(np.int64), 0, nx - 1)
-        i1 = np.clip(np.floor((hi_x - xmin) / cell).astype(np.int64), 0, nx - 1)
-        j0 = np.clip(np.floor((lo_y - ymin) / cell).astype(np.int64), 0, ny - 1)
-        j1 = np.clip(np.floor((hi_y - ymin) / cell).astype(np.int64), 0, ny - 1)
-        cells, ids = [], []
-        for k in range(len(i0)):
-            jj, ii = np.mgrid[j0[k] : j1[k] + 1, i0[k] : i1[k] + 1]
-            cells.append((jj * nx + ii).ravel())
-            ids.append(np.full(cells[-1].size, k, dtype=np.int64))
-        cells = np.concatenate(cells) if cells else np.zeros(0, np.int64)
-        ids = np.concatenate(ids) if ids else np.zeros(0, np.int64)
-        order = np.argsort(cells, kind="stable")
-        start = np.zeros(nx * ny + 1, dtype=np.int64)
-        np.cumsum(np.bincount(cells, minlength=nx * ny), out=start[1:])
-        return start, np.ascontiguousarray(ids[order])
-
-    s_lo_x, s_hi_x = np.minimum(segs[:, 0], segs[:, 2]), np.maximum(segs[:, 0], segs[:, 2])
-    s_lo_y, s_hi_y = np.minimum(segs[:, 1], segs[:, 3]), np.maximum(segs[:, 1], segs[:, 3])
-    seg_start, seg_ids = buckets(s_lo_x, s_lo_y, s_hi_x, s_hi_y)
-    cx, cy, r = circles[:, 0], circles[:, 1], circles[:, 2]
-    circ_start, circ_ids = buckets(cx - r, cy - r, cx + r, cy + r)
-    return kernels.Geometry(
-        segs, circles, seg_start, seg_ids, circ_start, circ_ids, float(xmin), float(ymin),
-        float(cell), int(nx), int(ny),
-    )  # fmt: skip
-
-
 def _ring_segments(points: list[tuple[float, float]]) -> np.ndarray:
     p = np.asarray(points, dtype=np.float64)
     q = np.roll(p, -1, axis=0)
@@ -273,13 +237,6 @@ class World:
         rows = [(*ob.center, ob.radius) for ob in self.obstacles if isinstance(ob, Circle)]
         return np.array(rows, dtype=np.float64).reshape(-1, 3)
 
-    def geometry(self, cell: float) -> kernels.Geometry:
-        """The segments and circles with a uniform-grid index of cell size ``cell`` (cached)."""
-        cache = self.__dict__.setdefault("_geometry", {})
-        if cell not in cache:
-            cache[cell] = _index(self.segments, self.circles, self.bounds, cell)
-        return cache[cell]
-
     @cached_property
     def _shapes(self) -> shapely.Geometry | None:
         polys = [ob.geometry() for ob in self.obstacles if not isinstance(ob, Circle)]
@@ -303,7 +260,7 @@ class World:
         """Distance from each point to the nearest obstacle surface or wall (0 inside obstacles)."""
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
-        d = kernels.clearance_many(x, y, self.segments, self.circles)
+        d = sim.clearance(self.segments, self.circles, x, y)
         d[self.occupied(x, y)] = 0.0
         return d
 

@@ -28,7 +28,7 @@ import numpy as np
 from ..config import Config, from_mapping, load_preset
 from ..errors import ConfigError
 from ..evaluation import eval_starts, evaluate
-from ..model import atomic_write
+from ..io import atomic_write
 from ..world import World
 from .backends import run_jobs
 from .protocol import Criterion, finite_median, run_to_criterion, summarise

@@ -43,9 +43,9 @@ from tqdm.auto import tqdm
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
 from ..evaluation import eval_starts, evaluate, geodesic
+from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
-from ..model import atomic_write
 from ..world import World
 from .protocol import Criterion, check, finite_median, summarise
 

@@ -19,10 +19,12 @@ import numpy as np
 
 from ..config import Config
 from ..errors import ConfigError
-from ..learner import TDLearner, simulate
+from ..io import atomic_write
+from ..learner import TDLearner
 from ..maps import load_map
-from ..model import Model, atomic_write
+from ..model import Model
 from ..prbf import PRBF
+from ..sim import Simulation
 from .backends import run_jobs
 from .protocol import Criterion, run_to_criterion, summarise
 
@@ -98,10 +100,8 @@ def _run_job(job: dict) -> dict:
 
 def _greedy(learner: TDLearner, start, seed: int = 0) -> dict:
     rng = np.random.default_rng(seed)
-    steps, _, success, _, path = simulate(
-        learner.world, learner.prbf, learner.config, start, 0.0, rng, learn=False
-    )
-    return {"path": path.copy(), "success": success, "steps": steps}
+    run = Simulation(learner.world, learner.config, learner.prbf).episode(start, 0.0, rng, learn=False)
+    return {"path": run.path.copy(), "success": run.success, "steps": run.steps}
 
 
 def _illustrate(job: dict) -> dict:

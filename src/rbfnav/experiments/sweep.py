@@ -33,9 +33,9 @@ from scipy import stats
 from ..config import from_mapping
 from ..errors import ConfigError
 from ..evaluation import evaluate
+from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import load_map
-from ..model import atomic_write
 from ..world import World
 from .backends import run_jobs
 

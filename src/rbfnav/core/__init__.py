@@ -1,0 +1,69 @@
+"""The compiled core: the only package that imports numba, reached only through :mod:`rbfnav.sim`.
+
+It is split along the seams that variants need, one module each:
+
+* :mod:`.value`: V(x) of the PRBF network and equation (6) (and how a target spreads);
+* :mod:`.policy`: the greedy search over candidates on the circle (Fig. 2);
+* :mod:`.sensors`: range sensors (exact swept-disc geometry) and the ring of sensors;
+* :mod:`.behaviours`: the reflex and the bypass (sections 3 and 4.2);
+* :mod:`.learning`: the learning step (section 3, points 1-4) and its variants;
+* :mod:`.planning`: Dyna planning and replay on the robot's own model;
+* :mod:`.loop`: the episode's simulation steps.
+
+Each seam dispatches on an integer code of :class:`.structs.Variant`, resolved
+once by the Simulation: numba cannot cache a function that takes another
+compiled function as an argument (a new compile in every process, measured
+in docs/architecture.md), and the integer switch costs one predictable
+branch.
+
+Every kernel is compiled ahead of use and cached on disk. Numba's cache
+checks only the source file of the function it caches, not the files of the
+functions it calls, so :func:`_refresh_cache` drops the whole core's cache
+when any of its sources changed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+from numba import njit
+
+#: numpy's error model drops Python's division-by-zero checks from the hot loop (no
+#: division here can be by zero).
+jit = njit(cache=True, error_model="numpy")
+
+_HERE = Path(__file__).resolve().parent
+_STAMP = "rbfnav-core-sources.sha256"
+
+
+def _cache_dirs() -> list[Path]:
+    """Where numba keeps this package's cache: beside the sources, or under NUMBA_CACHE_DIR."""
+    dirs = [_HERE / "__pycache__"]
+    root = os.environ.get("NUMBA_CACHE_DIR")
+    if root:
+        dirs.append(Path(root) / str(_HERE).lstrip(os.sep))
+    return dirs
+
+
+def _refresh_cache() -> None:
+    """Drop the cached kernels of this package when any of its sources changed since they were built."""
+    digest = hashlib.sha256()
+    for source in sorted(_HERE.glob("*.py")):
+        digest.update(source.name.encode() + b"\0" + source.read_bytes())
+    stamp = digest.hexdigest()
+    for folder in _cache_dirs():
+        marker = folder / _STAMP
+        try:
+            if marker.is_file() and marker.read_text() == stamp:
+                continue
+            for cached in [*folder.glob("*.nbi"), *folder.glob("*.nbc")]:
+                cached.unlink(missing_ok=True)
+            folder.mkdir(parents=True, exist_ok=True)
+            marker.write_text(stamp)
+        except OSError:  # a read-only install: numba then caches elsewhere or not at all
+            continue
+
+
+_refresh_cache()

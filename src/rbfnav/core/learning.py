@@ -1,0 +1,115 @@
+"""The learning step t: points 1-4 of section 3, and the variants beyond the paper.
+
+A learning step at x_t chooses the next heading greedily and updates the value
+function. The seam here is the learning step itself (:func:`learning_step`):
+
+* ``STEP_PAPER``: equation (6) for the previous state's neuron, bootstrapped
+  from V(x_t), then the greedy search over every candidate (the paper).
+* ``STEP_SENSED_TD``: the sensors mark the free candidates, the greedy
+  search scores them by their backup, then equation (6) for the previous
+  state's neuron.
+* ``STEP_LOOKAHEAD``: the sensors mark the free candidates, and V(x_t)
+  itself moves towards the best candidate's backed-up value (a one-step
+  Bellman backup, LRTA*-like); the step is remembered for replay.
+
+When no candidate is free, the sensed steps fall back to the paper's step
+(the reflex then turns the robot).
+"""
+
+from __future__ import annotations
+
+from . import jit
+from .policy import SCORE_BACKUP, SCORE_VALUE, best_candidate
+from .sensors import sense
+from .value import eq6, move_towards, nearest_neuron, value_into
+
+# Parts of the learning-step seam (see :func:`learning_step`).
+STEP_PAPER, STEP_SENSED_TD, STEP_LOOKAHEAD = 0, 1, 2
+PARTS = {"paper": STEP_PAPER, "sensed-td": STEP_SENSED_TD, "lookahead": STEP_LOOKAHEAD}
+
+
+@jit
+def learning_step(x, y, psi, learn, prev_k, reward, kit):
+    """The learning-step seam: one learning step at (x, y); returns (heading, neuron for the next
+    update, or -1).
+
+    ``prev_k`` < 0 means there is no previous state (the episode's first
+    step); ``reward`` is r_{t-1}, the reinforcement of the interval that just
+    ended. With ``learn`` False the step only chooses the heading: the greedy
+    policy.
+    """
+    code = kit.variant.step
+    if code == STEP_PAPER:
+        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+    if code == STEP_SENSED_TD:
+        return sensed_td_step(x, y, psi, learn, prev_k, reward, kit)
+    return lookahead_step(x, y, psi, learn, prev_k, reward, kit)
+
+
+@jit
+def td_previous(x, y, prev_k, reward, kit):
+    """Equation (6) for the previous learning-step state's neuron, bootstrapped from V at (x, y)."""
+    if prev_k >= 0:
+        v = value_into(x, y, kit.weights, kit.net, kit.scratch)
+        eq6(kit.weights, prev_k, reward + kit.prm.gamma * v, kit.prm.eta)
+
+
+@jit
+def paper_step(x, y, psi, learn, prev_k, reward, kit):
+    """Points 3 and 1 of section 3: eq. (6) for the previous state, then the greedy heading."""
+    if learn:
+        td_previous(x, y, prev_k, reward, kit)
+    a, _, _ = best_candidate(x, y, psi, kit, kit.open_ring, SCORE_VALUE)
+    return a, nearest_neuron(x, y, kit.net)
+
+
+@jit
+def sensed_td_step(x, y, psi, learn, prev_k, reward, kit):
+    """The greedy search over the sensed-free candidates by their backup, then eq. (6)."""
+    free = kit.memory.work
+    sense(x, y, psi, kit, free, learn)
+    a, _, found = best_candidate(x, y, psi, kit, free, SCORE_BACKUP)
+    if not found:
+        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+    if learn:
+        td_previous(x, y, prev_k, reward, kit)
+    return a, nearest_neuron(x, y, kit.net)
+
+
+@jit
+def lookahead_step(x, y, psi, learn, prev_k, reward, kit):
+    """The one-step backup at the current state: V(x) <- best backup (plus the step's reinforcement)."""
+    free = kit.memory.work
+    sense(x, y, psi, kit, free, learn)
+    a, q, found = best_candidate(x, y, psi, kit, free, SCORE_BACKUP)
+    if not found:
+        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+    if learn:
+        move_towards(x, y, q + reward, kit)
+        remember(x, y, psi, free, kit.memory, kit.prm.n_candidates)
+    return a, -1
+
+
+@jit
+def remember(x, y, psi, free, memory, n_candidates):
+    """Record a learning step and its sensor reading in the replay ring buffer (if it has room)."""
+    cap = memory.xy.shape[0]
+    if cap > 0:
+        i = memory.count[0] % cap
+        memory.xy[i, 0] = x
+        memory.xy[i, 1] = y
+        memory.xy[i, 2] = psi
+        for k in range(n_candidates):
+            memory.free[i, k] = free[k]
+        memory.count[0] += 1
+
+
+@jit
+def learning_steps_at(xs, ys, kit):
+    """A learning step at each (xs[i], ys[i]), each updating the last one's neuron; returns the
+    last heading (``rbfnav bench`` times it)."""
+    psi = 0.0
+    k = 0
+    for i in range(xs.shape[0]):
+        psi, k = learning_step(xs[i], ys[i], psi, True, k, 0.0, kit)
+    return psi

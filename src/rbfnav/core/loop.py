@@ -1,0 +1,165 @@
+"""The loop of an episode: simulation steps t_s, with a learning step every tenth (section 3).
+
+Every simulation step the robot reads its forward sensor; an obstacle on its
+way within ``sensor_range`` stops it and starts the contact behaviour (the
+reflex or the bypass). Every ``learning_interval`` undisturbed steps comes a
+learning step (:func:`rbfnav.core.learning.learning_step`), then the
+within-episode hook. The stuck check of section 4.1 and the target test end
+the loop's body. All randomness comes from the ``numpy.random.Generator``
+passed in, so a seeded generator gives the same episode bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import jit
+from .behaviours import BYPASS, ESCAPE, NORMAL, follow_heading, follow_reach, on_obstacle
+from .learning import learning_step
+from .planning import within_episode
+from .sensors import cast_gathered, gather
+from .value import eq6
+
+#: Gap (metres) kept between the robot's body and an obstacle after a clipped move.
+CONTACT_GAP = 1e-9
+
+# Slots of the episode state array used by :func:`advance`.
+S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
+S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS = 8, 9, 10, 11, 12
+STATE_SIZE = 13
+# What stopped :func:`advance`.
+DUE, REACHED, CAPPED = 0, 1, 2
+
+
+@jit
+def new_state(x, y, psi, prm):
+    """The state of an episode starting at (x, y) with heading psi; a learning step comes first."""
+    st = np.zeros(STATE_SIZE)
+    st[S_X] = x
+    st[S_Y] = y
+    st[S_PSI] = psi
+    st[S_MODE] = NORMAL
+    st[S_SIDE] = 1.0
+    st[S_SINCE] = prm.learning_interval
+    st[S_PREV_K] = -1.0
+    st[S_REF_X] = x
+    st[S_REF_Y] = y
+    return st
+
+
+@jit
+def advance(st, counters, kit, learn, rng, path, stop_when_due):
+    """Run simulation steps from state ``st`` until the target, the step cap or, with
+    ``stop_when_due``, the moment the next learning step is due; returns REACHED, CAPPED or DUE.
+
+    ``path`` receives the position after every simulation step (row = step
+    count). ``st`` and ``counters`` ([learning steps, reflexes, bypasses,
+    stuck escapes]) are updated in place, so a caller can stop and go on.
+    """
+    prm = kit.prm
+    geo = kit.geo
+    near = kit.near
+    x = st[S_X]
+    y = st[S_Y]
+    psi = st[S_PSI]
+    mode = int(st[S_MODE])
+    remaining = int(st[S_REMAINING])
+    side = st[S_SIDE]
+    since = int(st[S_SINCE])
+    prev_k = int(st[S_PREV_K])
+    penalised = st[S_PENALISED] != 0.0
+    ref_x = st[S_REF_X]
+    ref_y = st[S_REF_Y]
+    length = st[S_LENGTH]
+    step = int(st[S_STEPS])
+    rho = prm.robot_radius
+    _, reach = follow_reach(prm)
+    tr2 = prm.target_radius * prm.target_radius
+    outcome = CAPPED
+    while step < prm.max_steps:
+        if mode == NORMAL and since >= prm.learning_interval:
+            if stop_when_due:
+                outcome = DUE
+                break
+            # --- a learning step t (points 1-4 of section 3) ---
+            r = -prm.negative_reward if penalised else 0.0
+            psi, prev_k = learning_step(x, y, psi, learn, prev_k, r, kit)
+            penalised = False
+            since = 0
+            counters[0] += 1
+            within_episode(learn, counters, kit)
+            if prm.stuck_check > 0 and counters[0] % prm.stuck_check == 0:
+                # section 4.1: too little displacement since the last check -> escape
+                if math.hypot(x - ref_x, y - ref_y) < prm.stuck_threshold:
+                    mode = ESCAPE
+                    remaining = prm.stuck_escape_steps
+                    psi = 2.0 * math.pi * rng.random()
+                    counters[3] += 1
+                ref_x = x
+                ref_y = y
+
+        step += 1
+        ns, nc = gather(x, y, reach, geo, near)
+        if mode == BYPASS:
+            psi = follow_heading(x, y, psi, side, geo, prm, near, ns, nc)
+        ux = math.cos(psi)
+        uy = math.sin(psi)
+        free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+        if mode != BYPASS and free <= prm.sensor_range:
+            # an obstacle on the way: stop, then the contact behaviour
+            penalised = penalised or prm.negative_reward > 0.0
+            mode, psi, remaining, side = on_obstacle(mode, psi, remaining, side, rng, kit, counters)
+        else:
+            d = min(prm.speed, max(0.0, free - CONTACT_GAP))
+            x += d * ux
+            y += d * uy
+            length += d
+            if mode == NORMAL:
+                since += 1
+            else:
+                remaining -= 1
+                if remaining <= 0:
+                    mode = NORMAL
+                    since = prm.learning_interval  # a fresh learning step right away
+        path[step, 0] = x
+        path[step, 1] = y
+        if (x - prm.target_x) ** 2 + (y - prm.target_y) ** 2 <= tr2:
+            # point 2: the target is reached, reward r, and the episode ends
+            outcome = REACHED
+            if learn and prev_k >= 0:
+                r = prm.reward - (prm.negative_reward if penalised else 0.0)
+                eq6(kit.weights, prev_k, r, prm.eta)  # terminal: V = 0 after the target
+            break
+    st[S_X] = x
+    st[S_Y] = y
+    st[S_PSI] = psi
+    st[S_MODE] = mode
+    st[S_REMAINING] = remaining
+    st[S_SIDE] = side
+    st[S_SINCE] = since
+    st[S_PREV_K] = prev_k
+    st[S_PENALISED] = 1.0 if penalised else 0.0
+    st[S_REF_X] = ref_x
+    st[S_REF_Y] = ref_y
+    st[S_LENGTH] = length
+    st[S_STEPS] = step
+    return outcome
+
+
+@jit
+def run_episode(x, y, psi, kit, learn, rng, path, counters):
+    """One episode from (x, y) with heading psi; returns (steps, path length, success).
+
+    ``kit.weights`` change in place when ``learn``. ``path`` (``max_steps +
+    1`` rows) receives the start in row 0 and the position after every
+    simulation step; ``counters`` (zeroed here) receive [learning steps,
+    reflexes, bypasses, stuck escapes].
+    """
+    counters[:] = 0
+    st = new_state(x, y, psi, kit.prm)
+    path[0, 0] = x
+    path[0, 1] = y
+    outcome = advance(st, counters, kit, learn, rng, path, False)
+    return int(st[S_STEPS]), st[S_LENGTH], outcome == REACHED

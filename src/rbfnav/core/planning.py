@@ -1,0 +1,157 @@
+"""Planning on the robot's own model: Dyna by prioritized sweeping, and replay of remembered steps.
+
+Both run on what the robot sensed, never on the map: the obstacle memory
+(cells where a ring sensor's ray ended) and the remembered learning steps
+with their ring readings. The seam here is what runs after each learning
+step inside an episode (:func:`within_episode`); the between-episode hooks
+(:func:`plan`, :func:`replay`) are chosen by the Simulation.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+
+from . import jit
+from .policy import SCORE_BACKUP, best_candidate
+from .value import move_towards, nearest_neuron
+
+INF = math.inf
+
+# Parts of the within-episode seam (see :func:`within_episode`).
+WITHIN_NONE, WITHIN_DYNA = 0, 1
+PARTS = {"none": WITHIN_NONE, "dyna": WITHIN_DYNA}
+
+
+@jit
+def within_episode(learn, counters, kit):
+    """The within-episode seam, after each learning step (``counters[0]`` learning steps so far).
+
+    ``WITHIN_DYNA``: Dyna planning (:func:`plan`) every ``dyna_every``
+    learning steps while learning.
+    """
+    if kit.variant.within == WITHIN_DYNA and learn:
+        if counters[0] % kit.prm.dyna_every == 0:
+            plan(kit.weights, kit.net, kit.prm, kit.memory)
+
+
+@jit
+def evidence_blocked(x, y, ux, uy, step, rho, ev, g):
+    """True when a remembered obstacle point lies within rho of the move from (x, y) by ``step`` along u."""
+    ex = x + step * ux
+    ey = y + step * uy
+    i0 = max(int(math.floor((min(x, ex) - rho - g[0]) / g[2])), 0)
+    i1 = min(int(math.floor((max(x, ex) + rho - g[0]) / g[2])), ev.shape[1] - 1)
+    j0 = max(int(math.floor((min(y, ey) - rho - g[1]) / g[2])), 0)
+    j1 = min(int(math.floor((max(y, ey) + rho - g[1]) / g[2])), ev.shape[0] - 1)
+    r2 = rho * rho
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            if ev[j, i] == 0:
+                continue
+            px = g[0] + (i + 0.5) * g[2] - x
+            py = g[1] + (j + 0.5) * g[2] - y
+            s = min(step, max(0.0, px * ux + py * uy))
+            dx = px - s * ux
+            dy = py - s * uy
+            if dx * dx + dy * dy < r2:
+                return True
+    return False
+
+
+_MOVES = np.array(
+    [[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1],
+     [1, 2], [2, 1], [-1, 2], [-2, 1], [1, -2], [2, -1], [-1, -2], [-2, -1]],
+    dtype=np.int64,
+)  # fmt: skip
+
+
+@jit
+def plan(weights, net, prm, memory):
+    """Dyna planning by prioritized sweeping over the obstacle memory; returns the neurons reached.
+
+    The grid neurons form a graph whose edges are the 16 king and knight
+    moves between neighbours; an edge is cut when a remembered obstacle point
+    lies within ``robot_radius + ring_margin`` of it (unknown space counts as
+    free, as in the initial weights). Backups in order of increasing distance
+    from the target disc (Dijkstra's order, which makes every backup final)
+    give each neuron the shortest distance d_p over the graph, and its weight
+    becomes r gamma^(d_p / step length): the discounted return of the
+    remembered world. Neurons the target cannot reach get 0. The model comes
+    from the robot's own sensor readings only.
+    """
+    gnx = net.gnx
+    n = gnx * net.gny
+    step = prm.speed * prm.learning_interval
+    rho = prm.robot_radius + prm.ring_margin
+    ev = memory.evidence
+    g = memory.ev_geom
+    dist = np.full(n, INF)
+    heap = [(0.0, 0)]
+    heap.pop()
+    tr = prm.target_radius
+    for p in range(n):
+        d = math.hypot(net.centers[p, 0] - prm.target_x, net.centers[p, 1] - prm.target_y) - tr
+        if d <= 0.0:
+            dist[p] = 0.0
+            heapq.heappush(heap, (0.0, p))
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
+    if k < n and dist[k] > 0.0:
+        dist[k] = max(0.0, math.hypot(net.centers[k, 0] - prm.target_x,
+                                      net.centers[k, 1] - prm.target_y) - tr)  # fmt: skip
+        heapq.heappush(heap, (dist[k], k))
+    reached = 0
+    while len(heap) > 0:
+        d, p = heapq.heappop(heap)
+        if d > dist[p]:
+            continue
+        reached += 1
+        i = p % gnx
+        j = p // gnx
+        x = net.centers[p, 0]
+        y = net.centers[p, 1]
+        for m in range(_MOVES.shape[0]):
+            ii = i + _MOVES[m, 0]
+            jj = j + _MOVES[m, 1]
+            if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                continue
+            q = jj * gnx + ii
+            dx = net.centers[q, 0] - x
+            dy = net.centers[q, 1] - y
+            length = math.hypot(dx, dy)
+            nd = d + length
+            if nd >= dist[q]:
+                continue
+            if ev.shape[0] > 0 and evidence_blocked(x, y, dx / length, dy / length, length, rho, ev, g):
+                continue
+            dist[q] = nd
+            heapq.heappush(heap, (nd, q))
+    for p in range(n):
+        weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+    return reached
+
+
+
+
+@jit
+def replay(kit, sweeps):
+    """Replay between episodes: ``sweeps`` passes of the lookahead backup over the remembered steps.
+
+    Each pass visits the remembered learning steps newest first, so one pass
+    carries the target's value back along the last path; each backup uses
+    the ring readings remembered for that step, never the map.
+    """
+    memory = kit.memory
+    cap = memory.xy.shape[0]
+    total = memory.count[0]
+    n = min(total, cap)
+    for _ in range(sweeps):
+        for q in range(n):
+            i = (total - 1 - q) % cap
+            x = memory.xy[i, 0]
+            y = memory.xy[i, 1]
+            _, best, found = best_candidate(x, y, memory.xy[i, 2], kit, memory.free[i], SCORE_BACKUP)
+            if found:
+                move_towards(x, y, best, kit)

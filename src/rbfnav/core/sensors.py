@@ -1,0 +1,232 @@
+"""Sensors: the exact geometry behind the robot's range sensors, and the ring of sensors.
+
+A range sensor reports how far the robot's round body can move along a ray
+before touching an obstacle: a disc swept against segments (capsules) and
+circles, exactly. A uniform-grid index (:class:`~rbfnav.core.structs.Geometry`)
+gathers the obstacles near the robot first, so a reading costs what the
+neighbourhood holds, not the whole map.
+
+The seam here is what the robot senses at a learning step
+(:func:`sense`): nothing beyond its forward sensor (the paper), or a ring of
+range sensors, one per greedy candidate.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import jit
+
+INF = math.inf
+
+# Parts of the sensing seam (see :func:`sense`).
+SENSE_NONE, SENSE_RING = 0, 1
+PARTS = {"none": SENSE_NONE, "ring": SENSE_RING}
+
+@jit
+def _cast_circle(px, py, ux, uy, cx, cy, r):
+    """Distance along unit (ux, uy) from p until p is within r of c (0 if already and closing)."""
+    dx = cx - px
+    dy = cy - py
+    b = ux * dx + uy * dy
+    c = dx * dx + dy * dy - r * r
+    if c <= 0.0:
+        return 0.0 if b > 0.0 else INF
+    if b <= 0.0:
+        return INF
+    disc = b * b - c
+    if disc < 0.0:
+        return INF
+    return c / (b + math.sqrt(disc))  # = b - sqrt(disc), without cancellation
+
+
+@jit
+def _cast_segment(px, py, ux, uy, rho, ax, ay, bx, by):
+    """Distance a disc of radius rho at p travels along u before touching segment ab."""
+    best = min(_cast_circle(px, py, ux, uy, ax, ay, rho), _cast_circle(px, py, ux, uy, bx, by, rho))
+    ex = bx - ax
+    ey = by - ay
+    ll = ex * ex + ey * ey
+    if ll <= 0.0:
+        return best
+    inv = 1.0 / math.sqrt(ll)
+    nx = -ey * inv
+    ny = ex * inv
+    s0 = nx * (px - ax) + ny * (py - ay)
+    rate = nx * ux + ny * uy
+    if s0 * rate >= 0.0:  # not closing on the segment's line
+        return best
+    gap = abs(s0) - rho
+    t = 0.0 if gap <= 0.0 else gap / abs(rate)
+    hx = px + t * ux - ax
+    hy = py + t * uy - ay
+    q = (hx * ex + hy * ey) / ll
+    if 0.0 <= q <= 1.0 and t < best:
+        best = t
+    return best
+
+
+@jit
+def cast_disc(px, py, ux, uy, rho, segs, circles):
+    """Free distance for a disc of radius rho at (px, py) moving along unit (ux, uy).
+
+    This is the robot's forward range sensor and its motion limit at once:
+    exact against segments (capsules) and circles.
+    """
+    best = INF
+    for i in range(segs.shape[0]):
+        t = _cast_segment(px, py, ux, uy, rho, segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3])
+        if t < best:
+            best = t
+    for i in range(circles.shape[0]):
+        t = _cast_circle(px, py, ux, uy, circles[i, 0], circles[i, 1], circles[i, 2] + rho)
+        if t < best:
+            best = t
+    return best
+
+
+@jit
+def gather(px, py, reach, geo, near):
+    """Collect the obstacles within ``reach`` of (px, py), via the index, into ``near``.
+
+    ``near`` is a work array of shape (2, S + C + 2): row 0 holds the stamp of
+    the last gather that took each primitive (so a primitive in several cells
+    is taken once), row 1 receives the segment ids, then the circle ids.
+    Returns (number of segments, number of circles) gathered.
+    """
+    n_seg = geo.segs.shape[0]
+    stamp = near[0, n_seg + geo.circles.shape[0]] + 1.0
+    near[0, n_seg + geo.circles.shape[0]] = stamp
+    i0 = min(max(int(math.floor((px - reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    i1 = min(max(int(math.floor((px + reach - geo.x0) / geo.cell)), 0), geo.nx - 1)
+    j0 = min(max(int(math.floor((py - reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    j1 = min(max(int(math.floor((py + reach - geo.y0) / geo.cell)), 0), geo.ny - 1)
+    ns = 0
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * geo.nx + i
+            for q in range(geo.seg_start[c], geo.seg_start[c + 1]):
+                k = geo.seg_ids[q]
+                if near[0, k] != stamp:
+                    near[0, k] = stamp
+                    near[1, ns] = k
+                    ns += 1
+    nc = 0
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            c = j * geo.nx + i
+            for q in range(geo.circ_start[c], geo.circ_start[c + 1]):
+                k = geo.circ_ids[q]
+                if near[0, n_seg + k] != stamp:
+                    near[0, n_seg + k] = stamp
+                    near[1, ns + nc] = k
+                    nc += 1
+    return ns, nc
+
+
+@jit
+def cast_gathered(px, py, ux, uy, rho, geo, near, ns, nc):
+    """:func:`cast_disc` against the obstacles of the last :func:`gather` only."""
+    segs = geo.segs
+    circles = geo.circles
+    best = INF
+    for q in range(ns):
+        k = int(near[1, q])
+        t = _cast_segment(px, py, ux, uy, rho, segs[k, 0], segs[k, 1], segs[k, 2], segs[k, 3])
+        if t < best:
+            best = t
+    for q in range(nc):
+        k = int(near[1, ns + q])
+        t = _cast_circle(px, py, ux, uy, circles[k, 0], circles[k, 1], circles[k, 2] + rho)
+        if t < best:
+            best = t
+    return best
+
+
+@jit
+def gather_buffer(geo):
+    """The work array :func:`gather` needs for this geometry."""
+    return np.zeros((2, geo.segs.shape[0] + geo.circles.shape[0] + 1))
+
+
+@jit
+def clearance(px, py, segs, circles):
+    """Distance from (px, py) to the nearest segment or circle surface."""
+    best = INF
+    for i in range(segs.shape[0]):
+        ax, ay, bx, by = segs[i, 0], segs[i, 1], segs[i, 2], segs[i, 3]
+        ex = bx - ax
+        ey = by - ay
+        ll = ex * ex + ey * ey
+        q = 0.0
+        if ll > 0.0:
+            q = min(1.0, max(0.0, ((px - ax) * ex + (py - ay) * ey) / ll))
+        dx = px - (ax + q * ex)
+        dy = py - (ay + q * ey)
+        d = math.sqrt(dx * dx + dy * dy)
+        if d < best:
+            best = d
+    for i in range(circles.shape[0]):
+        d = abs(math.hypot(px - circles[i, 0], py - circles[i, 1]) - circles[i, 2])
+        if d < best:
+            best = d
+    return best
+
+
+@jit
+def clearance_many(xs, ys, segs, circles):
+    """:func:`clearance` of many points."""
+    out = np.empty(xs.shape[0])
+    for k in range(xs.shape[0]):
+        out[k] = clearance(xs[k], ys[k], segs, circles)
+    return out
+
+
+
+@jit
+def sense(x, y, psi, kit, out, record):
+    """The sensing seam: fill ``out[k]`` (1 = candidate k's way is free) for the learning step at (x, y).
+
+    ``SENSE_NONE`` (the paper) reads nothing: ``out`` keeps the all-free
+    reading it was made with. ``SENSE_RING``: :func:`ring_scan`.
+    """
+    if kit.variant.sense == SENSE_RING:
+        ring_scan(x, y, psi, kit.geo, kit.prm, kit.near, out, kit.memory, record)
+
+
+@jit
+def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
+    """The ring of range sensors: ``out[k]`` = 1 when candidate k's way is free, else 0.
+
+    Sensor k points at candidate k (heading psi + 2 pi k / K) and reports two
+    readings: how far the body, grown by ``ring_margin``, can move that way
+    (the way is free when that is at least one step length), and the range
+    along its ray to the nearest obstacle. With ``record`` and an obstacle
+    memory, a ray range below ``ring_range`` marks the cell of the point it
+    hit.
+    """
+    step = prm.speed * prm.learning_interval
+    rho = prm.robot_radius + prm.ring_margin
+    ev = memory.evidence
+    record = record and ev.shape[0] > 0
+    reach = rho + step
+    if record:
+        reach = max(reach, prm.ring_range)
+    ns, nc = gather(x, y, reach, geo, near)
+    for k in range(prm.n_candidates):
+        a = psi + 2.0 * math.pi * k / prm.n_candidates
+        ux = math.cos(a)
+        uy = math.sin(a)
+        t = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+        out[k] = 1 if t >= step else 0
+        if record:
+            r = cast_gathered(x, y, ux, uy, 0.0, geo, near, ns, nc)
+            if r < prm.ring_range:
+                g = memory.ev_geom
+                i = int(math.floor((x + r * ux - g[0]) / g[2]))
+                j = int(math.floor((y + r * uy - g[1]) / g[2]))
+                if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0]:
+                    ev[j, i] = 1
+

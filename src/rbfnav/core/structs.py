@@ -1,0 +1,160 @@
+"""The data the compiled core works on: named tuples of arrays and scalars, built by the Simulation.
+
+Numba compiles each kernel for the *types* of these tuples, so every field
+keeps one type (float64 scalars and arrays, int64 counts). Nothing here is
+compiled; :mod:`rbfnav.sim` builds them once per simulation.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Params(NamedTuple):
+    """Scalar parameters of an episode, in the kernel's units (see :class:`rbfnav.config.Config`)."""
+
+    speed: float
+    robot_radius: float
+    sensor_range: float
+    reflex_steps: int
+    learning_interval: int
+    n_candidates: int
+    max_steps: int
+    reward: float
+    eta: float
+    gamma: float
+    negative_reward: float
+    stuck_check: int
+    stuck_threshold: float
+    stuck_escape_steps: int
+    bypass_steps: int
+    bypass_min_steps: int
+    bypass_max_steps: int
+    target_x: float
+    target_y: float
+    target_radius: float
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+    ring_margin: float
+    ring_range: float
+    """Range (metres) of the ring sensors' readings that go into the obstacle memory."""
+    dyna_every: int
+    """Learning steps between Dyna plans within an episode."""
+
+
+class Variant(NamedTuple):
+    """Which part runs at each seam of the core: the integer codes of :data:`rbfnav.sim.PART_CODES`.
+
+    The Simulation resolves the configuration into these codes once
+    (:mod:`rbfnav.variants`); each seam has one switch next to its parts.
+    """
+
+    step: int
+    """The learning step (core/learning.py)."""
+    sense: int
+    """What the robot senses around it at a learning step (core/sensors.py)."""
+    spread: int
+    """How a value target moves the weights (core/value.py)."""
+    contact: int
+    """What the robot does when its forward sensor sees an obstacle (core/behaviours.py)."""
+    within: int
+    """What runs after each learning step inside an episode (core/planning.py)."""
+
+
+class Memory(NamedTuple):
+    """What the robot remembers of its learning steps, for replay (a ring buffer).
+
+    Row i of ``xy`` holds (x, y, psi) of a learning step and row i of ``free``
+    what the ring sensors reported there (1 = the candidate's way was free);
+    ``count[0]`` counts the steps ever recorded. ``work`` is the current
+    step's sensor reading. A capacity of 0 records nothing.
+
+    ``evidence`` is the obstacle memory for Dyna planning: a grid of cells
+    ``ev_geom[2]`` metres wide from (``ev_geom[0]``, ``ev_geom[1]``), where a
+    cell is 1 once a ring sensor's reading has put an obstacle point in it.
+    An empty (0 x 0) grid records nothing.
+    """
+
+    xy: np.ndarray
+    free: np.ndarray
+    count: np.ndarray
+    work: np.ndarray
+    evidence: np.ndarray
+    ev_geom: np.ndarray
+
+
+class Net(NamedTuple):
+    """The PRBF network: grid centres (row-major, x fastest) followed by the target neuron."""
+
+    centers: np.ndarray
+    inv_two_sigma2: float
+    gx0: float
+    gy0: float
+    ghx: float
+    ghy: float
+    gnx: int
+    gny: int
+    window: int
+    """Half-width m, in grid cells, of the window of neurons summed around x."""
+    qx: np.ndarray
+    """exp(-j^2 hx^2 / (2 sigma^2)) for j = -m..m."""
+    qy: np.ndarray
+    """exp(-j^2 hy^2 / (2 sigma^2)) for j = -m..m."""
+
+
+class Geometry(NamedTuple):
+    """Obstacles as segments and circles, with a uniform-grid index of which lie in which cell.
+
+    Cell ``c`` holds segments ``seg_ids[seg_start[c]:seg_start[c + 1]]`` (and
+    likewise circles): every primitive whose bounding box overlaps the cell.
+    """
+
+    segs: np.ndarray
+    circles: np.ndarray
+    seg_start: np.ndarray
+    seg_ids: np.ndarray
+    circ_start: np.ndarray
+    circ_ids: np.ndarray
+    x0: float
+    y0: float
+    cell: float
+    nx: int
+    ny: int
+
+
+class Kit(NamedTuple):
+    """Everything a kernel of an episode reads or writes, but the episode state and the generator."""
+
+    weights: np.ndarray
+    """y_p, the PRBF's output weights (changed in place by learning)."""
+    net: Net
+    geo: Geometry
+    prm: Params
+    variant: Variant
+    memory: Memory
+    scratch: np.ndarray
+    """(3, 2m + 1) work array of the value function, so that the hot loop allocates nothing."""
+    near: np.ndarray
+    """Work array of :func:`rbfnav.core.sensors.gather`."""
+    open_ring: np.ndarray
+    """(K,) ones: every candidate free, the paper's greedy search."""
+
+
+def new_memory(
+    capacity: int, n_candidates: int, evidence: tuple[float, float, float, int, int] | None = None
+) -> Memory:
+    """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
+    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory."""
+    x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
+    return Memory(
+        np.zeros((capacity, 3)),
+        np.zeros((capacity, n_candidates), dtype=np.uint8),
+        np.zeros(1, dtype=np.int64),
+        np.ones(n_candidates, dtype=np.uint8),
+        np.zeros((ny, nx), dtype=np.uint8),
+        np.array([x0, y0, cell], dtype=np.float64),
+    )

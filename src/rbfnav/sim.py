@@ -1,0 +1,364 @@
+"""The Simulation: the one seam between Python and the compiled core (:mod:`rbfnav.core`).
+
+A :class:`Simulation` is built once from a world, a configuration and
+(optionally) a value function. It owns every argument of the kernels: the
+parameters, the indexed obstacle geometry, the network, the robot's memory,
+the work buffers and the state of the episode in progress, and it resolves
+the options once into a variant (:mod:`rbfnav.variants`): which part runs at
+each seam of the core, and which hooks run between episodes. The learner,
+evaluation, the Gymnasium environment and the agent call it; none of them
+imports the compiled core.
+
+It also offers the few numeric helpers other modules need from the core:
+V at many points (:func:`values`), distances to obstacles
+(:func:`clearance`) and the obstacle index (:func:`obstacle_index`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+from . import variants
+from .config import Config, validate
+from .core import behaviours, learning, planning, sensors, value
+from .core.loop import (
+    CAPPED,
+    DUE,
+    REACHED,
+    S_LENGTH,
+    S_PENALISED,
+    S_PSI,
+    S_SINCE,
+    S_STEPS,
+    S_X,
+    S_Y,
+    advance,
+    new_state,
+    run_episode,
+)
+from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
+from .errors import MapError
+from .robot import step_cap
+
+if TYPE_CHECKING:
+    from .prbf import PRBF
+    from .world import World
+
+#: The core's code of each part, seam by seam (the names of :data:`rbfnav.variants.PARTS`).
+PART_CODES: dict[str, dict[str, int]] = {
+    "step": learning.PARTS,
+    "sense": sensors.PARTS,
+    "spread": value.PARTS,
+    "contact": behaviours.PARTS,
+    "within": planning.PARTS,
+}
+#: Largest obstacle index the project will allocate (cells).
+MAX_INDEX_CELLS = 64_000_000
+
+
+class EpisodeResult(NamedTuple):
+    """What one episode did."""
+
+    steps: int
+    """Simulation steps t_s taken."""
+    path_length: float
+    """Metres travelled."""
+    success: bool
+    """True when the robot reached the target disc within the step cap."""
+    learning_steps: int
+    reflexes: int
+    bypasses: int
+    escapes: int
+    """Stuck checks that fired (section 4.1)."""
+    path: np.ndarray
+    """Position after every simulation step, the start first (a view of the simulation's buffer)."""
+
+
+class Drive(NamedTuple):
+    """What one decision interval of :meth:`Simulation.drive` did."""
+
+    reached: bool
+    """The robot reached the target disc."""
+    capped: bool
+    """The episode hit its step cap."""
+    sensed_obstacle: bool
+    """An obstacle was sensed on the way during the interval (the paper's negative reinforcement)."""
+    sim_steps: int
+    """Simulation steps of this interval."""
+
+
+class Simulation:
+    """The robot in ``world`` under ``config``, with ``prbf`` as its value function.
+
+    ``remember`` gives the robot the memory its learning variant needs (the
+    replay buffer, the obstacle memory of Dyna planning); greedy evaluation
+    and the environment need none. Without ``prbf`` (an agent of the
+    Gymnasium environment chooses every heading) the simulation stops
+    whenever a decision is due and never reads a value function.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        config: Config,
+        prbf: PRBF | None = None,
+        *,
+        remember: bool = False,
+    ):
+        self.world = world
+        self.config = c = validate(config)
+        self.prbf = prbf
+        self.parts = variants.select(c)
+        self.variant = Variant(**{seam: PART_CODES[seam][self.parts[seam]] for seam in variants.SEAMS})
+        self.prm = _params(world, c)
+        self.cap = self.prm.max_steps
+        _, reach = behaviours.follow_reach(self.prm)
+        self.geo = _geometry(world, reach)
+        evidence = None
+        if remember and c.dyna != "off":
+            xmin, ymin, xmax, ymax = world.bounds
+            nx = math.ceil((xmax - xmin) / c.memory_cell)
+            ny = math.ceil((ymax - ymin) / c.memory_cell)
+            evidence = (xmin, ymin, c.memory_cell, nx, ny)
+        capacity = c.replay_memory if remember and c.replay_sweeps else 0
+        #: The learning steps remembered for replay and the obstacle memory of Dyna planning
+        #: (both empty unless ``remember`` and those options are on).
+        self.memory: Memory = new_memory(capacity, c.n_candidates, evidence)
+        net = network(prbf) if prbf is not None else _placeholder_network(world)
+        weights = prbf.weights if prbf is not None else np.zeros(net.centers.shape[0])
+        self.kit = Kit(
+            weights, net, self.geo, self.prm, self.variant, self.memory,
+            np.empty((3, 2 * net.window + 1)), sensors.gather_buffer(self.geo),
+            np.ones(c.n_candidates, dtype=np.uint8),
+        )  # fmt: skip
+        self.path = np.empty((self.cap + 1, 2))
+        self.counters = np.zeros(4, dtype=np.int64)
+        self._state: np.ndarray | None = None
+
+    # --- whole episodes -------------------------------------------------------------
+    def episode(
+        self, start: tuple[float, float], heading: float, rng: np.random.Generator, *, learn: bool
+    ) -> EpisodeResult:
+        """One episode from ``start`` with initial ``heading``; the weights learn when ``learn``."""
+        self._need_value("episode")
+        steps, length, success = run_episode(
+            float(start[0]), float(start[1]), float(heading), self.kit, learn, rng, self.path,
+            self.counters,
+        )  # fmt: skip
+        n = self.counters
+        return EpisodeResult(int(steps), float(length), bool(success), int(n[0]), int(n[1]),
+                             int(n[2]), int(n[3]), self.path[: steps + 1])  # fmt: skip
+
+    def after_episode(self) -> None:
+        """The between-episode hooks of the variant, in order (replay, then Dyna planning)."""
+        for hook in self.parts["between"]:
+            if hook == "replay":
+                self.replay(self.config.replay_sweeps)
+            elif hook == "plan":
+                self.plan()
+
+    def replay(self, sweeps: int) -> None:
+        """``sweeps`` passes of lookahead backups over the remembered learning steps."""
+        self._need_value("replay")
+        planning.replay(self.kit, sweeps)
+
+    def plan(self) -> int:
+        """Dyna planning over the obstacle memory; returns the neurons the target reached."""
+        self._need_value("plan")
+        k = self.kit
+        return int(planning.plan(k.weights, k.net, k.prm, k.memory))
+
+    # --- one decision at a time (the Gymnasium environment) ---------------------------
+    def begin(self, start: tuple[float, float], heading: float) -> None:
+        """Start an episode at ``start`` that an outside agent steers (see :meth:`drive`)."""
+        self._state = new_state(float(start[0]), float(start[1]), float(heading), self.prm)
+        self.counters[:] = 0
+        self.path[0] = start
+
+    def drive(self, heading: float, rng: np.random.Generator) -> Drive:
+        """Take ``heading`` as this decision and run until the next one is due, the target or the cap.
+
+        The obstacle behaviour runs inside, as in training; nothing learns.
+        """
+        st = self._state
+        if st is None:
+            raise RuntimeError("begin() an episode before drive()")
+        st[S_PSI] = heading
+        st[S_SINCE] = 0  # the agent's choice is this learning step
+        st[S_PENALISED] = 0.0
+        before = int(st[S_STEPS])
+        outcome = advance(st, self.counters, self.kit, False, rng, self.path, True)
+        return Drive(outcome == REACHED, outcome == CAPPED, bool(st[S_PENALISED]),
+                     int(st[S_STEPS]) - before)  # fmt: skip
+
+    @property
+    def position(self) -> tuple[float, float]:
+        """The robot's (x, y) in the episode begun by :meth:`begin`."""
+        st = self._require_state()
+        return float(st[S_X]), float(st[S_Y])
+
+    @property
+    def steps(self) -> int:
+        """Simulation steps of the episode begun by :meth:`begin`."""
+        return int(self._require_state()[S_STEPS])
+
+    @property
+    def path_length(self) -> float:
+        """Metres travelled in the episode begun by :meth:`begin`."""
+        return float(self._require_state()[S_LENGTH])
+
+    def _require_state(self) -> np.ndarray:
+        if self._state is None:
+            raise RuntimeError("no episode begun")
+        return self._state
+
+    # --- the policy ---------------------------------------------------------------
+    def heading_at(self, x: float, y: float, psi: float = 0.0) -> float:
+        """The greedy policy's heading at (x, y), with the variant's sensors (nothing learns)."""
+        self._need_value("heading_at")
+        return float(learning.learning_step(x, y, psi, False, -1, 0.0, self.kit)[0])
+
+    def learning_steps_at(self, xs: np.ndarray, ys: np.ndarray) -> float:
+        """A learning step at each point, each updating the last one's neuron (``rbfnav bench``)."""
+        self._need_value("learning_steps_at")
+        return float(learning.learning_steps_at(np.ascontiguousarray(xs, dtype=np.float64),
+                                                np.ascontiguousarray(ys, dtype=np.float64),
+                                                self.kit))  # fmt: skip
+
+    def _need_value(self, what: str) -> None:
+        if self.prbf is None:
+            raise RuntimeError(f"{what}() needs a value function: build the Simulation with a PRBF")
+
+    # --- the memory, for checkpoints -------------------------------------------------
+    def memory_state(self) -> dict:
+        """The robot's memory as plain data (JSON safe): obstacle cells and remembered steps."""
+        m = self.memory
+        kept = min(int(m.count[0]), m.xy.shape[0])  # replayable steps held (a ring buffer)
+        return {
+            "evidence": np.flatnonzero(m.evidence).tolist(),
+            "count": int(m.count[0]),
+            "xy": m.xy[:kept].tolist(),
+            "free": m.free[:kept].tolist(),
+        }
+
+    def load_memory_state(self, state: dict) -> None:
+        """Restore what :meth:`memory_state` returned; ValueError when it does not fit."""
+        m = self.memory
+        m.evidence.reshape(-1)[np.asarray(state["evidence"], dtype=np.int64)] = 1
+        n = len(state["xy"])
+        if n > m.xy.shape[0]:
+            raise ValueError("the remembered steps do not fit this configuration")
+        if n:
+            m.xy[:n] = np.asarray(state["xy"], dtype=np.float64)
+            m.free[:n] = np.asarray(state["free"], dtype=np.uint8)
+        m.count[0] = int(state["count"])
+
+
+# --- the pieces the simulation is built from ---------------------------------------------
+
+
+def _params(world: World, config: Config) -> Params:
+    """The kernel's parameter tuple for ``config`` in ``world``."""
+    c = config
+    xmin, ymin, xmax, ymax = world.bounds
+    return Params(
+        speed=c.speed, robot_radius=c.robot_radius, sensor_range=c.sensor_range,
+        reflex_steps=c.reflex_steps, learning_interval=c.learning_interval,
+        n_candidates=c.n_candidates, max_steps=step_cap(world, c), reward=c.reward, eta=c.eta,
+        gamma=c.gamma, negative_reward=c.negative_reward, stuck_check=c.stuck_check,
+        stuck_threshold=c.stuck_threshold, stuck_escape_steps=c.stuck_escape_steps,
+        bypass_steps=c.bypass_steps, bypass_min_steps=c.bypass_min_steps,
+        bypass_max_steps=c.bypass_max_steps, target_x=world.target[0],
+        target_y=world.target[1], target_radius=world.target_radius,
+        xmin=xmin, ymin=ymin, xmax=xmax, ymax=ymax, ring_margin=c.ring_margin,
+        ring_range=c.ring_range, dyna_every=c.dyna_every if c.dyna != "off" else 0,
+    )  # fmt: skip
+
+
+def network(prbf: PRBF) -> Net:
+    """The PRBF network's fixed part, as the kernels take it."""
+    x0, y0, hx, hy, nx, ny = prbf.grid
+    inv = 1.0 / (2.0 * prbf.sigma**2)
+    j = np.arange(-prbf.window, prbf.window + 1, dtype=np.float64)
+    return Net(
+        prbf.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny),
+        int(prbf.window), np.exp(-((j * hx) ** 2) * inv), np.exp(-((j * hy) ** 2) * inv),
+    )  # fmt: skip
+
+
+def _placeholder_network(world: World) -> Net:
+    """A 2 x 2 network for a simulation without a value function: typed, never read."""
+    xmin, ymin, xmax, ymax = world.bounds
+    centers = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax], world.target])
+    q = np.ones(3)
+    return Net(centers, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q)
+
+
+def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """V at the points (xs[i], ys[i]) (1-D float arrays), summed over the window around each."""
+    return value.values(xs, ys, prbf.weights, network(prbf))
+
+
+def value_full(prbf: PRBF, x: float, y: float) -> float:
+    """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
+    return float(value.value_full(x, y, prbf.weights, prbf.centers, 1.0 / (2.0 * prbf.sigma**2)))
+
+
+def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
+    """Index of the neuron closest to (x, y): the one equation (6) updates."""
+    return int(value.nearest_neuron(x, y, network(prbf)))
+
+
+def clearance(segments: np.ndarray, circles: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Distance from each point to the nearest segment or circle surface."""
+    return sensors.clearance_many(xs, ys, segments, circles)
+
+
+def _geometry(world: World, reach: float) -> Geometry:
+    """The world's obstacles indexed in cells as large as the farthest reading needed (cached)."""
+    cache = world.__dict__.setdefault("_obstacle_index", {})
+    if reach not in cache:
+        cache[reach] = obstacle_index(world.segments, world.circles, world.bounds, reach)
+    return cache[reach]
+
+
+def obstacle_index(segs: np.ndarray, circles: np.ndarray, bounds, cell: float) -> Geometry:
+    """Bucket every segment and circle into the cells of a uniform grid its bounding box overlaps."""
+    xmin, ymin, xmax, ymax = bounds
+    nx = max(1, math.ceil((xmax - xmin) / cell))
+    ny = max(1, math.ceil((ymax - ymin) / cell))
+    if nx * ny > MAX_INDEX_CELLS:
+        raise MapError(f"the obstacle index would need {nx * ny} cells")
+
+    def buckets(lo_x, lo_y, hi_x, hi_y):
+        i0 = np.clip(np.floor((lo_x - xmin) / cell).astype(np.int64), 0, nx - 1)
+        i1 = np.clip(np.floor((hi_x - xmin) / cell).astype(np.int64), 0, nx - 1)
+        j0 = np.clip(np.floor((lo_y - ymin) / cell).astype(np.int64), 0, ny - 1)
+        j1 = np.clip(np.floor((hi_y - ymin) / cell).astype(np.int64), 0, ny - 1)
+        cells, ids = [], []
+        for k in range(len(i0)):
+            jj, ii = np.mgrid[j0[k] : j1[k] + 1, i0[k] : i1[k] + 1]
+            cells.append((jj * nx + ii).ravel())
+            ids.append(np.full(cells[-1].size, k, dtype=np.int64))
+        cells = np.concatenate(cells) if cells else np.zeros(0, np.int64)
+        ids = np.concatenate(ids) if ids else np.zeros(0, np.int64)
+        order = np.argsort(cells, kind="stable")
+        start = np.zeros(nx * ny + 1, dtype=np.int64)
+        np.cumsum(np.bincount(cells, minlength=nx * ny), out=start[1:])
+        return start, np.ascontiguousarray(ids[order])
+
+    s_lo_x, s_hi_x = np.minimum(segs[:, 0], segs[:, 2]), np.maximum(segs[:, 0], segs[:, 2])
+    s_lo_y, s_hi_y = np.minimum(segs[:, 1], segs[:, 3]), np.maximum(segs[:, 1], segs[:, 3])
+    seg_start, seg_ids = buckets(s_lo_x, s_lo_y, s_hi_x, s_hi_y)
+    cx, cy, r = circles[:, 0], circles[:, 1], circles[:, 2]
+    circ_start, circ_ids = buckets(cx - r, cy - r, cx + r, cy + r)
+    return Geometry(
+        segs, circles, seg_start, seg_ids, circ_start, circ_ids, float(xmin), float(ymin),
+        float(cell), int(nx), int(ny),
+    )  # fmt: skip
+
+
+__all__ = ["DUE", "Drive", "EpisodeResult", "Simulation"]

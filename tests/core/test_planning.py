@@ -1,0 +1,41 @@
+"""Dyna planning by prioritized sweeping over the remembered obstacle points."""
+
+import math
+
+import numpy as np
+
+from rbfnav.core import planning
+from tests.helpers import beyond
+
+
+def test_plan_with_an_empty_memory_gives_the_discounted_grid_distance(empty_world):
+    c, sim = beyond(empty_world, grid_spacing=0.1, sigma=0.05)
+    prbf = sim.prbf
+    reached = sim.plan()
+    n = prbf.centers.shape[0] - 1
+    assert reached == n
+    d_plan = np.log(prbf.weights[:n] / c.reward) / math.log(c.gamma) * c.step_length
+    tx, ty = empty_world.target
+    d = np.maximum(np.hypot(prbf.centers[:n, 0] - tx, prbf.centers[:n, 1] - ty) - 0.3, 0.0)
+    assert (d_plan >= d - 1e-9).all()
+    # 16-neighbour moves overestimate a straight line by less than 3 %, plus the first cell
+    assert (d_plan <= 1.03 * d + 0.1).all()
+
+
+def test_plan_goes_around_a_remembered_wall_and_zeroes_what_it_cannot_reach(empty_world):
+    c, sim = beyond(empty_world, grid_spacing=0.1, sigma=0.05)
+    prbf, memory = sim.prbf, sim.memory
+    x0, y0, h = memory.ev_geom
+    ys = np.arange(0.5, 3.5, h / 2)
+    memory.evidence[((ys - y0) / h).astype(int), int((3.0 - x0) / h)] = 1  # a wall at x = 3
+    planning.plan(sim.kit.weights, sim.kit.net, sim.kit.prm, memory)
+    w = prbf.weights
+    k = prbf.nearest(1.0, 2.0)  # behind the wall, seen from the target at (5, 2)
+    d_plan = math.log(w[k] / c.reward) / math.log(c.gamma) * c.step_length
+    rho = c.robot_radius + c.ring_margin
+    around = math.hypot(2.0, 1.5 + rho) + math.hypot(2.0, 1.5 + rho) - 0.3
+    assert d_plan >= 0.97 * around  # not through the wall: around one of its ends
+    at_wall = np.flatnonzero(
+        (np.abs(prbf.centers[:-1, 0] - 3.0) < rho - h) & (np.abs(prbf.centers[:-1, 1] - 2.0) < 1.0)
+    )
+    assert at_wall.size and (w[at_wall] == 0.0).all()

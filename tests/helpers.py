@@ -1,0 +1,52 @@
+"""Helpers the tests share: direct formulas, one-line runs and the sensor at a point."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rbfnav import Config, TDLearner, World
+from rbfnav.core import sensors
+from rbfnav.prbf import PRBF
+from rbfnav.sim import EpisodeResult, Simulation
+
+
+def direct_value(x, y, w, c, sigma):
+    """V(x) summed over every neuron, straight from the formula."""
+    phi = np.exp(-((x - c[:, 0]) ** 2 + (y - c[:, 1]) ** 2) / (2 * sigma**2))
+    return (w * phi).sum() / phi.sum()
+
+
+def run(
+    world: World,
+    prbf: PRBF,
+    config: Config,
+    start: tuple[float, float],
+    heading: float,
+    rng: np.random.Generator,
+    *,
+    learn: bool,
+) -> EpisodeResult:
+    """One episode in a fresh simulation (the path copied out of its buffer)."""
+    r = Simulation(world, config, prbf).episode(start, heading, rng, learn=learn)
+    return r._replace(path=r.path.copy())
+
+
+def sense(world: World, config: Config, x: float, y: float, psi: float) -> float:
+    """The forward sensor: how far the body at (x, y) can move along heading psi (metres)."""
+    ux, uy = math.cos(psi), math.sin(psi)
+    return float(sensors.cast_disc(x, y, ux, uy, config.robot_radius, world.segments,
+                                   world.circles))  # fmt: skip
+
+
+def blocked(world: World, config: Config, x: float, y: float, psi: float) -> bool:
+    """True when the sensor sees an obstacle on the way within ``sensor_range``: the reflex fires."""
+    return sense(world, config, x, y, psi) <= config.sensor_range
+
+
+def beyond(world: World, **changes) -> tuple[Config, Simulation]:
+    """A learner's simulation with the ring, lookahead and Dyna planning (an obstacle memory)."""
+    base = {"candidate_filter": "ring", "update": "lookahead", "eta": 1.0, "dyna": "sweep"}
+    c = Config(**{**base, **changes})
+    return c, TDLearner(world, c, seed=0).sim
