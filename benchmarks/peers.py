@@ -21,16 +21,33 @@ from rbfnav.experiments import peers
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--maps", nargs="+", default=["paper-fig3", "paper-fig5"],
-                   help="built-in map names or map files (default: paper-fig3 paper-fig5)")  # fmt: skip
+    p.add_argument(
+        "--maps",
+        nargs="+",
+        default=["paper-fig3", "paper-fig5"],
+        help="built-in map names or map files (default: paper-fig3 paper-fig5)",
+    )
     p.add_argument("--seeds", type=int, default=3, help="training seeds 0..N-1 (default 3)")
     p.add_argument("--out", required=True, help="output directory")
-    p.add_argument("--only", nargs="+", metavar="NAME",
-                   help="run only these contenders (the others are taken from DIR if there)")  # fmt: skip
-    p.add_argument("--ours", nargs="+", action="extend", default=[], metavar="NAME=CONFIG.yaml",
-                   help="more contenders of our learner: a YAML file of rbfnav.Config fields")  # fmt: skip
-    p.add_argument("--force", action="store_true",
-                   help="rerun the selected contenders even if DIR holds their results")  # fmt: skip
+    p.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="run only these contenders (the others are taken from DIR if there)",
+    )
+    p.add_argument(
+        "--ours",
+        nargs="+",
+        action="extend",
+        default=[],
+        metavar="NAME=CONFIG.yaml",
+        help="more contenders of our learner: a YAML file of rbfnav.Config fields",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="rerun the selected contenders even if DIR holds their results",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
     return p
 
@@ -48,9 +65,15 @@ def main(argv: list[str] | None = None) -> int:
         contenders = peers.default_contenders() + [peers.parse_ours(s) for s in args.ours]
         settings = peers.PeerSettings(progress_bar=not args.no_progress)
         summary = peers.run_peers(
-            args.maps, args.seeds, out, contenders, only=args.only, settings=settings,
-            force=args.force, on_update=lambda s, runs: plot_success(s, runs, out / "success.png"),
-        )  # fmt: skip
+            args.maps,
+            args.seeds,
+            out,
+            contenders,
+            only=args.only,
+            settings=settings,
+            force=args.force,
+            on_update=lambda s, runs: plot_success(s, runs, out / "success.png"),
+        )
     except RbfnavError as exc:
         print(f"peers: error: {exc}", file=sys.stderr)
         return 2
@@ -58,8 +81,10 @@ def main(argv: list[str] | None = None) -> int:
         print("peers: interrupted", file=sys.stderr)
         return 130
     done = len(summary["runs"])
-    print(f"{done} runs in {out}; this invocation took {time.perf_counter() - t0:.0f} s; "
-          f"table in {out / 'summary.md'}")  # fmt: skip
+    print(
+        f"{done} runs in {out}; this invocation took {time.perf_counter() - t0:.0f} s; "
+        f"table in {out / 'summary.md'}"
+    )
     return 0
 
 

@@ -32,10 +32,17 @@ def profile_run(world, config: Config, seed: int, criterion: Criterion) -> dict:
         t0 = time.perf_counter()
         records = learner.learn(min(criterion.eval_every, criterion.max_episodes - out["episodes"]))
         t1 = time.perf_counter()
-        ev = evaluate(world, learner.prbf, config, starts=starts, seed=criterion.eval_seed,
-                      max_failures=criterion.max_failures,
-                      max_slow=(criterion.path_ratio_median, criterion.max_slow),
-                      keep_paths=False, clearance=False)  # fmt: skip
+        ev = evaluate(
+            world,
+            learner.prbf,
+            config,
+            starts=starts,
+            seed=criterion.eval_seed,
+            max_failures=criterion.max_failures,
+            max_slow=(criterion.path_ratio_median, criterion.max_slow),
+            keep_paths=False,
+            clearance=False,
+        )
         t2 = time.perf_counter()
         out["train_s"] += t1 - t0
         out["eval_s"] += t2 - t1
@@ -55,27 +62,35 @@ def main() -> None:
     criterion = Criterion()
     warm = load_map("paper-fig3")
     profile_run(warm, Config(max_steps=500), 0, Criterion(max_episodes=1, eval_starts=2))  # compile
-    print("| figure | variant | episodes | train s | train M steps | eval s | eval M steps | "
-          "eval share | s x 20 seeds |")  # fmt: skip
+    print(
+        "| figure | variant | episodes | train s | train M steps | eval s | eval M steps | "
+        "eval share | s x 20 seeds |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     total = {"train_s": 0.0, "eval_s": 0.0}
     for name in args.figures:
         fig = FIGURES[name]
         world = load_map(fig.map)
         for variant, changes in fig.variants.items():
-            runs = [profile_run(world, Config().replace(**changes), s, criterion)
-                    for s in range(args.seeds)]  # fmt: skip
+            runs = [
+                profile_run(world, Config().replace(**changes), s, criterion)
+                for s in range(args.seeds)
+            ]
             tr = sum(r["train_s"] for r in runs)
             ev = sum(r["eval_s"] for r in runs)
             total["train_s"] += tr
             total["eval_s"] += ev
-            print(f"| {name} | {variant} | {sum(r['episodes'] for r in runs) / len(runs):.0f} | "
-                  f"{tr:.1f} | {sum(r['train_steps'] for r in runs) / 1e6:.1f} | {ev:.1f} | "
-                  f"{sum(r['eval_steps'] for r in runs) / 1e6:.1f} | {ev / (tr + ev):.0%} | "
-                  f"{(tr + ev) * 20 / args.seeds:.0f} |")  # fmt: skip
+            print(
+                f"| {name} | {variant} | {sum(r['episodes'] for r in runs) / len(runs):.0f} | "
+                f"{tr:.1f} | {sum(r['train_steps'] for r in runs) / 1e6:.1f} | {ev:.1f} | "
+                f"{sum(r['eval_steps'] for r in runs) / 1e6:.1f} | {ev / (tr + ev):.0%} | "
+                f"{(tr + ev) * 20 / args.seeds:.0f} |"
+            )
     s = total["train_s"] + total["eval_s"]
-    print(f"\nAll: training {total['train_s']:.1f} s, evaluation {total['eval_s']:.1f} s "
-          f"({total['eval_s'] / s:.0%}); scaled to 20 seeds: {s * 20 / args.seeds:.0f} core-seconds")
+    print(
+        f"\nAll: training {total['train_s']:.1f} s, evaluation {total['eval_s']:.1f} s "
+        f"({total['eval_s'] / s:.0%}); scaled to 20 seeds: {s * 20 / args.seeds:.0f} core-seconds"
+    )
 
 
 if __name__ == "__main__":

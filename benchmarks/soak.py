@@ -46,11 +46,15 @@ def main() -> None:
         samples.append((done, round(rss_mib(), 1)))
     end = rss_mib()
     result = {
-        "map": args.map, "episodes": done, "seconds": time.perf_counter() - t0,
-        "rss_after_warm_up_mib": after_warm_up, "rss_end_mib": end,
+        "map": args.map,
+        "episodes": done,
+        "seconds": time.perf_counter() - t0,
+        "rss_after_warm_up_mib": after_warm_up,
+        "rss_end_mib": end,
         "growth_fraction": (end - after_warm_up) / after_warm_up,
-        "simulation_steps": sum(r.steps for r in learner.history), "samples": samples,
-    }  # fmt: skip
+        "simulation_steps": sum(r.steps for r in learner.history),
+        "samples": samples,
+    }
     if args.json:
         print(json.dumps(result))
     else:

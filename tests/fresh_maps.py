@@ -44,8 +44,13 @@ def rooms_yaml(folder: Path, seed: int = 0) -> Path:
     out.append(_rect(x, 5.0, 12.0, 5.0 + t))
     out += [_rect(xw, 5.0, xw + t, 9.0) for xw in (4.0, 8.0)]  # the walls between the rooms
     out.append(_rect(3.0, 1.5, 6.0, 2.5))  # a block in the hall
-    data = {"name": f"rooms-{seed}", "size": [12.0, 9.0], "target": [10.5, 1.5],
-            "target_radius": 0.3, "obstacles": out}  # fmt: skip
+    data = {
+        "name": f"rooms-{seed}",
+        "size": [12.0, 9.0],
+        "target": [10.5, 1.5],
+        "target_radius": 0.3,
+        "obstacles": out,
+    }
     return _write(folder / f"rooms-{seed}.yaml", data)
 
 
@@ -62,8 +67,13 @@ def u_trap_yaml(folder: Path, seed: int = 0) -> Path:
         _rect(x1 - depth, cy + half - t, x1, cy + half),  # upper arm, open to the left
         _rect(x1 - depth, cy - half, x1, cy - half + t),  # lower arm
     ]
-    data = {"name": f"u-trap-{seed}", "size": [10.0, 10.0], "target": [8.8, _r(cy)],
-            "target_radius": 0.3, "obstacles": obstacles}  # fmt: skip
+    data = {
+        "name": f"u-trap-{seed}",
+        "size": [10.0, 10.0],
+        "target": [8.8, _r(cy)],
+        "target_radius": 0.3,
+        "obstacles": obstacles,
+    }
     return _write(folder / f"u-trap-{seed}.yaml", data)
 
 
@@ -97,8 +107,13 @@ def clutter_yaml(folder: Path, seed: int = 0) -> Path:
         placed.append((x, y, r))
         obstacles.append({"type": "polygon", "points": pts})
         polys += 1
-    data = {"name": f"clutter-{seed}", "size": [10.0, 10.0], "target": list(target),
-            "target_radius": 0.3, "obstacles": obstacles}  # fmt: skip
+    data = {
+        "name": f"clutter-{seed}",
+        "size": [10.0, 10.0],
+        "target": list(target),
+        "target_radius": 0.3,
+        "obstacles": obstacles,
+    }
     return _write(folder / f"clutter-{seed}.yaml", data)
 
 
@@ -116,13 +131,20 @@ def rooms_ros(folder: Path, seed: int = 0) -> Path:
         size = int(rng.integers(22, 29))  # 1.1 .. 1.4 m doors
         at = int(rng.integers(lo, hi - size))
         if vertical:
-            px[at:at + size, 98:102] = 254
+            px[at : at + size, 98:102] = 254
         else:
-            px[78:82, at:at + size] = 254
+            px[78:82, at : at + size] = 254
     px[20:40, 120:140] = 205  # a patch of unknown cells (an obstacle), x 6-7 m, y 6-7 m
     Image.fromarray(px).save(folder / f"rooms-ros-{seed}.pgm")
-    data = {"image": f"rooms-ros-{seed}.pgm", "resolution": res, "origin": [0.0, 0.0, 0.0],
-            "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196, "target": [8.5, 6.5]}  # fmt: skip
+    data = {
+        "image": f"rooms-ros-{seed}.pgm",
+        "resolution": res,
+        "origin": [0.0, 0.0, 0.0],
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+        "target": [8.5, 6.5],
+    }
     return _write(folder / f"rooms-ros-{seed}.yaml", data)
 
 

@@ -36,8 +36,9 @@ def run(
 def sense(world: World, config: Config, x: float, y: float, psi: float) -> float:
     """The forward sensor: how far the body at (x, y) can move along heading psi (metres)."""
     ux, uy = math.cos(psi), math.sin(psi)
-    return float(sensors.cast_disc(x, y, ux, uy, config.robot_radius, world.segments,
-                                   world.circles))  # fmt: skip
+    return float(
+        sensors.cast_disc(x, y, ux, uy, config.robot_radius, world.segments, world.circles)
+    )
 
 
 def blocked(world: World, config: Config, x: float, y: float, psi: float) -> bool:

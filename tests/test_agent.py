@@ -1,40 +1,95 @@
-"""The SB3-shaped agent: learn, predict in the environment, save and load with identical predictions."""
+"""The SB3-shaped agent: learn in timesteps, predict in the environment, save and load, env handling."""
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
-from rbfnav import PRBFAgent
+from rbfnav import ConfigError, PRBFAgent
 
 
-def test_learn_predict_save_load_round_trip(tmp_path):
-    env = gym.make("rbfnav/Navigation-v0", map="paper-fig3", max_steps=2000)
-    agent = PRBFAgent(env, seed=2).learn(5, progress_bar=False)
-    obs, _ = env.reset(seed=0)
-    batch = np.stack([env.reset(seed=s)[0] for s in range(8)])
+def test_an_sb3_evaluation_loop_runs_unchanged_with_the_agent():
+    """The loop of SB3's docs, word for word but for the model's class."""
+    env = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=16)
+    model = PRBFAgent(env, seed=0)
+    model.learn(total_timesteps=300)
+    obs, info = env.reset(seed=0)
+    wins = 0
+    for _ in range(2000):
+        action, _states = model.predict(obs, deterministic=True)
+        obs, reward, terminated, truncated, info = env.step(action)  # noqa: RUF059
+        if terminated or truncated:
+            wins += terminated
+            obs, info = env.reset()  # noqa: RUF059
+    assert wins >= 5 and env.action_space.contains(action)
+
+
+def test_learn_counts_environment_steps_as_sb3_does():
+    agent = PRBFAgent("paper-fig5", seed=1, max_steps=2000)
+    assert agent.learn(total_timesteps=150) is agent
+    first = agent.num_timesteps
+    steps = sum(r.learning_steps for r in agent.learner.history)
+    assert first == steps >= 150  # whole episodes: the last one may run past the total
+    assert first - agent.learner.history[-1].learning_steps < 150
+    agent.learn(total_timesteps=100, reset_num_timesteps=False)
+    assert agent.num_timesteps >= first + 100
+    episodes = agent.learner.episodes_done
+    agent.learn(total_timesteps=50)  # reset: counts from 0 again, the weights go on learning
+    assert 50 <= agent.num_timesteps < first and agent.learner.episodes_done > episodes
+
+
+def test_callback_stops_training_and_a_negative_budget_is_refused():
+    agent = PRBFAgent("paper-fig3", seed=0)
+    seen = []
+
+    def two_episodes(record, path) -> bool:
+        seen.append(record)
+        return len(seen) < 2
+
+    agent.learn(10_000, callback=two_episodes)
+    assert len(seen) == 2 == agent.learner.episodes_done
+    with pytest.raises(ConfigError, match="total_timesteps"):
+        agent.learn(-1)
+
+
+def test_predict_returns_the_action_and_passes_the_state_through():
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig5", bypass="random")
+    agent = PRBFAgent(env, seed=1)
+    obs, _ = env.reset(seed=3)
     action, state = agent.predict(obs)
     assert state is None and env.action_space.contains(action)
+    batch = np.stack([env.reset(seed=s)[0] for s in range(4)])
+    actions, state = agent.predict(batch, state="kept", episode_start=np.ones(4, dtype=bool))
+    assert actions.shape == (4, 1) and state == "kept"
+
+
+def test_get_env_and_set_env():
+    cont = gym.make("rbfnav/Navigation-v0", map="paper-fig3")
+    agent = PRBFAgent(cont, seed=0)
+    assert agent.get_env() is cont and not agent.discrete
+    disc = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=12)
+    agent.set_env(disc)
+    assert agent.get_env() is disc and agent.discrete and agent.n_headings == 12
+    assert disc.action_space.contains(agent.predict(disc.reset(seed=0)[0])[0])
+    assert PRBFAgent("paper-fig3").get_env() is None
+    with pytest.raises(ConfigError, match="not the agent's"):
+        agent.set_env(gym.make("rbfnav/Navigation-v0", map="paper-fig5"))
+    with pytest.raises(ConfigError, match="rbfnav environment"):
+        agent.set_env(gym.make("CartPole-v1"))
+
+
+def test_save_load_round_trip_goes_on_bit_for_bit(tmp_path):
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig3", max_steps=2000)
+    agent = PRBFAgent(env, seed=2).learn(200)
+    batch = np.stack([env.reset(seed=s)[0] for s in range(8)])
     agent.save(tmp_path / "agent.npz")
-    again = PRBFAgent.load(tmp_path / "agent.npz")
+    again = PRBFAgent.load(tmp_path / "agent.npz", env=env)
+    assert again.get_env() is env and again.num_timesteps == agent.num_timesteps
     np.testing.assert_array_equal(again.predict(batch)[0], agent.predict(batch)[0])
     np.testing.assert_array_equal(again.learner.prbf.weights, agent.learner.prbf.weights)
-    # training goes on exactly where it stopped
-    agent.learn(3, progress_bar=False)
-    again.learn(3, progress_bar=False)
+    agent.learn(300, reset_num_timesteps=False)
+    again.learn(300, reset_num_timesteps=False)
     np.testing.assert_array_equal(again.learner.prbf.weights, agent.learner.prbf.weights)
-
-
-def test_greedy_agent_reaches_the_target_in_the_env():
-    env = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=16)
-    agent = PRBFAgent(env, seed=0).learn(20, progress_bar=False)
-    wins = 0
-    for seed in range(10):
-        obs, _ = env.reset(seed=seed)
-        for _ in range(400):
-            obs, _reward, terminated, truncated, _ = env.step(agent.predict(obs)[0])
-            if terminated or truncated:
-                break
-        wins += terminated
-    assert wins >= 7
+    assert again.num_timesteps == agent.num_timesteps
 
 
 def test_agent_from_a_map_name_uses_continuous_actions():
@@ -42,3 +97,7 @@ def test_agent_from_a_map_name_uses_continuous_actions():
     assert agent.config.bypass == "random" and not agent.discrete
     action, _ = agent.predict(np.zeros(4, dtype=np.float32))
     assert action.shape == (1,) and -1.0 <= action[0] <= 1.0
+
+
+def test_the_agent_cites_the_paper():
+    assert "Pluciński" in PRBFAgent.__doc__ and "eq. 6" in PRBFAgent.__doc__

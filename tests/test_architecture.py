@@ -32,8 +32,11 @@ def _imports(path: Path) -> set[str]:
 
 
 def _forbidden(name: str) -> bool:
-    return name == "numba" or name.startswith("numba.") or name == "rbfnav.core" or name.startswith(
-        ("rbfnav.core.", "rbfnav.kernels")
+    return (
+        name == "numba"
+        or name.startswith("numba.")
+        or name == "rbfnav.core"
+        or name.startswith(("rbfnav.core.", "rbfnav.kernels"))
     )
 
 
@@ -52,5 +55,7 @@ def test_the_check_itself_sees_relative_and_absolute_imports():
 
 
 def test_numba_appears_only_in_the_core():
-    users = [p for p in PACKAGE.rglob("*.py") if any(n.split(".")[0] == "numba" for n in _imports(p))]
+    users = [
+        p for p in PACKAGE.rglob("*.py") if any(n.split(".")[0] == "numba" for n in _imports(p))
+    ]
     assert users and all("core" in p.relative_to(PACKAGE).parts for p in users)

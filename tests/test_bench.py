@@ -4,8 +4,13 @@ import json
 
 from rbfnav.cli import main
 
-KEYS = {"sim_steps_per_s", "reference_sim_steps_per_s", "speedup_vs_reference",
-        "step_cost_ratio_large_vs_small", "compile_seconds"}  # fmt: skip
+KEYS = {
+    "sim_steps_per_s",
+    "reference_sim_steps_per_s",
+    "speedup_vs_reference",
+    "step_cost_ratio_large_vs_small",
+    "compile_seconds",
+}
 
 
 def test_bench_quick_json(capsys):

@@ -16,8 +16,12 @@ ROS_EXTRA = "target: [2.5, 2.0]\n"
 
 def run(*args, check=True):
     """``rbfnav ARGS`` in a subprocess, as a user would run it."""
-    proc = subprocess.run([sys.executable, "-m", "rbfnav.cli", *map(str, args)],
-                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "rbfnav.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     if check and proc.returncode != 0:
         raise AssertionError(f"exit {proc.returncode}: {proc.stderr}")
     return proc
@@ -36,8 +40,20 @@ def test_maps_lists_the_builtins(capsys):
 @pytest.mark.slow
 def test_train_evaluate_plot(tmp_path):
     out = tmp_path / "run"
-    run("train", "paper-fig3", "--out", out, "--episodes", 12, "--seed", 3, "--bypass", "random",
-        "--max-steps", 4000)  # fmt: skip
+    run(
+        "train",
+        "paper-fig3",
+        "--out",
+        out,
+        "--episodes",
+        12,
+        "--seed",
+        3,
+        "--bypass",
+        "random",
+        "--max-steps",
+        4000,
+    )
     assert (out / "model.npz").is_file()
     lines = (out / "episodes.csv").read_text().splitlines()
     assert lines[0].split(",") == list(EPISODE_COLUMNS) and len(lines) == 13
@@ -61,8 +77,24 @@ def test_train_evaluate_plot(tmp_path):
 
 def test_train_is_deterministic(tmp_path):
     for name in "ab":
-        assert main(["train", "paper-fig5", "--out", str(tmp_path / name), "--episodes", "4",
-                     "--seed", "9", "--quiet", "--max-steps", "2000"]) == 0  # fmt: skip
+        assert (
+            main(
+                [
+                    "train",
+                    "paper-fig5",
+                    "--out",
+                    str(tmp_path / name),
+                    "--episodes",
+                    "4",
+                    "--seed",
+                    "9",
+                    "--quiet",
+                    "--max-steps",
+                    "2000",
+                ]
+            )
+            == 0
+        )
     assert (tmp_path / "a" / "episodes.csv").read_text() == (
         tmp_path / "b" / "episodes.csv"
     ).read_text()
@@ -72,8 +104,24 @@ def test_ros_map_with_target_flag(tmp_path):
     from tests.maps.test_ros import make_map
 
     m = make_map(tmp_path, extra="")
-    assert main(["train", str(m), "--out", str(tmp_path / "r"), "--episodes", "3", "--quiet",
-                 "--target", "2.5,2.0", "--max-steps", "1500"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                str(m),
+                "--out",
+                str(tmp_path / "r"),
+                "--episodes",
+                "3",
+                "--quiet",
+                "--target",
+                "2.5,2.0",
+                "--max-steps",
+                "1500",
+            ]
+        )
+        == 0
+    )
     assert main(["evaluate", str(tmp_path / "r" / "model.npz"), "--starts", "3", "--json"]) == 0
 
 
@@ -138,8 +186,12 @@ def test_evaluate_a_corrupt_model(tmp_path):
 @pytest.mark.parametrize("name", ["paper-fig3", "paper-fig4", "paper-fig5", "paper-fig6"])
 def test_train_then_evaluate_on_every_builtin_map(tmp_path, name, capsys):
     out = tmp_path / name
-    assert main(["train", name, "--out", str(out), "--episodes", "3", "--quiet",
-                 "--max-steps", "1500"]) == 0  # fmt: skip
+    assert (
+        main(
+            ["train", name, "--out", str(out), "--episodes", "3", "--quiet", "--max-steps", "1500"]
+        )
+        == 0
+    )
     assert main(["evaluate", str(out / "model.npz"), "--starts", "4", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["n_starts"] == 4 and 0.0 <= summary["success_rate"] <= 1.0
@@ -147,16 +199,48 @@ def test_train_then_evaluate_on_every_builtin_map(tmp_path, name, capsys):
 
 def test_train_with_the_fast_preset_learns_paper_fig6_in_ten_episodes(tmp_path, capsys):
     out = tmp_path / "fast"
-    assert main(["train", "paper-fig6", "--preset", "fast", "--out", str(out), "--episodes", "10",
-                 "--quiet", "--seed", "1"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "paper-fig6",
+                "--preset",
+                "fast",
+                "--out",
+                str(out),
+                "--episodes",
+                "10",
+                "--quiet",
+                "--seed",
+                "1",
+            ]
+        )
+        == 0
+    )
     config = load_model(out / "model.npz").config
     assert config.dyna == "sweep" and config.candidate_filter == "ring"
     assert main(["evaluate", str(out / "model.npz"), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["success_rate"] >= 0.98 and summary["path_ratio_median"] <= 1.12
     # flags override the preset
-    assert main(["train", "paper-fig3", "--preset", "fast", "--ring-range", "1.5", "--out",
-                 str(tmp_path / "o"), "--episodes", "1", "--quiet"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "paper-fig3",
+                "--preset",
+                "fast",
+                "--ring-range",
+                "1.5",
+                "--out",
+                str(tmp_path / "o"),
+                "--episodes",
+                "1",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     assert load_model(tmp_path / "o" / "model.npz").config.ring_range == 1.5
 
 

@@ -22,18 +22,40 @@ def test_every_field_has_a_docstring():
 @pytest.mark.parametrize(
     "changes",
     [
-        {"gamma": 0.0}, {"gamma": 1.5}, {"eta": 0.0}, {"eta": 1.01}, {"speed": -1.0},
-        {"robot_radius": 0.0}, {"sigma": float("nan")}, {"reward": float("inf")},
-        {"negative_reward": -0.1}, {"n_candidates": 2}, {"bypass": "sideways"},
-        {"init": "zeros"}, {"bypass_min_steps": 10, "bypass_max_steps": 5},
-        {"sensor_range": 0.01}, {"gradual_r0": -1.0}, {"learning_interval": 0},
-        {"max_steps": 1.5}, {"eta": True}, {"bypass": 3},
-        {"candidate_filter": "sonar"}, {"update": "mc"}, {"spread": "all"}, {"dyna": "vi"},
-        {"ring_margin": -0.1}, {"ring_range": 0.0}, {"replay_sweeps": -1}, {"replay_memory": 0},
-        {"replay_sweeps": 2}, {"dyna": "sweep"}, {"dyna_every": -1}, {"memory_cell": 0.0},
+        {"gamma": 0.0},
+        {"gamma": 1.5},
+        {"eta": 0.0},
+        {"eta": 1.01},
+        {"speed": -1.0},
+        {"robot_radius": 0.0},
+        {"sigma": float("nan")},
+        {"reward": float("inf")},
+        {"negative_reward": -0.1},
+        {"n_candidates": 2},
+        {"bypass": "sideways"},
+        {"init": "zeros"},
+        {"bypass_min_steps": 10, "bypass_max_steps": 5},
+        {"sensor_range": 0.01},
+        {"gradual_r0": -1.0},
+        {"learning_interval": 0},
+        {"max_steps": 1.5},
+        {"eta": True},
+        {"bypass": 3},
+        {"candidate_filter": "sonar"},
+        {"update": "mc"},
+        {"spread": "all"},
+        {"dyna": "vi"},
+        {"ring_margin": -0.1},
+        {"ring_range": 0.0},
+        {"replay_sweeps": -1},
+        {"replay_memory": 0},
+        {"replay_sweeps": 2},
+        {"dyna": "sweep"},
+        {"dyna_every": -1},
+        {"memory_cell": 0.0},
         {"start_offers": 0},
     ],
-)  # fmt: skip
+)
 def test_out_of_range_parameters_are_refused(changes):
     with pytest.raises(ConfigError):
         from_mapping(changes)
@@ -73,8 +95,16 @@ def test_the_fast_preset_is_a_readable_file_of_options():
     fast = load_preset("fast")
     assert fast.candidate_filter == "ring" and fast.dyna == "sweep" and fast.update == "lookahead"
     # only the options beyond the paper and their settings change: the robot stays the paper's
-    for name in ("speed", "robot_radius", "sensor_range", "learning_interval", "n_candidates",
-                 "reward", "gamma", "reflex_steps"):  # fmt: skip
+    for name in (
+        "speed",
+        "robot_radius",
+        "sensor_range",
+        "learning_interval",
+        "n_candidates",
+        "reward",
+        "gamma",
+        "reflex_steps",
+    ):
         assert getattr(fast, name) == getattr(Config(), name), name
     assert (PRESETS_DIR / "fast.yaml").read_text().count("#") >= 5  # commented for readers
 
@@ -101,7 +131,9 @@ def test_each_rule_refuses_its_combination_naming_both_options(rule):
         from_mapping({rule.option: ACTIVE[rule.option], rule.needs: other}, source="x.yaml")
     message = str(err.value)
     assert message.startswith(f"x.yaml: {rule.option}: ")
-    assert f"{rule.needs}={rule.allowed[0]!r}" in message and f"got {rule.needs}={other!r}" in message
+    assert (
+        f"{rule.needs}={rule.allowed[0]!r}" in message and f"got {rule.needs}={other!r}" in message
+    )
     assert "\n" not in message
     # with an allowed value of the other option the setting is accepted (with what it needs)
     fine = {rule.option: ACTIVE[rule.option], rule.needs: rule.allowed[0]}
@@ -123,5 +155,7 @@ def test_phi_with_td_is_refused_not_ignored():
 
 @pytest.mark.parametrize("option", sorted(variants.OPTIONS))
 def test_unknown_option_values_name_the_option_and_its_choices(option):
-    with pytest.raises(ConfigError, match=f"{option}: must be one of {', '.join(variants.OPTIONS[option])}"):
+    with pytest.raises(
+        ConfigError, match=f"{option}: must be one of {', '.join(variants.OPTIONS[option])}"
+    ):
         from_mapping({option: "nonsense"})

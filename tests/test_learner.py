@@ -77,9 +77,16 @@ def test_negative_reinforcement_lowers_values_near_obstacles():
 
 def test_stuck_check_fires_and_escapes():
     """A robot in a box around a wall-facing trap: the stuck check sends it off at random."""
-    w = World((0.0, 0.0, 6.0, 6.0), (5.0, 3.0), 0.3,
-              [Rectangle((2.0, 1.0), (2.1, 5.0)), Rectangle((0.5, 1.0), (2.1, 1.1)),
-               Rectangle((0.5, 4.9), (2.1, 5.0))])  # fmt: skip
+    w = World(
+        (0.0, 0.0, 6.0, 6.0),
+        (5.0, 3.0),
+        0.3,
+        [
+            Rectangle((2.0, 1.0), (2.1, 5.0)),
+            Rectangle((0.5, 1.0), (2.1, 1.1)),
+            Rectangle((0.5, 4.9), (2.1, 5.0)),
+        ],
+    )
     c = Config(stuck_check=20, stuck_threshold=1.0, max_steps=6000)
     learner = TDLearner(w, c, seed=0)
     record, _ = learner.episode(start=(1.5, 3.0))
@@ -92,8 +99,14 @@ def test_stuck_check_fires_and_escapes():
 def test_bypass_follows_the_boundary(mode):
     """Bypassing a long wall keeps the body near its boundary and gets round it."""
     w = World((0.0, 0.0, 10.0, 10.0), (8.5, 5.0), 0.3, [Rectangle((4.5, 1.0), (5.0, 9.0))])
-    c = Config(bypass=mode, bypass_steps=600, bypass_min_steps=500, bypass_max_steps=700,
-               init="target", max_steps=4000)  # fmt: skip
+    c = Config(
+        bypass=mode,
+        bypass_steps=600,
+        bypass_min_steps=500,
+        bypass_max_steps=700,
+        init="target",
+        max_steps=4000,
+    )
     learner = TDLearner(w, c, seed=4)
     record, path = learner.episode(start=(2.0, 5.0), learn=False)
     assert record.bypasses >= 1 and record.reflexes == 0
@@ -166,8 +179,12 @@ def test_fast_preset_is_deterministic_and_resumes_bit_for_bit():
     first.learn(3)
     state = first.training_state()
     assert state["memory"]["evidence"] and state["memory"]["visited"]  # it remembers
-    again = TDLearner.resume(world, c, PRBF(first.prbf.centers, first.prbf.weights.copy(),
-                                            first.prbf.sigma, first.prbf.grid), state)  # fmt: skip
+    again = TDLearner.resume(
+        world,
+        c,
+        PRBF(first.prbf.centers, first.prbf.weights.copy(), first.prbf.sigma, first.prbf.grid),
+        state,
+    )
     again.learn(3)
     np.testing.assert_array_equal(once.prbf.weights, again.prbf.weights)
     np.testing.assert_array_equal(once.sim.memory.evidence, again.sim.memory.evidence)
@@ -217,11 +234,14 @@ def test_the_ring_keeps_the_greedy_policy_out_of_walls():
     world = agent.world
     x, y = 4.25, 5.0
     xmin, ymin, xmax, ymax = world.bounds
-    obs = np.array([2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1, 0, 0],
-                   dtype=np.float32)  # fmt: skip
+    obs = np.array(
+        [2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1, 0, 0],
+        dtype=np.float32,
+    )
 
     def way(a):
         heading = math.pi * float(a[0])
         return sense(world, agent.config, x, y, heading)
+
     assert way(paper.predict(obs)[0]) < agent.config.step_length
     assert way(agent.predict(obs)[0]) >= agent.config.step_length

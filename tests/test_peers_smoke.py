@@ -19,6 +19,7 @@ def test_ppo_trains_predicts_saves_and_loads(tmp_path):
     model.save(tmp_path / "ppo")
     again = PPO.load(tmp_path / "ppo", device="cpu")
     batch = np.stack([env.reset(seed=s)[0] for s in range(6)])
-    np.testing.assert_array_equal(again.predict(batch, deterministic=True)[0],
-                                  model.predict(batch, deterministic=True)[0])  # fmt: skip
+    np.testing.assert_array_equal(
+        again.predict(batch, deterministic=True)[0], model.predict(batch, deterministic=True)[0]
+    )
     assert torch.__version__.startswith("2.13.0") and not torch.cuda.is_available()

@@ -21,8 +21,9 @@ def test_fast_preset_meets_the_targets_on_a_fresh_map(tmp_path, make, layout):
     run = run_to_criterion(world, config, seed=7, criterion=TARGET)
     assert run.reached and run.episodes_to_criterion <= 30, run.curve
     # a full evaluation of where it stopped, with the paths
-    ev = evaluate(world, run.learner.prbf, config,
-                  starts=eval_starts(world, config, 100, TARGET.eval_seed))  # fmt: skip
+    ev = evaluate(
+        world, run.learner.prbf, config, starts=eval_starts(world, config, 100, TARGET.eval_seed)
+    )
     assert ev.success_rate >= 0.98 and ev.path_ratio_median <= 1.12
     # clear paths: once 0.5 m from its start, the body keeps at least 5 cm from every obstacle
     for p in ev.paths:

@@ -40,8 +40,19 @@ def test_resume_refuses_new_parameters(tmp_path, capsys):
 
 
 def _start(out, episodes):
-    args = [sys.executable, "-m", "rbfnav.cli", "train", *BASE, "--out", str(out),
-            "--episodes", str(episodes), "--checkpoint-every", "2"]  # fmt: skip
+    args = [
+        sys.executable,
+        "-m",
+        "rbfnav.cli",
+        "train",
+        *BASE,
+        "--out",
+        str(out),
+        "--episodes",
+        str(episodes),
+        "--checkpoint-every",
+        "2",
+    ]
     return subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 

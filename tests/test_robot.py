@@ -90,10 +90,17 @@ def test_corridor_of_zero_thickness_walls():
 
 rects = st.builds(
     lambda x, y, w, h: Rectangle((x, y), (x + w, y + h)),
-    st.floats(0.0, 5.5), st.floats(0.0, 5.5), st.floats(0.02, 2.0), st.floats(0.02, 2.0),
-)  # fmt: skip
-discs = st.builds(lambda x, y, r: Circle((x, y), r), st.floats(0.3, 5.7), st.floats(0.3, 5.7),
-                  st.floats(0.05, 0.8))  # fmt: skip
+    st.floats(0.0, 5.5),
+    st.floats(0.0, 5.5),
+    st.floats(0.02, 2.0),
+    st.floats(0.02, 2.0),
+)
+discs = st.builds(
+    lambda x, y, r: Circle((x, y), r),
+    st.floats(0.3, 5.7),
+    st.floats(0.3, 5.7),
+    st.floats(0.05, 0.8),
+)
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])

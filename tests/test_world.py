@@ -18,8 +18,9 @@ def test_occupied_and_clearance(wall_world):
     pts = pts[~w.occupied(pts[:, 0], pts[:, 1])]
     shapes = shapely.union_all([ob.geometry() for ob in w.obstacles if not isinstance(ob, Circle)])
     border = shapely.box(*w.bounds).exterior
-    ref = np.minimum(shapely.distance(shapes, shapely.points(pts)),
-                     shapely.distance(border, shapely.points(pts)))  # fmt: skip
+    ref = np.minimum(
+        shapely.distance(shapes, shapely.points(pts)), shapely.distance(border, shapely.points(pts))
+    )
     for cx, cy, r in w.circles:
         ref = np.minimum(ref, np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) - r)
     np.testing.assert_allclose(w.clearance(pts[:, 0], pts[:, 1]), ref, atol=1e-9)
@@ -49,8 +50,12 @@ def test_raster_marks_obstacles(wall_world):
     ],
 )
 def test_impossible_worlds(kwargs, match):
-    args = {"bounds": (0.0, 0.0, 10.0, 10.0), "target": (8.0, 5.0), "target_radius": 0.3,
-            "obstacles": [Rectangle((4.9, 2.0), (5.0, 8.0)), Circle((2.5, 7.5), 0.6)]}  # fmt: skip
+    args = {
+        "bounds": (0.0, 0.0, 10.0, 10.0),
+        "target": (8.0, 5.0),
+        "target_radius": 0.3,
+        "obstacles": [Rectangle((4.9, 2.0), (5.0, 8.0)), Circle((2.5, 7.5), 0.6)],
+    }
     args.update(kwargs)
     with pytest.raises(MapError, match=match):
         World(**args)

@@ -44,4 +44,4 @@ __all__ = [
     "load_map",
     "load_model",
     "save_model",
-]  # fmt: skip
+]

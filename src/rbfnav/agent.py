@@ -93,8 +93,13 @@ class PRBFAgent:
             self.num_timesteps = 0
         else:
             total_timesteps += self.num_timesteps
-        bar = tqdm(total=total_timesteps, initial=min(self.num_timesteps, total_timesteps),
-                   desc="training", unit="step", disable=not progress_bar)  # fmt: skip
+        bar = tqdm(
+            total=total_timesteps,
+            initial=min(self.num_timesteps, total_timesteps),
+            desc="training",
+            unit="step",
+            disable=not progress_bar,
+        )
         try:
             while self.num_timesteps < total_timesteps:
                 record, path = self.learner.episode()
@@ -134,19 +139,29 @@ class PRBFAgent:
         """Act in ``env``: an ``rbfnav`` environment on the same map; its action space is taken."""
         inner = getattr(env, "unwrapped", env)
         if not hasattr(inner, "world") or not hasattr(inner, "discrete"):
-            raise ConfigError("needs an rbfnav environment (rbfnav/Navigation-v0 or "
-                              "rbfnav/NavigationDiscrete-v0)", field="env")  # fmt: skip
+            raise ConfigError(
+                "needs an rbfnav environment (rbfnav/Navigation-v0 or "
+                "rbfnav/NavigationDiscrete-v0)",
+                field="env",
+            )
         w = inner.world
         if w.bounds != self.world.bounds or w.target != self.world.target:
-            raise ConfigError(f"the environment's map ({w.name}) is not the agent's "
-                              f"({self.world.name})", field="env")  # fmt: skip
+            raise ConfigError(
+                f"the environment's map ({w.name}) is not the agent's ({self.world.name})",
+                field="env",
+            )
         self.env = env
         self.discrete, self.n_headings = bool(inner.discrete), int(inner.n_headings)
 
     def save(self, path: str | Path) -> None:
         """Write the agent (weights, configuration, map and training state) to ``path`` (.npz)."""
-        meta = {"agent": {"discrete": self.discrete, "n_headings": self.n_headings,
-                          "num_timesteps": self.num_timesteps}}  # fmt: skip
+        meta = {
+            "agent": {
+                "discrete": self.discrete,
+                "n_headings": self.n_headings,
+                "num_timesteps": self.num_timesteps,
+            }
+        }
         save_checkpoint(self.learner, path, planned=self.learner.episodes_done, meta=meta)
 
     @classmethod
@@ -155,7 +170,10 @@ class PRBFAgent:
         learner, _, meta = load_checkpoint(path)
         agent = cls.from_learner(learner)
         spec = meta.get("agent", {})
-        agent.discrete, agent.n_headings = bool(spec.get("discrete", False)), int(spec.get("n_headings", 8))
+        agent.discrete, agent.n_headings = (
+            bool(spec.get("discrete", False)),
+            int(spec.get("n_headings", 8)),
+        )
         agent.num_timesteps = int(spec.get("num_timesteps", agent.num_timesteps))
         if env is not None:
             agent.set_env(env)

@@ -83,7 +83,9 @@ def reference_rate(world: World, config: Config, n_steps: int, repeats: int) -> 
     capped = config.replace(max_steps=min(step_cap(world, config), n_steps))
 
     def run(learner, start, heading, rng):
-        return reference.run_episode(world, learner.prbf, capped, start, heading, rng, learn=True)[0]
+        return reference.run_episode(world, learner.prbf, capped, start, heading, rng, learn=True)[
+            0
+        ]
 
     rates = []
     for k in range(repeats):
@@ -161,8 +163,14 @@ print(time.perf_counter() - t0)
 def start_up_seconds(cache_dir: str) -> float:
     """Seconds for a fresh process to import rbfnav and run an episode, with this numba cache."""
     env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
-    out = subprocess.run([sys.executable, "-c", _COMPILE_SNIPPET], env=env, capture_output=True,
-                         text=True, check=True, timeout=600)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-c", _COMPILE_SNIPPET],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=600,
+    )
     return float(out.stdout.strip().splitlines()[-1])
 
 

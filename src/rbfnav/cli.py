@@ -53,13 +53,22 @@ def _add_config_flags(p: argparse.ArgumentParser) -> None:
             continue
         kind = {"float": float, "int": int, "str": str}[f.type.split(" ")[0]]
         g.add_argument(
-            "--" + f.name.replace("_", "-"), dest=f.name, type=kind, default=None,
-            choices=_CHOICES.get(f.name), metavar=None if f.name in _CHOICES else f.name.upper(),
+            "--" + f.name.replace("_", "-"),
+            dest=f.name,
+            type=kind,
+            default=None,
+            choices=_CHOICES.get(f.name),
+            metavar=None if f.name in _CHOICES else f.name.upper(),
             help=f"{docs.get(f.name, '')} (default: {f.default})".replace("%", "%%"),
-        )  # fmt: skip
-    g.add_argument("--gradual", type=_pair, metavar="R0,DR", default=None,
-                   help="gradual learning (section 4.3): start-disc radius R0 in the first episode, "
-                        "growing by DR metres per episode")  # fmt: skip
+        )
+    g.add_argument(
+        "--gradual",
+        type=_pair,
+        metavar="R0,DR",
+        default=None,
+        help="gradual learning (section 4.3): start-disc radius R0 in the first episode, "
+        "growing by DR metres per episode",
+    )
 
 
 def _config_from_args(args: argparse.Namespace) -> Config:
@@ -77,8 +86,12 @@ def _add_parallel_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--jobs", type=int, default=None, help="parallel workers (default: one per core)"
     )
-    p.add_argument("--backend", choices=["local", "ray"], default="local",
-                   help="local: a process pool; ray: a Ray cluster (pip install 'rbfnav[ray]')")  # fmt: skip
+    p.add_argument(
+        "--backend",
+        choices=["local", "ray"],
+        default="local",
+        help="local: a process pool; ray: a Ray cluster (pip install 'rbfnav[ray]')",
+    )
     p.add_argument(
         "--address", default=None, help="the Ray cluster's address (default: start one here)"
     )
@@ -86,8 +99,11 @@ def _add_parallel_flags(p: argparse.ArgumentParser) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``rbfnav`` argument parser."""
-    p = _Parser(prog="rbfnav", description="Reinforcement learning of mobile-robot navigation "
-                "with a probabilistic RBF value function (Plucinski).")  # fmt: skip
+    p = _Parser(
+        prog="rbfnav",
+        description="Reinforcement learning of mobile-robot navigation "
+        "with a probabilistic RBF value function (Plucinski).",
+    )
     p.add_argument("--version", action="version", version=f"rbfnav {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -100,18 +116,35 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument(
         "--out", type=Path, help="output folder (model.npz, episodes.csv, checkpoint.npz)"
     )
-    t.add_argument("--episodes", type=int, default=None,
-                   help="episodes to train (default: 100; with --resume: this many more, "
-                        "instead of finishing the interrupted run)")  # fmt: skip
-    t.add_argument("--checkpoint-every", type=int, default=0, metavar="N",
-                   help="write DIR/checkpoint.npz every N episodes (it is also written at the end "
-                        "and on Ctrl-C)")  # fmt: skip
-    t.add_argument("--resume", type=Path, metavar="DIR",
-                   help="continue the run whose checkpoint is in DIR (no MAP or parameters)")  # fmt: skip
+    t.add_argument(
+        "--episodes",
+        type=int,
+        default=None,
+        help="episodes to train (default: 100; with --resume: this many more, "
+        "instead of finishing the interrupted run)",
+    )
+    t.add_argument(
+        "--checkpoint-every",
+        type=int,
+        default=0,
+        metavar="N",
+        help="write DIR/checkpoint.npz every N episodes (it is also written at the end "
+        "and on Ctrl-C)",
+    )
+    t.add_argument(
+        "--resume",
+        type=Path,
+        metavar="DIR",
+        help="continue the run whose checkpoint is in DIR (no MAP or parameters)",
+    )
     t.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    t.add_argument("--preset", default=None, metavar="NAME",
-                   help=f"start from a shipped preset ({', '.join(preset_names())}; see "
-                        "docs/beyond.md); --config and flags override it")  # fmt: skip
+    t.add_argument(
+        "--preset",
+        default=None,
+        metavar="NAME",
+        help=f"start from a shipped preset ({', '.join(preset_names())}; see "
+        "docs/beyond.md); --config and flags override it",
+    )
     t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
     t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     t.add_argument("--quiet", action="store_true", help="no progress bar or summary")
@@ -155,9 +188,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_parallel_flags(sw)
 
-    ab = sub.add_parser("ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)")
-    ab.add_argument("spec", type=Path, metavar="SPEC.yaml", help="the ablation (see docs/beyond.md)")
-    ab.add_argument("--out", required=True, type=Path, help="output folder (results.csv, summary.md)")
+    ab = sub.add_parser(
+        "ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)"
+    )
+    ab.add_argument(
+        "spec", type=Path, metavar="SPEC.yaml", help="the ablation (see docs/beyond.md)"
+    )
+    ab.add_argument(
+        "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
+    )
     ab.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the spec's)")
     _add_parallel_flags(ab)
 
@@ -210,11 +249,16 @@ def _start_or_resume(args):
     from .training import load_checkpoint
 
     if args.resume is not None:
-        given = [f"--{f.name.replace('_', '-')}" for f in fields(Config) if f.name not in _SPECIAL
-                 and getattr(args, f.name) is not None]  # fmt: skip
+        given = [
+            f"--{f.name.replace('_', '-')}"
+            for f in fields(Config)
+            if f.name not in _SPECIAL and getattr(args, f.name) is not None
+        ]
         if args.map or args.config or args.preset or args.target or args.gradual or given:
-            raise ConfigError("--resume continues a run as it was: give no MAP, --config, --target "
-                              "or parameters", source="command line")  # fmt: skip
+            raise ConfigError(
+                "--resume continues a run as it was: give no MAP, --config, --target or parameters",
+                source="command line",
+            )
         out = args.out or args.resume
         learner, planned, meta = load_checkpoint(args.resume / "checkpoint.npz")
         if args.episodes is not None:
@@ -242,8 +286,12 @@ def cmd_train(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
 
     def checkpoint() -> None:
-        save_checkpoint(learner, out / "checkpoint.npz", planned=planned,
-                        meta={"map": map_name, "rbfnav": __version__})  # fmt: skip
+        save_checkpoint(
+            learner,
+            out / "checkpoint.npz",
+            planned=planned,
+            meta={"map": map_name, "rbfnav": __version__},
+        )
         write_episodes(out / "episodes.csv", learner.history)
 
     stop: list[int] = []
@@ -256,25 +304,37 @@ def cmd_train(args) -> int:
 
     first = learner.episodes_done
     try:
-        learner.learn(planned - first, progress_bar=not args.quiet and sys.stderr.isatty(),
-                      callback=after_episode)  # fmt: skip
+        learner.learn(
+            planned - first,
+            progress_bar=not args.quiet and sys.stderr.isatty(),
+            callback=after_episode,
+        )
     finally:
         signal.signal(signal.SIGINT, previous)
     checkpoint()
     if stop:
-        print(f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "
-              f"resume with: rbfnav train --resume {out}", file=sys.stderr)  # fmt: skip
+        print(
+            f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "
+            f"resume with: rbfnav train --resume {out}",
+            file=sys.stderr,
+        )
         return 130
-    meta = {"episodes": learner.episodes_done, "seed": learner.seed, "map": map_name,
-            "rbfnav": __version__}  # fmt: skip
+    meta = {
+        "episodes": learner.episodes_done,
+        "seed": learner.seed,
+        "map": map_name,
+        "rbfnav": __version__,
+    }
     save_model(Model(learner.world, learner.config, learner.prbf, meta), out / "model.npz")
     if not args.quiet:
         records = learner.history[first:]
         wins = sum(r.success for r in records)
         last = records[-min(20, len(records)) :]
-        print(f"trained {len(records)} episodes on {learner.world.name} ({learner.episodes_done} in "
-              f"all): {wins} reached the target ({sum(r.success for r in last)}/{len(last)} of the "
-              f"last {len(last)}); wrote {out / 'model.npz'} and {out / 'episodes.csv'}")  # fmt: skip
+        print(
+            f"trained {len(records)} episodes on {learner.world.name} ({learner.episodes_done} in "
+            f"all): {wins} reached the target ({sum(r.success for r in last)}/{len(last)} of the "
+            f"last {len(last)}); wrote {out / 'model.npz'} and {out / 'episodes.csv'}"
+        )
     return 0
 
 
@@ -287,8 +347,14 @@ def cmd_evaluate(args) -> int:
     if args.trajectories is not None:
         _check_out_file(args.trajectories, "--trajectories")
     model = load_model(args.model)
-    ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed,
-                  progress_bar=not args.json and sys.stderr.isatty())  # fmt: skip
+    ev = evaluate(
+        model.world,
+        model.prbf,
+        model.config,
+        args.starts,
+        args.seed,
+        progress_bar=not args.json and sys.stderr.isatty(),
+    )
     if args.trajectories is not None:
         text = json.dumps(ev.trajectories())
         atomic_write(args.trajectories, lambda f: f.write(text.encode()))
@@ -351,9 +417,17 @@ def cmd_reproduce(args) -> int:
         if sys.argv[1:2] == ["reproduce"]
         else "rbfnav reproduce"
     )
-    summary = reproduce(args.figure, args.out, seeds=args.seeds, n_jobs=args.jobs, backend=args.backend,
-                        address=args.address, criterion=crit, progress_bar=sys.stderr.isatty(),
-                        command=command)  # fmt: skip
+    summary = reproduce(
+        args.figure,
+        args.out,
+        seeds=args.seeds,
+        n_jobs=args.jobs,
+        backend=args.backend,
+        address=args.address,
+        criterion=crit,
+        progress_bar=sys.stderr.isatty(),
+        command=command,
+    )
     for e in summary["experiments"]:
         med = (
             "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
@@ -371,8 +445,15 @@ def cmd_sweep(args) -> int:
     command = (
         "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
     )
-    rows = sweep(args.spec, args.out, backend=args.backend, n_jobs=args.jobs, address=args.address,
-                 progress_bar=sys.stderr.isatty(), command=command)  # fmt: skip
+    rows = sweep(
+        args.spec,
+        args.out,
+        backend=args.backend,
+        n_jobs=args.jobs,
+        address=args.address,
+        progress_bar=sys.stderr.isatty(),
+        command=command,
+    )
     print(f"ran {len(rows)} jobs; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
     return 0
 
@@ -388,8 +469,15 @@ def cmd_ablate(args) -> int:
         raise ConfigError("exists and is not a folder", source=str(args.out))
     spec = load_ablation(args.spec, args.seeds)
     command = "rbfnav " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["ablate"] else "rbfnav ablate"
-    cells = ablate(spec, args.out, command, backend=args.backend, n_jobs=args.jobs,
-                   address=args.address, progress_bar=sys.stderr.isatty())  # fmt: skip
+    cells = ablate(
+        spec,
+        args.out,
+        command,
+        backend=args.backend,
+        n_jobs=args.jobs,
+        address=args.address,
+        progress_bar=sys.stderr.isatty(),
+    )
     print(f"ran {len(cells)} cells; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
     return 0
 
@@ -440,12 +528,18 @@ def cmd_bench(args) -> int:
     return 0
 
 
-COMMANDS = {"maps": cmd_maps, "train": cmd_train, "evaluate": cmd_evaluate, "plot": cmd_plot, "bench": cmd_bench,
+COMMANDS = {
+    "maps": cmd_maps,
+    "train": cmd_train,
+    "evaluate": cmd_evaluate,
+    "plot": cmd_plot,
+    "bench": cmd_bench,
     "reproduce": cmd_reproduce,
     "sweep": cmd_sweep,
     "ablate": cmd_ablate,
     "animate": cmd_animate,
-            "draw": cmd_draw}  # fmt: skip
+    "draw": cmd_draw,
+}
 
 
 def _terminate_as_interrupt(signum, frame) -> None:
@@ -474,8 +568,10 @@ def main(argv: list[str] | None = None) -> int:
             "w", prefix="rbfnav-crash-", suffix=".log", delete=False
         ) as f:
             traceback.print_exc(file=f)
-        print(f"rbfnav: internal error: {type(exc).__name__}: {exc} (traceback in {f.name})",
-              file=sys.stderr)  # fmt: skip
+        print(
+            f"rbfnav: internal error: {type(exc).__name__}: {exc} (traceback in {f.name})",
+            file=sys.stderr,
+        )
         return 1
 
 

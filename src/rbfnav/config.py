@@ -185,22 +185,37 @@ def validate(config: Config, source: str = "config") -> Config:
     for f in fields(Config):
         _coerce(f.name, getattr(c, f.name), source)
     positive = (
-        "speed", "robot_radius", "sensor_range", "grid_spacing", "sigma",
-        "reward", "stuck_threshold", "init_scale",
-    )  # fmt: skip
+        "speed",
+        "robot_radius",
+        "sensor_range",
+        "grid_spacing",
+        "sigma",
+        "reward",
+        "stuck_threshold",
+        "init_scale",
+    )
     for name in positive:
         _check(getattr(c, name) > 0, name, f"must be > 0, got {getattr(c, name)}", source)
     counts = (
-        "reflex_steps", "learning_interval", "n_candidates", "stuck_escape_steps", "bypass_steps", "bypass_min_steps",
-    )  # fmt: skip
+        "reflex_steps",
+        "learning_interval",
+        "n_candidates",
+        "stuck_escape_steps",
+        "bypass_steps",
+        "bypass_min_steps",
+    )
     for name in counts:
         _check(getattr(c, name) >= 1, name, f"must be >= 1, got {getattr(c, name)}", source)
     if c.max_steps is not None:
         _check(c.max_steps >= 1, "max_steps", f"must be >= 1, got {c.max_steps}", source)
     _check(0 < c.eta <= 1, "eta", f"must lie in (0, 1], got {c.eta}", source)
     _check(0 < c.gamma <= 1, "gamma", f"must lie in (0, 1], got {c.gamma}", source)
-    _check(c.negative_reward >= 0, "negative_reward",
-           f"is a magnitude and must be >= 0, got {c.negative_reward}", source)  # fmt: skip
+    _check(
+        c.negative_reward >= 0,
+        "negative_reward",
+        f"is a magnitude and must be >= 0, got {c.negative_reward}",
+        source,
+    )
     _check(c.stuck_check >= 0, "stuck_check", f"must be >= 0, got {c.stuck_check}", source)
     _check(c.n_candidates >= 3, "n_candidates", f"must be >= 3, got {c.n_candidates}", source)
     _check(c.ring_margin >= 0, "ring_margin", f"must be >= 0, got {c.ring_margin}", source)
@@ -210,17 +225,28 @@ def validate(config: Config, source: str = "config") -> Config:
     _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
     _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
     _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
-    _check(c.bypass_max_steps >= c.bypass_min_steps, "bypass_max_steps",
-           f"must be >= bypass_min_steps ({c.bypass_min_steps})", source)  # fmt: skip
-    _check(c.sensor_range >= c.speed, "sensor_range",
-           f"must be >= speed ({c.speed}) so that an obstacle is sensed before it is reached",
-           source)  # fmt: skip
+    _check(
+        c.bypass_max_steps >= c.bypass_min_steps,
+        "bypass_max_steps",
+        f"must be >= bypass_min_steps ({c.bypass_min_steps})",
+        source,
+    )
+    _check(
+        c.sensor_range >= c.speed,
+        "sensor_range",
+        f"must be >= speed ({c.speed}) so that an obstacle is sensed before it is reached",
+        source,
+    )
     if c.gradual_r0 is not None:
         _check(c.gradual_r0 > 0, "gradual_r0", f"must be > 0, got {c.gradual_r0}", source)
     _check(c.gradual_dr >= 0, "gradual_dr", f"must be >= 0, got {c.gradual_dr}", source)
     variants.check(c, source)  # the option values and the combinations of the variant table
-    _check(c.sigma <= 20 * c.grid_spacing and c.sigma >= 0.05 * c.grid_spacing, "sigma",
-           "must lie within [0.05, 20] x grid_spacing, or the network degenerates", source)  # fmt: skip
+    _check(
+        c.sigma <= 20 * c.grid_spacing and c.sigma >= 0.05 * c.grid_spacing,
+        "sigma",
+        "must lie within [0.05, 20] x grid_spacing, or the network degenerates",
+        source,
+    )
     return c
 
 

@@ -25,8 +25,10 @@ def observed_position(world: World, obs: np.ndarray) -> tuple[np.ndarray, np.nda
     the environment's position scaling."""
     obs = np.asarray(obs, dtype=np.float64)
     xmin, ymin, xmax, ymax = world.bounds
-    return (xmin + (obs[..., 0] + 1) / 2 * (xmax - xmin),
-            ymin + (obs[..., 1] + 1) / 2 * (ymax - ymin))  # fmt: skip
+    return (
+        xmin + (obs[..., 0] + 1) / 2 * (xmax - xmin),
+        ymin + (obs[..., 1] + 1) / 2 * (ymax - ymin),
+    )
 
 
 class NavigationEnv(gym.Env):
@@ -105,8 +107,12 @@ class NavigationEnv(gym.Env):
         x, y = self._sim.position
         diag = math.hypot(xmax - xmin, ymax - ymin)
         tx, ty = self.world.target
-        obs = [2 * (x - xmin) / (xmax - xmin) - 1, 2 * (y - ymin) / (ymax - ymin) - 1,
-               (tx - x) / diag, (ty - y) / diag]  # fmt: skip
+        obs = [
+            2 * (x - xmin) / (xmax - xmin) - 1,
+            2 * (y - ymin) / (ymax - ymin) - 1,
+            (tx - x) / diag,
+            (ty - y) / diag,
+        ]
         return np.clip(np.asarray(obs, dtype=np.float32), -1.0, 1.0)
 
     def _heading(self, action) -> float:
@@ -168,8 +174,9 @@ class NavigationEnv(gym.Env):
         path = self._sim.path[: self._sim.steps + 1]
         if self.render_mode == "rgb_array":
             return plotting.render_env_frame(self.world, path)
-        self._figure = plotting.show_env_frame(self.world, path, self._figure,
-                                               1.0 / self.metadata["render_fps"])  # fmt: skip
+        self._figure = plotting.show_env_frame(
+            self.world, path, self._figure, 1.0 / self.metadata["render_fps"]
+        )
         return None
 
     def close(self):

@@ -91,9 +91,18 @@ class TDLearner:
                 self.novelty.visit(run.path)
             self.sim.after_episode()
         record = Episode(
-            k, float(start[0]), float(start[1]), run.steps, run.path_length, run.success,
-            run.learning_steps, run.reflexes, run.bypasses, run.escapes, radius,
-        )  # fmt: skip
+            k,
+            float(start[0]),
+            float(start[1]),
+            run.steps,
+            run.path_length,
+            run.success,
+            run.learning_steps,
+            run.reflexes,
+            run.bypasses,
+            run.escapes,
+            radius,
+        )
         if learn:
             self.episodes_done += 1
             self.history.append(record)
@@ -125,7 +134,9 @@ class TDLearner:
         if memory is not None:
             learner.sim.load_memory_state(memory)
             if learner.novelty is not None:
-                learner.novelty.visited.reshape(-1)[np.asarray(memory["visited"], dtype=np.int64)] = True
+                learner.novelty.visited.reshape(-1)[
+                    np.asarray(memory["visited"], dtype=np.int64)
+                ] = True
         if len(learner.history) != learner.episodes_done:
             raise ValueError("the episode records do not match the episode count")
         return learner

@@ -48,11 +48,28 @@ def draw_world(ax, world: World, *, target: bool = True) -> None:
             patch = patches.Polygon(ob.points, closed=True)
         patch.set(facecolor=OBSTACLE_COLOR, edgecolor="black", linewidth=0.6, zorder=2)
         ax.add_patch(patch)
-    ax.add_patch(patches.Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False,
-                                   edgecolor="black", linewidth=1.5, zorder=3))  # fmt: skip
+    ax.add_patch(
+        patches.Rectangle(
+            (xmin, ymin),
+            xmax - xmin,
+            ymax - ymin,
+            fill=False,
+            edgecolor="black",
+            linewidth=1.5,
+            zorder=3,
+        )
+    )
     if target:
-        ax.add_patch(patches.Circle(world.target, world.target_radius, facecolor="tab:red",
-                                    edgecolor="darkred", alpha=0.8, zorder=4))  # fmt: skip
+        ax.add_patch(
+            patches.Circle(
+                world.target,
+                world.target_radius,
+                facecolor="tab:red",
+                edgecolor="darkred",
+                alpha=0.8,
+                zorder=4,
+            )
+        )
         ax.plot(*world.target, marker="+", color="white", zorder=5)
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
@@ -67,8 +84,14 @@ def draw_paths(ax, paths, successes=None, *, color=None, linewidth: float = 0.9)
         path = np.asarray(path)
         ok = True if successes is None else bool(successes[k])
         c = color or ("tab:blue" if ok else "tab:orange")
-        ax.plot(path[:, 0], path[:, 1], color=c, linewidth=linewidth, linestyle="-" if ok else "--",
-                zorder=6)  # fmt: skip
+        ax.plot(
+            path[:, 0],
+            path[:, 1],
+            color=c,
+            linewidth=linewidth,
+            linestyle="-" if ok else "--",
+            zorder=6,
+        )
         ax.plot(path[0, 0], path[0, 1], "o", color=c, markersize=3, zorder=7)
 
 
@@ -117,8 +140,16 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     ax2.set_title("learned V(x)")
     ax3 = fig.add_subplot(1, 3, 3, projection="3d")
     X, Y = _mesh(model.world, 120)
-    ax3.plot_surface(X, Y, model.prbf(X, Y), cmap="viridis", linewidth=0,
-                     antialiased=True, rcount=120, ccount=120)  # fmt: skip
+    ax3.plot_surface(
+        X,
+        Y,
+        model.prbf(X, Y),
+        cmap="viridis",
+        linewidth=0,
+        antialiased=True,
+        rcount=120,
+        ccount=120,
+    )
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
     ax3.set_zlabel("V(x)")
@@ -156,72 +187,85 @@ def _panel_title(ax, letter: str, text: str) -> None:
     ax.set_title(f"({letter}) {text}", fontsize=10)
 
 
-def reproduction_figure(pic: dict, world: World, model: Model | None) -> Figure:
-    """One of the paper's figures redrawn from our runs (see rbfnav.experiments.reproduce)."""
-    name = pic["figure"]
-    if name == "fig3":
-        fig, axes = plt.subplots(1, 3, figsize=(15, 5))
-        labels = ("first episode", "after 10 episodes", "after 50 episodes")
-        for ax, letter, label, panel in zip(axes, "abc", labels, pic["panels"], strict=True):
-            draw_world(ax, world)
-            draw_paths(ax, [panel["path"]], [panel["success"]], linewidth=0.7)
-            _panel_title(ax, letter, f"{label} (episode {panel['episode']}, learning on)")
-        fig.suptitle(
-            "Fig. 3: successive learning phases with negative reinforcement (paper-fig3, seed 0)"
-        )
-    elif name == "fig4":
-        fig = plt.figure(figsize=(16, 5.2))
-        ax = fig.add_subplot(1, 3, 1)
-        draw_world(ax, world)
-        t = pic["trapped"]
-        draw_paths(ax, [t["path"]], [t["success"]], linewidth=0.6)
-        verdict = (
-            "reached the target" if t["success"] else f"trapped: {t['steps']} steps, no target"
-        )
-        _panel_title(ax, "a", f"greedy trajectory after {pic['episodes']} episodes ({verdict})")
-        region = (0.0, 2.5, 6.5, 8.0)
-        X, Y = np.meshgrid(
-            np.linspace(region[0], region[2], 130), np.linspace(region[1], region[3], 110)
-        )
-        V = model.prbf(X, Y)
-        ax3 = fig.add_subplot(1, 3, 2, projection="3d")
-        ax3.plot_surface(X, Y, V, cmap="viridis", linewidth=0, rcount=110, ccount=130)
-        ax3.set_xlabel("x [m]")
-        ax3.set_ylabel("y [m]")
-        ax3.set_zlabel("V(x)")
-        ax3.view_init(elev=35, azim=-60)
-        _panel_title(ax3, "b", "V(x) near the rooms")
-        ax2 = fig.add_subplot(1, 3, 3)
-        im = ax2.imshow(V, origin="lower", extent=(region[0], region[2], region[1], region[3]),
-                        cmap="viridis", zorder=1)  # fmt: skip
-        draw_world(ax2, world, target=False)
-        ax2.set_xlim(region[0], region[2])
-        ax2.set_ylim(region[1], region[3])
-        fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")
-        _panel_title(ax2, "c", "V(x) near the rooms, heat map")
-        fig.suptitle("Fig. 4: negative reinforcement in bounded rooms (paper-fig4, seed 0)")
-    elif name == "fig5":
-        fig, axes = plt.subplots(1, 2, figsize=(11, 5.4))
-        draw_world(axes[0], world)
-        draw_paths(axes[0], [pic["first"]["path"]], [pic["first"]["success"]], linewidth=0.7)
-        _panel_title(axes[0], "a", "first episode, bypassing obstacles")
-        draw_world(axes[1], world)
-        draw_paths(axes[1], [pic["learned"]["path"]], [pic["learned"]["success"]])
-        _panel_title(axes[1], "b", f"greedy trajectory after {pic['episodes']} episodes")
-        fig.suptitle("Fig. 5: heuristic bypass, random duration (paper-fig5, seed 0)")
-    else:
-        fig, axes = plt.subplots(1, 2, figsize=(12, 5.6))
-        draw_world(axes[0], world)
-        rs = pic["rollouts"]
-        draw_paths(axes[0], [r["path"] for r in rs], [r["success"] for r in rs])
-        wins = sum(r["success"] for r in rs)
-        _panel_title(axes[0], "a", f"greedy trajectories from far starts ({wins}/{len(rs)} reach)")
-        im = draw_value(axes[1], model)
-        fig.colorbar(im, ax=axes[1], shrink=0.8, label="V(x)")
-        _panel_title(axes[1], "b", f"V(x) after {pic['episodes']} episodes")
-        fig.suptitle("Fig. 6: after gradual learning (paper-fig6, seed 0)")
+def reproduction_figure(scene, panels: list[dict], world: World, models: list) -> Figure:
+    """One of the paper's figures redrawn from our runs: ``scene``'s panels (see
+    :class:`rbfnav.experiments.reproduce.Scene`) with their data and, for value panels, models."""
+    fig = plt.figure(figsize=scene.size)
+    n = len(scene.panels)
+    for k, (panel, data, model) in enumerate(zip(scene.panels, panels, models, strict=True)):
+        ax = fig.add_subplot(1, n, k + 1, projection="3d" if panel.kind == "surface" else None)
+        _PANELS[panel.kind](fig, ax, panel, data, world, model)
+        _panel_title(ax, "abcdefgh"[k], panel.title.format(**_caption_fields(data)))
+    fig.suptitle(f"{scene.title} ({world.name}, seed 0)")
     fig.tight_layout()
     return fig
+
+
+def _caption_fields(data: dict) -> dict:
+    """What a panel's caption may name: episodes, episode, verdict, wins, n."""
+    successes = data.get("successes", [])
+    steps = data.get("steps", [])
+    verdict = ""
+    if len(successes) == 1:
+        verdict = "reached the target" if successes[0] else f"trapped: {steps[0]} steps, no target"
+    return {
+        "episodes": data["episodes"],
+        "episode": data.get("episode", data["episodes"]),
+        "verdict": verdict,
+        "wins": sum(successes),
+        "n": len(successes),
+    }
+
+
+def _trajectory_panel(fig, ax, panel, data, world, model) -> None:
+    draw_world(ax, world)
+    draw_paths(
+        ax, data["paths"], data["successes"], linewidth=0.7 if panel.kind == "episode" else 0.9
+    )
+
+
+def _region_values(panel, model):
+    region = panel.region or model.world.bounds
+    X, Y = np.meshgrid(
+        np.linspace(region[0], region[2], 130), np.linspace(region[1], region[3], 110)
+    )
+    return region, X, Y, model.prbf(X, Y)
+
+
+def _surface_panel(fig, ax, panel, data, world, model) -> None:
+    _, X, Y, V = _region_values(panel, model)
+    ax.plot_surface(X, Y, V, cmap="viridis", linewidth=0, rcount=110, ccount=130)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("V(x)")
+    ax.view_init(elev=35, azim=-60)
+
+
+def _heatmap_panel(fig, ax, panel, data, world, model) -> None:
+    if panel.region is None:
+        im = draw_value(ax, model)
+    else:
+        region, _, _, V = _region_values(panel, model)
+        im = ax.imshow(
+            V,
+            origin="lower",
+            extent=(region[0], region[2], region[1], region[3]),
+            cmap="viridis",
+            zorder=1,
+        )
+        draw_world(ax, world, target=False)
+        ax.set_xlim(region[0], region[2])
+        ax.set_ylim(region[1], region[3])
+    fig.colorbar(im, ax=ax, shrink=0.8, label="V(x)")
+
+
+#: How each kind of panel is drawn.
+_PANELS = {
+    "episode": _trajectory_panel,
+    "greedy": _trajectory_panel,
+    "surface": _surface_panel,
+    "heatmap": _heatmap_panel,
+}
 
 
 def learning_curves(curves: dict, criterion) -> Figure:
@@ -282,8 +326,14 @@ def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
         axes[0].set_title(
             f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}", fontsize=10
         )
-        axes[1].imshow(np.clip(f.value, low, None), origin="lower", extent=(xmin, xmax, ymin, ymax),
-                       cmap="viridis", norm=norm, zorder=1)  # fmt: skip
+        axes[1].imshow(
+            np.clip(f.value, low, None),
+            origin="lower",
+            extent=(xmin, xmax, ymin, ymax),
+            cmap="viridis",
+            norm=norm,
+            zorder=1,
+        )
         draw_world(axes[1], world)
         axes[1].set_title("V(x) after the episode", fontsize=10)
         fig.tight_layout()
@@ -292,8 +342,9 @@ def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
         images.append(Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE))
     plt.close(fig)
     buf = io.BytesIO()
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
-                   duration=int(1000 / fps), loop=0)  # fmt: skip
+    images[0].save(
+        buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0
+    )
     return buf.getvalue()
 
 

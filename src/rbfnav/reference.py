@@ -1,4 +1,4 @@
-"""A plain numpy implementation of one episode: the readable oracle for :mod:`rbfnav.kernels`.
+"""A plain numpy implementation of one episode: the readable oracle for :mod:`rbfnav.core`.
 
 It follows section 3 of the paper step by step, with the same geometry, the
 same windowed value function, the same behaviours and the same calls to the
@@ -137,7 +137,7 @@ def run_episode(
     rng: np.random.Generator,
     learn: bool = True,
 ):
-    """One episode, as :func:`rbfnav.kernels.run_episode`; returns steps, length, success, counters, path."""
+    """One episode, as :func:`rbfnav.core.loop.run_episode`; returns steps, length, success, counters, path."""
     c = config
     x, y = float(start[0]), float(start[1])
     tx, ty = world.target

@@ -112,7 +112,9 @@ class Simulation:
         self.config = c = validate(config)
         self.prbf = prbf
         self.parts = variants.select(c)
-        self.variant = Variant(**{seam: PART_CODES[seam][self.parts[seam]] for seam in variants.SEAMS})
+        self.variant = Variant(
+            **{seam: PART_CODES[seam][self.parts[seam]] for seam in variants.SEAMS}
+        )
         self.prm = _params(world, c)
         self.cap = self.prm.max_steps
         _, reach = behaviours.follow_reach(self.prm)
@@ -130,10 +132,16 @@ class Simulation:
         net = network(prbf) if prbf is not None else _placeholder_network(world)
         weights = prbf.weights if prbf is not None else np.zeros(net.centers.shape[0])
         self.kit = Kit(
-            weights, net, self.geo, self.prm, self.variant, self.memory,
-            np.empty((3, 2 * net.window + 1)), sensors.gather_buffer(self.geo),
+            weights,
+            net,
+            self.geo,
+            self.prm,
+            self.variant,
+            self.memory,
+            np.empty((3, 2 * net.window + 1)),
+            sensors.gather_buffer(self.geo),
             np.ones(c.n_candidates, dtype=np.uint8),
-        )  # fmt: skip
+        )
         self.path = np.empty((self.cap + 1, 2))
         self.counters = np.zeros(4, dtype=np.int64)
         self._state: np.ndarray | None = None
@@ -145,12 +153,26 @@ class Simulation:
         """One episode from ``start`` with initial ``heading``; the weights learn when ``learn``."""
         self._need_value("episode")
         steps, length, success = run_episode(
-            float(start[0]), float(start[1]), float(heading), self.kit, learn, rng, self.path,
+            float(start[0]),
+            float(start[1]),
+            float(heading),
+            self.kit,
+            learn,
+            rng,
+            self.path,
             self.counters,
-        )  # fmt: skip
+        )
         n = self.counters
-        return EpisodeResult(int(steps), float(length), bool(success), int(n[0]), int(n[1]),
-                             int(n[2]), int(n[3]), self.path[: steps + 1])  # fmt: skip
+        return EpisodeResult(
+            int(steps),
+            float(length),
+            bool(success),
+            int(n[0]),
+            int(n[1]),
+            int(n[2]),
+            int(n[3]),
+            self.path[: steps + 1],
+        )
 
     def after_episode(self) -> None:
         """The between-episode hooks of the variant, in order (replay, then Dyna planning)."""
@@ -191,8 +213,9 @@ class Simulation:
         st[S_PENALISED] = 0.0
         before = int(st[S_STEPS])
         outcome = advance(st, self.counters, self.kit, False, rng, self.path, True)
-        return Drive(outcome == REACHED, outcome == CAPPED, bool(st[S_PENALISED]),
-                     int(st[S_STEPS]) - before)  # fmt: skip
+        return Drive(
+            outcome == REACHED, outcome == CAPPED, bool(st[S_PENALISED]), int(st[S_STEPS]) - before
+        )
 
     @property
     def position(self) -> tuple[float, float]:
@@ -224,9 +247,13 @@ class Simulation:
     def learning_steps_at(self, xs: np.ndarray, ys: np.ndarray) -> float:
         """A learning step at each point, each updating the last one's neuron (``rbfnav bench``)."""
         self._need_value("learning_steps_at")
-        return float(learning.learning_steps_at(np.ascontiguousarray(xs, dtype=np.float64),
-                                                np.ascontiguousarray(ys, dtype=np.float64),
-                                                self.kit))  # fmt: skip
+        return float(
+            learning.learning_steps_at(
+                np.ascontiguousarray(xs, dtype=np.float64),
+                np.ascontiguousarray(ys, dtype=np.float64),
+                self.kit,
+            )
+        )
 
     def _need_value(self, what: str) -> None:
         if self.prbf is None:
@@ -265,17 +292,34 @@ def _params(world: World, config: Config) -> Params:
     c = config
     xmin, ymin, xmax, ymax = world.bounds
     return Params(
-        speed=c.speed, robot_radius=c.robot_radius, sensor_range=c.sensor_range,
-        reflex_steps=c.reflex_steps, learning_interval=c.learning_interval,
-        n_candidates=c.n_candidates, max_steps=step_cap(world, c), reward=c.reward, eta=c.eta,
-        gamma=c.gamma, negative_reward=c.negative_reward, stuck_check=c.stuck_check,
-        stuck_threshold=c.stuck_threshold, stuck_escape_steps=c.stuck_escape_steps,
-        bypass_steps=c.bypass_steps, bypass_min_steps=c.bypass_min_steps,
-        bypass_max_steps=c.bypass_max_steps, target_x=world.target[0],
-        target_y=world.target[1], target_radius=world.target_radius,
-        xmin=xmin, ymin=ymin, xmax=xmax, ymax=ymax, ring_margin=c.ring_margin,
-        ring_range=c.ring_range, dyna_every=c.dyna_every if c.dyna != "off" else 0,
-    )  # fmt: skip
+        speed=c.speed,
+        robot_radius=c.robot_radius,
+        sensor_range=c.sensor_range,
+        reflex_steps=c.reflex_steps,
+        learning_interval=c.learning_interval,
+        n_candidates=c.n_candidates,
+        max_steps=step_cap(world, c),
+        reward=c.reward,
+        eta=c.eta,
+        gamma=c.gamma,
+        negative_reward=c.negative_reward,
+        stuck_check=c.stuck_check,
+        stuck_threshold=c.stuck_threshold,
+        stuck_escape_steps=c.stuck_escape_steps,
+        bypass_steps=c.bypass_steps,
+        bypass_min_steps=c.bypass_min_steps,
+        bypass_max_steps=c.bypass_max_steps,
+        target_x=world.target[0],
+        target_y=world.target[1],
+        target_radius=world.target_radius,
+        xmin=xmin,
+        ymin=ymin,
+        xmax=xmax,
+        ymax=ymax,
+        ring_margin=c.ring_margin,
+        ring_range=c.ring_range,
+        dyna_every=c.dyna_every if c.dyna != "off" else 0,
+    )
 
 
 def network(prbf: PRBF) -> Net:
@@ -284,9 +328,18 @@ def network(prbf: PRBF) -> Net:
     inv = 1.0 / (2.0 * prbf.sigma**2)
     j = np.arange(-prbf.window, prbf.window + 1, dtype=np.float64)
     return Net(
-        prbf.centers, inv, float(x0), float(y0), float(hx), float(hy), int(nx), int(ny),
-        int(prbf.window), np.exp(-((j * hx) ** 2) * inv), np.exp(-((j * hy) ** 2) * inv),
-    )  # fmt: skip
+        prbf.centers,
+        inv,
+        float(x0),
+        float(y0),
+        float(hx),
+        float(hy),
+        int(nx),
+        int(ny),
+        int(prbf.window),
+        np.exp(-((j * hx) ** 2) * inv),
+        np.exp(-((j * hy) ** 2) * inv),
+    )
 
 
 def _placeholder_network(world: World) -> Net:
@@ -312,7 +365,9 @@ def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
     return int(value.nearest_neuron(x, y, network(prbf)))
 
 
-def clearance(segments: np.ndarray, circles: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+def clearance(
+    segments: np.ndarray, circles: np.ndarray, xs: np.ndarray, ys: np.ndarray
+) -> np.ndarray:
     """Distance from each point to the nearest segment or circle surface."""
     return sensors.clearance_many(xs, ys, segments, circles)
 
@@ -356,9 +411,18 @@ def obstacle_index(segs: np.ndarray, circles: np.ndarray, bounds, cell: float) -
     cx, cy, r = circles[:, 0], circles[:, 1], circles[:, 2]
     circ_start, circ_ids = buckets(cx - r, cy - r, cx + r, cy + r)
     return Geometry(
-        segs, circles, seg_start, seg_ids, circ_start, circ_ids, float(xmin), float(ymin),
-        float(cell), int(nx), int(ny),
-    )  # fmt: skip
+        segs,
+        circles,
+        seg_start,
+        seg_ids,
+        circ_start,
+        circ_ids,
+        float(xmin),
+        float(ymin),
+        float(cell),
+        int(nx),
+        int(ny),
+    )
 
 
 __all__ = ["DUE", "Drive", "EpisodeResult", "Simulation"]

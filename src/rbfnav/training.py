@@ -22,9 +22,18 @@ from .model import Model, load_model, save_model
 
 #: The columns of ``episodes.csv``, one row per training episode.
 EPISODE_COLUMNS = (
-    "episode", "start_x", "start_y", "steps", "path_length", "success", "learning_steps",
-    "reflexes", "bypasses", "escapes", "start_radius",
-)  # fmt: skip
+    "episode",
+    "start_x",
+    "start_y",
+    "steps",
+    "path_length",
+    "success",
+    "learning_steps",
+    "reflexes",
+    "bypasses",
+    "escapes",
+    "start_radius",
+)
 
 
 class Resumed(NamedTuple):

@@ -54,7 +54,7 @@ def _always(c: Config) -> bool:
 #: Every part, seam by seam; within a seam the first part whose ``when`` holds is taken.
 PARTS: tuple[Part, ...] = (
     Part("step", "lookahead", lambda c: c.update == "lookahead"),
-    Part("step", "sensed-td", lambda c: c.candidate_filter == "ring"),
+    Part("step", "sensed-td", lambda c: c.candidate_filter != "off"),
     Part("step", "paper", _always),
     Part("sense", "ring", lambda c: c.candidate_filter == "ring"),
     Part("sense", "none", _always),
@@ -105,8 +105,9 @@ def check(config: Config, source: str = "config") -> None:
     for option, values in OPTIONS.items():
         value = getattr(config, option)
         if value not in values:
-            raise ConfigError(f"must be one of {', '.join(values)}, got {value!r}", source=source,
-                              field=option)  # fmt: skip
+            raise ConfigError(
+                f"must be one of {', '.join(values)}, got {value!r}", source=source, field=option
+            )
     for rule in RULES:
         other = getattr(config, rule.needs)
         if rule.active(config) and other not in rule.allowed:

@@ -331,9 +331,13 @@ class World:
             g = d["grid"]
             occ = OccupancyGrid(np.asarray(grid, dtype=bool), tuple(g["origin"]), g["resolution"])
         return cls(
-            tuple(d["bounds"]), tuple(d["target"]), d["target_radius"], obstacles, occ,
+            tuple(d["bounds"]),
+            tuple(d["target"]),
+            d["target_radius"],
+            obstacles,
+            occ,
             d.get("name", ""),
-        )  # fmt: skip
+        )
 
     def __repr__(self) -> str:
         return (

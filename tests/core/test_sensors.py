@@ -91,8 +91,9 @@ def test_ring_scan_frees_exactly_the_ways_the_grown_body_can_take(wall_world):
         sensors.ring_scan(x, y, psi, geo, prm, near, out, memory, False)
         for k in range(c.n_candidates):
             a = psi + 2 * math.pi * k / c.n_candidates
-            t = sensors.cast_disc(x, y, math.cos(a), math.sin(a), rho, wall_world.segments,
-                                  wall_world.circles)  # fmt: skip
+            t = sensors.cast_disc(
+                x, y, math.cos(a), math.sin(a), rho, wall_world.segments, wall_world.circles
+            )
             assert out[k] == (t >= c.step_length), (x, y, k)
         blocked_seen += int((out == 0).sum())
     assert blocked_seen > 10  # the points were chosen near obstacles

@@ -57,8 +57,10 @@ def test_windowed_value_is_within_the_stated_bound_of_the_full_formula(h, sigma)
     assert worst <= bound + 1e-12
     # and the window really is a truncation: a window of 1 cell is measurably worse
     small = PRBF(net.centers, net.weights, sigma, net.grid, window=1)
-    errs = [abs(small(x, y) - direct_value(x, y, net.weights, net.centers, sigma))
-            for x, y in rng.uniform(0, [60 * h, 46 * h], size=(50, 2))]  # fmt: skip
+    errs = [
+        abs(small(x, y) - direct_value(x, y, net.weights, net.centers, sigma))
+        for x, y in rng.uniform(0, [60 * h, 46 * h], size=(50, 2))
+    ]
     assert max(errs) > 1e3 * max(worst, 1e-15) or sigma < 0.3 * h
 
 

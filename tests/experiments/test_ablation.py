@@ -31,7 +31,10 @@ def test_spec_variants_start_from_the_base_preset(tmp_path):
     assert spec.variants["no-dyna"] == load_preset("fast").replace(dyna="off", max_steps=1500)
     assert spec.criterion.max_episodes == 4 and spec.seeds == [0, 1]
     assert [(j["variant"], j["seed"]) for j in jobs_of(spec)] == [
-        ("fast", 0), ("fast", 1), ("no-dyna", 0), ("no-dyna", 1)
+        ("fast", 0),
+        ("fast", 1),
+        ("no-dyna", 0),
+        ("no-dyna", 1),
     ]
     assert load_ablation(write_spec(tmp_path), seeds=3).seeds == [0, 1, 2]
 
@@ -69,13 +72,24 @@ def test_ablation_writes_one_row_per_job_and_one_cell_per_variant(tmp_path):
 
 def test_summary_of_hand_made_rows():
     def row(v, seed, ep, steps, success, ratio):
-        return {"map": "m", "variant": v, "seed": seed, "episodes_to_criterion": ep,
-                "learning_steps_to_criterion": steps, "success_rate": success,
-                "path_ratio_median": ratio, "min_clearance": 0.02 * (seed + 1),
-                "path_clearance": 0.1, "train_seconds": 1.0}  # fmt: skip
+        return {
+            "map": "m",
+            "variant": v,
+            "seed": seed,
+            "episodes_to_criterion": ep,
+            "learning_steps_to_criterion": steps,
+            "success_rate": success,
+            "path_ratio_median": ratio,
+            "min_clearance": 0.02 * (seed + 1),
+            "path_clearance": 0.1,
+            "train_seconds": 1.0,
+        }
 
-    rows = [row("a", 0, 10, 300, 1.0, 1.01), row("a", 1, 20, 500, 0.99, 1.03),
-            row("a", 2, None, None, 0.5, 1.2)]  # fmt: skip
+    rows = [
+        row("a", 0, 10, 300, 1.0, 1.01),
+        row("a", 1, 20, 500, 0.99, 1.03),
+        row("a", 2, None, None, 0.5, 1.2),
+    ]
     (cell,) = summarise_rows(rows)
     assert cell["reached"] == 2 and cell["seeds"] == 3
     assert cell["episodes_median"] == 20.0  # the unreached run counts as the largest

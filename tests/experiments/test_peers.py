@@ -57,8 +57,9 @@ def assert_well_formed(run: peers.PeerRun, every: int):
 
 
 def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
-    c = peers.SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", 600,
-                      {"n_steps": 128, "batch_size": 32, "n_epochs": 1})  # fmt: skip
+    c = peers.SB3Peer(
+        "ppo", "PPO", "rbfnav/Navigation-v0", 600, {"n_steps": 128, "batch_size": 32, "n_epochs": 1}
+    )
     a, b = c.run(fig3, 0, TINY), c.run(fig3, 0, TINY)
     assert_well_formed(a, 256)
     assert [p[0] for p in a.curve][:2] == [256, 512]
@@ -114,10 +115,23 @@ def test_evaluator_early_stop_does_not_depend_on_the_chunk(fig3):
 def hand_made(contender, kind, seed, steps, budget, map_="m", success=1.0, seconds=10.0):
     reached = steps is not None
     last = steps if reached else budget
-    return peers.PeerRun(contender, kind, map_, seed, budget, steps, last, 3, seconds, 1.0,
-                         success, 1.1, True, [[last // 2, 0.5, 1.3, True, False],
-                                              [last, success, 1.1, True, reached]],
-                         sim_steps=10 * last)  # fmt: skip
+    return peers.PeerRun(
+        contender,
+        kind,
+        map_,
+        seed,
+        budget,
+        steps,
+        last,
+        3,
+        seconds,
+        1.0,
+        success,
+        1.1,
+        True,
+        [[last // 2, 0.5, 1.3, True, False], [last, success, 1.1, True, reached]],
+        sim_steps=10 * last,
+    )
 
 
 CONTENDERS = [
@@ -140,10 +154,13 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     }
     runs = [hand_made("geodesic", "baseline", 0, 0, 0, seconds=2.0)]
     for name, (kind, steps, budget) in table.items():
-        runs += [hand_made(name, kind, s, v, budget, seconds=10.0 * (s + 1))
-                 for s, v in enumerate(steps)]  # fmt: skip
-    runs += [hand_made("basic", "ours", 0, None, 300_000, map_="n", success=0.5),
-             hand_made("ppo", "sb3", 0, 4000, 300_000, map_="n")]  # fmt: skip
+        runs += [
+            hand_made(name, kind, s, v, budget, seconds=10.0 * (s + 1)) for s, v in enumerate(steps)
+        ]
+    runs += [
+        hand_made("basic", "ours", 0, None, 300_000, map_="n", success=0.5),
+        hand_made("ppo", "sb3", 0, 4000, 300_000, map_="n"),
+    ]
     s = peers.summarise_peers(runs, CONTENDERS, ["m", "n"], 3)
     rows = {(r["map"], r["contender"]): r for r in s["rows"]}
     assert s["best_ours"] == {"m": "bypass-random", "n": None}
@@ -152,8 +169,11 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert rows["m", "dqn"]["median_steps"] is None and rows["m", "dqn"]["reached"] == 1
     assert rows["m", "ppo"]["median_seconds"] == 20.0
     assert rows["m", "ppo"]["median_train_seconds"] == 19.0
-    assert s["ratios"]["m"]["ppo"] == {"ours": "bypass-random", "ratio": pytest.approx(20_000 / 600),
-                                       "at_least": None}  # fmt: skip
+    assert s["ratios"]["m"]["ppo"] == {
+        "ours": "bypass-random",
+        "ratio": pytest.approx(20_000 / 600),
+        "at_least": None,
+    }
     assert s["ratios"]["m"]["sac"]["at_least"] == pytest.approx(100_000 / 600)
     assert s["ratios"]["m"]["dqn"]["at_least"] == pytest.approx(300_000 / 600)
     assert s["ratios"]["n"]["ppo"] == {"ours": None, "ratio": None, "at_least": None}
@@ -181,14 +201,18 @@ def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):
     out = tmp_path / "o"
     first = peers.run_peers(["paper-fig3"], 2, out, [geo, basic], settings=TINY)
     files = sorted(p.name for p in (out / "runs").iterdir())
-    assert files == ["paper-fig3__basic__seed0.json", "paper-fig3__basic__seed1.json",
-                     "paper-fig3__geodesic__seed0.json"]  # fmt: skip
+    assert files == [
+        "paper-fig3__basic__seed0.json",
+        "paper-fig3__basic__seed1.json",
+        "paper-fig3__geodesic__seed0.json",
+    ]
     geo_file = out / "runs" / "paper-fig3__geodesic__seed0.json"
     stamp = geo_file.stat().st_mtime_ns, geo_file.read_text()
     basic_file = out / "runs" / "paper-fig3__basic__seed0.json"
     basic_before = basic_file.stat().st_mtime_ns
-    again = peers.run_peers(["paper-fig3"], 2, out, [geo, basic], only=["basic"], settings=TINY,
-                            force=True)  # fmt: skip
+    again = peers.run_peers(
+        ["paper-fig3"], 2, out, [geo, basic], only=["basic"], settings=TINY, force=True
+    )
     assert (geo_file.stat().st_mtime_ns, geo_file.read_text()) == stamp
     assert basic_file.stat().st_mtime_ns != basic_before
     before = next(r for r in first["runs"] if r["contender"] == "basic" and r["seed"] == 0)

@@ -8,8 +8,24 @@ from rbfnav.experiments.replay import replay_training
 
 def test_animate_replays_training_into_a_gif(tmp_path):
     out = tmp_path / "run"
-    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "5", "--quiet",
-                 "--max-steps", "1500", "--seed", "4"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "paper-fig3",
+                "--out",
+                str(out),
+                "--episodes",
+                "5",
+                "--quiet",
+                "--max-steps",
+                "1500",
+                "--seed",
+                "4",
+            ]
+        )
+        == 0
+    )
     frames, X, Y = replay_training(load_model(out / "model.npz"), every=2)
     assert [f.record.episode for f in frames] == [0, 2, 4]
     assert frames[0].value.shape == X.shape == Y.shape
@@ -20,8 +36,22 @@ def test_animate_replays_training_into_a_gif(tmp_path):
 
 def test_replay_refuses_a_model_it_cannot_reproduce(tmp_path):
     out = tmp_path / "run"
-    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "2", "--quiet",
-                 "--max-steps", "1000"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "paper-fig3",
+                "--out",
+                str(out),
+                "--episodes",
+                "2",
+                "--quiet",
+                "--max-steps",
+                "1000",
+            ]
+        )
+        == 0
+    )
     model = load_model(out / "model.npz")
     model.prbf.weights[3] += 1.0
     save_model(model, tmp_path / "tampered.npz")

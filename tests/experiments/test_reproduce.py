@@ -8,8 +8,16 @@ from rbfnav.cli import main
 from rbfnav.experiments.protocol import Criterion
 from rbfnav.experiments.reproduce import FIGURES, reproduce
 
-REQUIRED = {"figure", "map", "variant", "seeds", "episodes_to_criterion", "steps_to_criterion",
-            "median_episodes", "reached_fraction"}  # fmt: skip
+REQUIRED = {
+    "figure",
+    "map",
+    "variant",
+    "seeds",
+    "episodes_to_criterion",
+    "steps_to_criterion",
+    "median_episodes",
+    "reached_fraction",
+}
 
 
 @pytest.mark.slow
@@ -42,8 +50,12 @@ def test_reproduce_fig3_tiny(tmp_path):
 
 
 def test_variants_cover_the_issue():
-    want = {"fig3": {"basic", "negative"}, "fig4": {"basic", "negative", "negative+stuck"},
-            "fig5": {"basic", "bypass-random", "bypass-fixed"}, "fig6": {"basic", "gradual"}}  # fmt: skip
+    want = {
+        "fig3": {"basic", "negative"},
+        "fig4": {"basic", "negative", "negative+stuck"},
+        "fig5": {"basic", "bypass-random", "bypass-fixed"},
+        "fig6": {"basic", "gradual"},
+    }
     assert {k: set(f.variants) for k, f in FIGURES.items()} == want
 
 

@@ -104,9 +104,22 @@ def test_sigterm_stops_a_local_sweep_and_its_workers(tmp_path):
     import time
 
     spec = write_spec(tmp_path, SPEC.replace("episodes: 2", "episodes: 400"))
-    proc = subprocess.Popen([sys.executable, "-m", "rbfnav.cli", "sweep", str(spec), "--out",
-                             str(tmp_path / "out"), "--jobs", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "rbfnav.cli",
+            "sweep",
+            str(spec),
+            "--out",
+            str(tmp_path / "out"),
+            "--jobs",
+            "2",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     workers: list[int] = []
     t0 = time.monotonic()
     while len(workers) < 2 and time.monotonic() - t0 < 60:
@@ -124,6 +137,10 @@ def test_sigterm_stops_a_local_sweep_and_its_workers(tmp_path):
             os.kill(pid, 0)
         except ProcessLookupError:
             continue
-        status = open(f"/proc/{pid}/stat").read().split()[2] if os.path.exists(f"/proc/{pid}/stat") else "X"
+        status = (
+            open(f"/proc/{pid}/stat").read().split()[2]
+            if os.path.exists(f"/proc/{pid}/stat")
+            else "X"
+        )
         assert status == "Z", f"worker {pid} outlived the sweep"
     assert not (tmp_path / "out" / "results.csv").exists()

@@ -8,16 +8,36 @@ from PIL import Image
 
 from rbfnav import MapError, World, load_map
 
-KEYS = ["name", "size", "target", "target_radius", "obstacles", "type", "min", "max", "center",
-        "radius", "points", "image", "resolution", "origin", "negate", "occupied_thresh",
-        "free_thresh", "mode", "extra"]  # fmt: skip
+KEYS = [
+    "name",
+    "size",
+    "target",
+    "target_radius",
+    "obstacles",
+    "type",
+    "min",
+    "max",
+    "center",
+    "radius",
+    "points",
+    "image",
+    "resolution",
+    "origin",
+    "negate",
+    "occupied_thresh",
+    "free_thresh",
+    "mode",
+    "extra",
+]
 OBSTACLE_TYPES = ["rectangle", "circle", "polygon", "star"]
 
 scalars = st.one_of(
-    st.none(), st.booleans(), st.integers(-5, 20),
+    st.none(),
+    st.booleans(),
+    st.integers(-5, 20),
     st.floats(allow_nan=True, allow_infinity=True, width=32),
     st.sampled_from([*OBSTACLE_TYPES, "trinary", "scale", "", "m.pgm"]),
-)  # fmt: skip
+)
 values = st.recursive(
     scalars,
     lambda inner: st.one_of(
@@ -58,12 +78,23 @@ def test_random_text(tmp_path, text):
     _load_or_map_error(p)
 
 
-ROS_KEYS = ["image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
-            "target", "target_radius", "name"]  # fmt: skip
+ROS_KEYS = [
+    "image",
+    "resolution",
+    "origin",
+    "negate",
+    "occupied_thresh",
+    "free_thresh",
+    "mode",
+    "target",
+    "target_radius",
+    "name",
+]
 ros_values = st.one_of(
-    scalars, st.lists(st.one_of(st.floats(-3, 3), st.just(float("nan"))), max_size=4),
+    scalars,
+    st.lists(st.one_of(st.floats(-3, 3), st.just(float("nan"))), max_size=4),
     st.sampled_from(["m.pgm", "missing.pgm", "trinary"]),
-)  # fmt: skip
+)
 
 
 @FUZZ
@@ -83,8 +114,10 @@ def test_random_ros_headers(tmp_path, header):
 def test_random_image_bytes(tmp_path_factory, data):
     d = tmp_path_factory.mktemp("img")
     (d / "m.pgm").write_bytes(data)
-    (d / "m.yaml").write_text("image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
-                              "occupied_thresh: 0.65\nfree_thresh: 0.2\ntarget: [0.5, 0.5]\n")  # fmt: skip
+    (d / "m.yaml").write_text(
+        "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.2\ntarget: [0.5, 0.5]\n"
+    )
     _load_or_map_error(d / "m.yaml")
 
 
@@ -101,9 +134,11 @@ def test_input_size_limits(tmp_path):
     # a 100,000 x 100,000 image: the header alone says so, and it is refused undecoded
     big = tmp_path / "big.pgm"
     big.write_bytes(b"P5\n100000 100000\n255\n" + b"\x00" * 64)
-    (tmp_path / "big.yaml").write_text("image: big.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
-                                       "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n"
-                                       "target: [1, 1]\n")  # fmt: skip
+    (tmp_path / "big.yaml").write_text(
+        "image: big.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"
+        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.2\n"
+        "target: [1, 1]\n"
+    )
     with pytest.raises(MapError, match="too large"):
         load_map(tmp_path / "big.yaml")
     text = tmp_path / "text.yaml"

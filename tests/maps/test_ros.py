@@ -66,9 +66,18 @@ BAD = {
     "no target": (lambda p: _edit(p, "target: [1.5, 1.0]\n", ""), "no target"),
     "target in wall": (lambda p: _edit(p, "[1.5, 1.0]", "[1.1, 1.0]"), "inside an obstacle"),
     "target outside": (lambda p: _edit(p, "[1.5, 1.0]", "[9.0, 1.0]"), "outside the world"),
-    "thresholds out of order": (lambda p: _edit(p, "free_thresh: 0.196", "free_thresh: 0.7"), "0 <= free_thresh"),
-    "threshold above one": (lambda p: _edit(p, "occupied_thresh: 0.65", "occupied_thresh: 1.5"), "0 <= free_thresh"),
-    "negative threshold": (lambda p: _edit(p, "free_thresh: 0.196", "free_thresh: -0.1"), "0 <= free_thresh"),
+    "thresholds out of order": (
+        lambda p: _edit(p, "free_thresh: 0.196", "free_thresh: 0.7"),
+        "0 <= free_thresh",
+    ),
+    "threshold above one": (
+        lambda p: _edit(p, "occupied_thresh: 0.65", "occupied_thresh: 1.5"),
+        "0 <= free_thresh",
+    ),
+    "negative threshold": (
+        lambda p: _edit(p, "free_thresh: 0.196", "free_thresh: -0.1"),
+        "0 <= free_thresh",
+    ),
     "zero resolution": (lambda p: _edit(p, "resolution: 0.1", "resolution: 0"), "> 0"),
     "nan resolution": (lambda p: _edit(p, "resolution: 0.1", "resolution: .nan"), "finite"),
     "short origin": (lambda p: _edit(p, "[-1.0, -0.5, 0.0]", "[-1.0, -0.5]"), "x, y, yaw"),
@@ -78,10 +87,15 @@ BAD = {
     "unknown key": (lambda p: _edit(p, "negate: 0", "negate: 0\ncolour: 1"), "unknown key"),
     "bad negate": (lambda p: _edit(p, "negate: 0", "negate: 2"), "0 or 1"),
     "bad mode": (lambda p: _edit(p, "negate: 0", "negate: 0\nmode: scale"), "trinary"),
-    "corrupt image": (lambda p: ((p.parent / "m.pgm").write_bytes(b"P5\n40 30\n255\n\x00\x01"), p)[1],
-                      "corrupt or unreadable"),
-    "not an image": (lambda p: ((p.parent / "m.pgm").write_text("hello"), p)[1], "corrupt or unreadable"),
-}  # fmt: skip
+    "corrupt image": (
+        lambda p: ((p.parent / "m.pgm").write_bytes(b"P5\n40 30\n255\n\x00\x01"), p)[1],
+        "corrupt or unreadable",
+    ),
+    "not an image": (
+        lambda p: ((p.parent / "m.pgm").write_text("hello"), p)[1],
+        "corrupt or unreadable",
+    ),
+}
 
 
 @pytest.mark.parametrize("case", sorted(BAD))

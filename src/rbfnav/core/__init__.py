@@ -33,6 +33,9 @@ from numba import njit
 #: numpy's error model drops Python's division-by-zero checks from the hot loop (no
 #: division here can be by zero).
 jit = njit(cache=True, error_model="numpy")
+#: The seams' switches and the parts they call once per learning step are inlined into their
+#: callers (at numba's IR level), so that the Kit they take is not passed by value on every call.
+inline = njit(cache=True, error_model="numpy", inline="always")
 
 _HERE = Path(__file__).resolve().parent
 _STAMP = "rbfnav-core-sources.sha256"

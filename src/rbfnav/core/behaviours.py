@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 
-from . import jit
+from . import inline, jit
 from .sensors import cast_gathered
 
 # Robot modes.
@@ -31,7 +31,7 @@ PARTS = {
 }
 
 
-@jit
+@inline
 def on_obstacle(mode, psi, remaining, side, rng, kit, counters):
     """The contact seam: the robot in ``mode`` has an obstacle on its way; returns
     (mode, heading, remaining steps of the behaviour, bypass side).
@@ -63,7 +63,6 @@ def follow_reach(prm):
     return look, prm.robot_radius + prm.sensor_range + look
 
 
-
 @jit
 def follow_heading(x, y, psi, side, geo, prm, near, ns, nc):
     """Heuristic bypass (section 4.2): a heading that follows the obstacle's boundary.
@@ -90,4 +89,3 @@ def follow_heading(x, y, psi, side, geo, prm, near, ns, nc):
             best_t = t
             best = a
     return best
-

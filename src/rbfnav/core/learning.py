@@ -18,7 +18,7 @@ When no candidate is free, the sensed steps fall back to the paper's step
 
 from __future__ import annotations
 
-from . import jit
+from . import inline, jit
 from .policy import SCORE_BACKUP, SCORE_VALUE, best_candidate
 from .sensors import sense
 from .value import eq6, move_towards, nearest_neuron, value_into
@@ -28,7 +28,7 @@ STEP_PAPER, STEP_SENSED_TD, STEP_LOOKAHEAD = 0, 1, 2
 PARTS = {"paper": STEP_PAPER, "sensed-td": STEP_SENSED_TD, "lookahead": STEP_LOOKAHEAD}
 
 
-@jit
+@inline
 def learning_step(x, y, psi, learn, prev_k, reward, kit):
     """The learning-step seam: one learning step at (x, y); returns (heading, neuron for the next
     update, or -1).
@@ -47,41 +47,47 @@ def learning_step(x, y, psi, learn, prev_k, reward, kit):
 
 
 @jit
-def td_previous(x, y, prev_k, reward, kit):
+def td_previous(x, y, prev_k, reward, weights, net, prm, scratch):
     """Equation (6) for the previous learning-step state's neuron, bootstrapped from V at (x, y)."""
     if prev_k >= 0:
-        v = value_into(x, y, kit.weights, kit.net, kit.scratch)
-        eq6(kit.weights, prev_k, reward + kit.prm.gamma * v, kit.prm.eta)
+        v = value_into(x, y, weights, net, scratch)
+        eq6(weights, prev_k, reward + prm.gamma * v, prm.eta)
 
 
-@jit
+@inline
 def paper_step(x, y, psi, learn, prev_k, reward, kit):
     """Points 3 and 1 of section 3: eq. (6) for the previous state, then the greedy heading."""
     if learn:
-        td_previous(x, y, prev_k, reward, kit)
-    a, _, _ = best_candidate(x, y, psi, kit, kit.open_ring, SCORE_VALUE)
+        td_previous(x, y, prev_k, reward, kit.weights, kit.net, kit.prm, kit.scratch)
+    a, _, _ = best_candidate(
+        x, y, psi, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE
+    )
     return a, nearest_neuron(x, y, kit.net)
 
 
-@jit
+@inline
 def sensed_td_step(x, y, psi, learn, prev_k, reward, kit):
     """The greedy search over the sensed-free candidates by their backup, then eq. (6)."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn)
-    a, _, found = best_candidate(x, y, psi, kit, free, SCORE_BACKUP)
+    a, _, found = best_candidate(
+        x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
+    )
     if not found:
         return paper_step(x, y, psi, learn, prev_k, reward, kit)
     if learn:
-        td_previous(x, y, prev_k, reward, kit)
+        td_previous(x, y, prev_k, reward, kit.weights, kit.net, kit.prm, kit.scratch)
     return a, nearest_neuron(x, y, kit.net)
 
 
-@jit
+@inline
 def lookahead_step(x, y, psi, learn, prev_k, reward, kit):
     """The one-step backup at the current state: V(x) <- best backup (plus the step's reinforcement)."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn)
-    a, q, found = best_candidate(x, y, psi, kit, free, SCORE_BACKUP)
+    a, q, found = best_candidate(
+        x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
+    )
     if not found:
         return paper_step(x, y, psi, learn, prev_k, reward, kit)
     if learn:

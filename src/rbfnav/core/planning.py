@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from . import jit
+from . import inline, jit
 from .policy import SCORE_BACKUP, best_candidate
 from .value import move_towards, nearest_neuron
 
@@ -25,7 +25,7 @@ WITHIN_NONE, WITHIN_DYNA = 0, 1
 PARTS = {"none": WITHIN_NONE, "dyna": WITHIN_DYNA}
 
 
-@jit
+@inline
 def within_episode(learn, counters, kit):
     """The within-episode seam, after each learning step (``counters[0]`` learning steps so far).
 
@@ -99,8 +99,9 @@ def plan(weights, net, prm, memory):
             heapq.heappush(heap, (0.0, p))
     k = nearest_neuron(prm.target_x, prm.target_y, net)
     if k < n and dist[k] > 0.0:
-        dist[k] = max(0.0, math.hypot(net.centers[k, 0] - prm.target_x,
-                                      net.centers[k, 1] - prm.target_y) - tr)  # fmt: skip
+        dist[k] = max(
+            0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
+        )
         heapq.heappush(heap, (dist[k], k))
     reached = 0
     while len(heap) > 0:
@@ -124,15 +125,15 @@ def plan(weights, net, prm, memory):
             nd = d + length
             if nd >= dist[q]:
                 continue
-            if ev.shape[0] > 0 and evidence_blocked(x, y, dx / length, dy / length, length, rho, ev, g):
+            if ev.shape[0] > 0 and evidence_blocked(
+                x, y, dx / length, dy / length, length, rho, ev, g
+            ):
                 continue
             dist[q] = nd
             heapq.heappush(heap, (nd, q))
     for p in range(n):
         weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
     return reached
-
-
 
 
 @jit
@@ -152,6 +153,16 @@ def replay(kit, sweeps):
             i = (total - 1 - q) % cap
             x = memory.xy[i, 0]
             y = memory.xy[i, 1]
-            _, best, found = best_candidate(x, y, memory.xy[i, 2], kit, memory.free[i], SCORE_BACKUP)
+            _, best, found = best_candidate(
+                x,
+                y,
+                memory.xy[i, 2],
+                kit.weights,
+                kit.net,
+                kit.prm,
+                memory.free[i],
+                kit.scratch,
+                SCORE_BACKUP,
+            )
             if found:
                 move_towards(x, y, best, kit)

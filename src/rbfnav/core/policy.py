@@ -33,10 +33,8 @@ def _reaches_target(x, y, cx, cy, prm):
     return ex * ex + ey * ey <= prm.target_radius * prm.target_radius
 
 
-
-
 @jit
-def best_candidate(x, y, psi, kit, free, score):
+def best_candidate(x, y, psi, weights, net, prm, free, scratch, score):
     """The greedy search over the free candidates; returns (heading, score, found).
 
     Candidate k lies at heading psi + 2 pi k / K, one step length away.
@@ -49,7 +47,6 @@ def best_candidate(x, y, psi, kit, free, score):
     robot going straight whatever the rounding of V. ``found`` is False when
     no candidate is left (the heading is then psi).
     """
-    prm = kit.prm
     radius = prm.speed * prm.learning_interval
     best_q = 0.0
     found = False
@@ -63,11 +60,11 @@ def best_candidate(x, y, psi, kit, free, score):
         if cx <= prm.xmin or cx >= prm.xmax or cy <= prm.ymin or cy >= prm.ymax:
             continue
         if score == SCORE_VALUE:
-            q = value_into(cx, cy, kit.weights, kit.net, kit.scratch)
+            q = value_into(cx, cy, weights, net, scratch)
         elif _reaches_target(x, y, cx, cy, prm):
             q = prm.reward
         else:
-            q = prm.gamma * value_into(cx, cy, kit.weights, kit.net, kit.scratch)
+            q = prm.gamma * value_into(cx, cy, weights, net, scratch)
         if not found or q > best_q + TIE_TOLERANCE * abs(best_q):
             best_q = q
             best = a

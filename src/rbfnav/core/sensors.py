@@ -17,13 +17,14 @@ import math
 
 import numpy as np
 
-from . import jit
+from . import inline, jit
 
 INF = math.inf
 
 # Parts of the sensing seam (see :func:`sense`).
 SENSE_NONE, SENSE_RING = 0, 1
 PARTS = {"none": SENSE_NONE, "ring": SENSE_RING}
+
 
 @jit
 def _cast_circle(px, py, ux, uy, cx, cy, r):
@@ -184,8 +185,7 @@ def clearance_many(xs, ys, segs, circles):
     return out
 
 
-
-@jit
+@inline
 def sense(x, y, psi, kit, out, record):
     """The sensing seam: fill ``out[k]`` (1 = candidate k's way is free) for the learning step at (x, y).
 
@@ -229,4 +229,3 @@ def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
                 j = int(math.floor((y + r * uy - g[1]) / g[2]))
                 if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0]:
                     ev[j, i] = 1
-

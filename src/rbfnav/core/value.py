@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from . import jit
+from . import inline, jit
 
 INF = math.inf
 #: exp(-30) < 1e-13: a target neuron this far (in units of 2 sigma^2) adds nothing to V.
@@ -81,9 +81,7 @@ def _axis_weights(x, x0, h, n, m, a, q, out):
     return lo, hi - lo + 1, dn * dn
 
 
-
-
-@jit
+@inline
 def _window(x, y, net, scratch):
     """The Gaussian factors of the window around x (into scratch rows 0 and 1) and the target's.
 
@@ -101,7 +99,7 @@ def _window(x, y, net, scratch):
     return i0, nxw, j0, nyw, phi_t
 
 
-@jit
+@inline
 def _window_value(weights, net, scratch, i0, nxw, j0, nyw, phi_t):
     """V from the window's factors (see :func:`value_into`)."""
     ex = scratch[0]
@@ -171,7 +169,6 @@ def nearest_neuron(x, y, net):
     return t if dt < dg else k
 
 
-
 @jit
 def eq6(weights, k, target, eta):
     """Equation (6): y*_p <- (1 - eta) y*_p + eta (r + gamma max V), for neuron k.
@@ -182,7 +179,7 @@ def eq6(weights, k, target, eta):
     weights[k] = (1.0 - eta) * weights[k] + eta * target  # eq. (6)
 
 
-@jit
+@inline
 def move_towards(x, y, target, kit):
     """The spreading seam: move V(x) towards ``target`` with step size eta.
 

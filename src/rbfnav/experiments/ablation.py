@@ -36,10 +36,19 @@ from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
 COLUMNS = (
-    "map", "variant", "seed", "episodes_to_criterion", "learning_steps_to_criterion",
-    "episodes", "learning_steps", "success_rate", "path_ratio_median", "min_clearance",
-    "path_clearance", "train_seconds",
-)  # fmt: skip
+    "map",
+    "variant",
+    "seed",
+    "episodes_to_criterion",
+    "learning_steps_to_criterion",
+    "episodes",
+    "learning_steps",
+    "success_rate",
+    "path_ratio_median",
+    "min_clearance",
+    "path_clearance",
+    "train_seconds",
+)
 #: Metres from the start after which ``path_clearance`` counts.
 AWAY_FROM_START = 0.5
 
@@ -94,24 +103,37 @@ def _run_job(job: dict) -> dict:
         if (far := np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1]) > AWAY_FROM_START).any()
     ]
     return {
-        "map": job["map"], "variant": job["variant"], "seed": job["seed"],
+        "map": job["map"],
+        "variant": job["variant"],
+        "seed": job["seed"],
         "episodes_to_criterion": r.episodes_to_criterion,
         "learning_steps_to_criterion": r.learning_steps_to_criterion,
-        "episodes": r.episodes, "learning_steps": r.learning_steps,
-        "success_rate": ev["success_rate"], "path_ratio_median": ev["path_ratio_median"],
+        "episodes": r.episodes,
+        "learning_steps": r.learning_steps,
+        "success_rate": ev["success_rate"],
+        "path_ratio_median": ev["path_ratio_median"],
         "min_clearance": None if clearance is None else clearance - config.robot_radius,
         "path_clearance": min(away) - config.robot_radius if away else None,
         "train_seconds": r.seconds,
-    }  # fmt: skip
+    }
 
 
 def jobs_of(spec: AblationSpec) -> list[dict]:
     """The jobs in a fixed order: map, variant, seed."""
     return [
-        {"map": name, "world": world.to_dict(), "grid": world.grid_array(), "variant": v,
-         "config": cfg.to_dict(), "seed": s, "criterion": spec.criterion.to_dict()}
-        for name, world in spec.maps for v, cfg in spec.variants.items() for s in spec.seeds
-    ]  # fmt: skip
+        {
+            "map": name,
+            "world": world.to_dict(),
+            "grid": world.grid_array(),
+            "variant": v,
+            "config": cfg.to_dict(),
+            "seed": s,
+            "criterion": spec.criterion.to_dict(),
+        }
+        for name, world in spec.maps
+        for v, cfg in spec.variants.items()
+        for s in spec.seeds
+    ]
 
 
 def summarise_rows(rows: list[dict]) -> list[dict]:
@@ -125,17 +147,24 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
         steps = summarise([r["learning_steps_to_criterion"] for r in rs])
         clear = [r["min_clearance"] for r in rs if r["min_clearance"] is not None]
         away = [r["path_clearance"] for r in rs if r["path_clearance"] is not None]
-        out.append({
-            "map": m, "variant": v, "seeds": len(rs), "reached": sum(r["episodes_to_criterion"] is not None for r in rs),
-            "episodes_median": ep["median"], "episodes_q1": ep["q1"], "episodes_q3": ep["q3"],
-            "learning_steps_median": steps["median"],
-            "success_rate_median": finite_median([r["success_rate"] for r in rs]),
-            "success_rate_min": min(r["success_rate"] for r in rs),
-            "path_ratio_median": finite_median([r["path_ratio_median"] for r in rs]),
-            "min_clearance": min(clear) if clear else None,
-            "path_clearance": min(away) if away else None,
-            "seconds_median": finite_median([r["train_seconds"] for r in rs]),
-        })  # fmt: skip
+        out.append(
+            {
+                "map": m,
+                "variant": v,
+                "seeds": len(rs),
+                "reached": sum(r["episodes_to_criterion"] is not None for r in rs),
+                "episodes_median": ep["median"],
+                "episodes_q1": ep["q1"],
+                "episodes_q3": ep["q3"],
+                "learning_steps_median": steps["median"],
+                "success_rate_median": finite_median([r["success_rate"] for r in rs]),
+                "success_rate_min": min(r["success_rate"] for r in rs),
+                "path_ratio_median": finite_median([r["path_ratio_median"] for r in rs]),
+                "min_clearance": min(clear) if clear else None,
+                "path_clearance": min(away) if away else None,
+                "seconds_median": finite_median([r["train_seconds"] for r in rs]),
+            }
+        )
     return out
 
 
@@ -164,7 +193,9 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cells:
-        iqr = f"{_f(c['episodes_median'], 0)} [{_f(c['episodes_q1'], 0)}, {_f(c['episodes_q3'], 0)}]"
+        iqr = (
+            f"{_f(c['episodes_median'], 0)} [{_f(c['episodes_q1'], 0)}, {_f(c['episodes_q3'], 0)}]"
+        )
         lines.append(
             f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} | {iqr} | "
             f"{_f(c['learning_steps_median'], 0)} | {_f(c['success_rate_median'])} / "
@@ -176,12 +207,25 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
 
 
 def ablate(
-    spec: AblationSpec, out: Path, command: str, *, backend: str = "local",
-    n_jobs: int | None = None, address: str | None = None, progress_bar: bool = True,
+    spec: AblationSpec,
+    out: Path,
+    command: str,
+    *,
+    backend: str = "local",
+    n_jobs: int | None = None,
+    address: str | None = None,
+    progress_bar: bool = True,
 ) -> list[dict]:
     """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``."""
-    rows = run_jobs(_run_job, jobs_of(spec), backend=backend, n_jobs=n_jobs, address=address,
-                    desc="ablation", progress_bar=progress_bar)  # fmt: skip
+    rows = run_jobs(
+        _run_job,
+        jobs_of(spec),
+        backend=backend,
+        n_jobs=n_jobs,
+        address=address,
+        desc="ablation",
+        progress_bar=progress_bar,
+    )
     cells = summarise_rows(rows)
     out.mkdir(parents=True, exist_ok=True)
     buf = io.StringIO()
@@ -190,8 +234,12 @@ def ablate(
     for r in rows:
         w.writerow({k: ("" if r[k] is None else r[k]) for k in COLUMNS})
     atomic_write(out / "results.csv", lambda f: f.write(buf.getvalue().encode()))
-    doc = {"criterion": spec.criterion.to_dict(), "command": command, "cells": cells,
-           "variants": {k: v.to_dict() for k, v in spec.variants.items()}}  # fmt: skip
+    doc = {
+        "criterion": spec.criterion.to_dict(),
+        "command": command,
+        "cells": cells,
+        "variants": {k: v.to_dict() for k, v in spec.variants.items()},
+    }
     atomic_write(out / "summary.json", lambda f: f.write(json.dumps(doc, indent=1).encode()))
     md = summary_markdown(cells, spec.criterion, command)
     atomic_write(out / "summary.md", lambda f: f.write(md.encode()))

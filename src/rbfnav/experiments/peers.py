@@ -128,7 +128,9 @@ class PeerRun:
     @classmethod
     def begin(cls, contender: str, kind: str, map_label: str, seed: int, budget: int) -> PeerRun:
         """A run that has taken no step yet."""
-        return cls(contender, kind, map_label, seed, budget, None, 0, 0, 0.0, 0.0, None, None, False)
+        return cls(
+            contender, kind, map_label, seed, budget, None, 0, 0, 0.0, 0.0, None, None, False
+        )
 
     def finish(self, t0: float) -> PeerRun:
         """Take the last evaluation's figures and the wall time since ``t0``; returns the run."""
@@ -201,11 +203,14 @@ class EnvEvaluator:
         failures = slow = 0
         for c0 in range(0, n, len(self.envs)):
             ks = list(range(c0, min(n, c0 + len(self.envs))))
-            obs = np.stack([
-                self.envs[j].reset(seed=_reset_seed(c.eval_seed, k),
-                                   options={"start": list(self.starts[k])})[0]
-                for j, k in enumerate(ks)
-            ])  # fmt: skip
+            obs = np.stack(
+                [
+                    self.envs[j].reset(
+                        seed=_reset_seed(c.eval_seed, k), options={"start": list(self.starts[k])}
+                    )[0]
+                    for j, k in enumerate(ks)
+                ]
+            )
             ends: list[tuple[bool, float] | None] = [None] * len(ks)
             live = list(range(len(ks)))
             while live:
@@ -276,9 +281,15 @@ class SB3Peer:
 
     def spec(self) -> dict[str, Any]:
         """The contender as plain data (part of the cache key)."""
-        return {"name": self.name, "kind": self.kind, "algo": self.algo, "env_id": self.env_id,
-                "budget": self.budget, "hyperparameters": dict(self.hyperparameters),
-                "env_kwargs": dict(self.env_kwargs)}  # fmt: skip
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "algo": self.algo,
+            "env_id": self.env_id,
+            "budget": self.budget,
+            "hyperparameters": dict(self.hyperparameters),
+            "env_kwargs": dict(self.env_kwargs),
+        }
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """Train with ``seed`` until the criterion is met or the budget is spent."""
@@ -290,15 +301,21 @@ class SB3Peer:
         torch.set_num_threads(settings.torch_threads)
         t0 = time.perf_counter()
         every = settings.sb3_eval_every
-        evaluator = EnvEvaluator(world, self.env_id, settings.criterion, self.env_kwargs,
-                                 settings.eval_chunk)  # fmt: skip
+        evaluator = EnvEvaluator(
+            world, self.env_id, settings.criterion, self.env_kwargs, settings.eval_chunk
+        )
         env = gym.make(self.env_id, map=world, **self.env_kwargs)
         env.reset(seed=seed)
         algo = getattr(stable_baselines3, self.algo)
         model = algo("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **self.hyperparameters)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
-        bar = _bar(settings, total=self.budget, desc=f"{self.name} {world.name} seed {seed}",
-                   unit="step", leave=False)  # fmt: skip
+        bar = _bar(
+            settings,
+            total=self.budget,
+            desc=f"{self.name} {world.name} seed {seed}",
+            unit="step",
+            leave=False,
+        )
 
         def policy(obs: np.ndarray):
             return model.predict(obs, deterministic=True)[0]
@@ -356,8 +373,12 @@ class OurLearner:
 
     def spec(self) -> dict[str, Any]:
         """The contender as plain data (part of the cache key): the whole configuration."""
-        return {"name": self.name, "kind": self.kind, "budget": self.budget,
-                "config": self.full_config().to_dict()}  # fmt: skip
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "budget": self.budget,
+            "config": self.full_config().to_dict(),
+        }
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """The reproduction's loop (``run_to_criterion``), with the budget and steps in learning steps.
@@ -374,8 +395,13 @@ class OurLearner:
         learner = TDLearner(world, config, seed=seed)
         starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
-        bar = _bar(settings, total=self.budget, desc=f"{self.name} {world.name} seed {seed}",
-                   unit="step", leave=False)  # fmt: skip
+        bar = _bar(
+            settings,
+            total=self.budget,
+            desc=f"{self.name} {world.name} seed {seed}",
+            unit="step",
+            leave=False,
+        )
 
         def count(record, _path) -> bool:
             run.steps += record.learning_steps
@@ -421,15 +447,30 @@ class MapBaseline:
         """All the evaluation starts (no early stop), steering the environment's robot."""
         t0 = time.perf_counter()
         policy = planner_policy(world, self.planner)
-        evaluator = EnvEvaluator(world, "rbfnav/Navigation-v0", settings.criterion,
-                                 chunk=settings.eval_chunk)  # fmt: skip
+        evaluator = EnvEvaluator(
+            world, "rbfnav/Navigation-v0", settings.criterion, chunk=settings.eval_chunk
+        )
         try:
             met, rate, ratio, complete = evaluator(policy, early_stop=False)
         finally:
             evaluator.close()
         seconds = time.perf_counter() - t0
-        return PeerRun(self.name, self.kind, world.name, seed, 0, 0 if met else None, 0, 0,
-                       seconds, seconds, rate, ratio, complete, [[0, rate, ratio, complete, met]])  # fmt: skip
+        return PeerRun(
+            self.name,
+            self.kind,
+            world.name,
+            seed,
+            0,
+            0 if met else None,
+            0,
+            0,
+            seconds,
+            seconds,
+            rate,
+            ratio,
+            complete,
+            [[0, rate, ratio, complete, met]],
+        )
 
 
 @dataclass(frozen=True)
@@ -451,8 +492,12 @@ class Untrained:
 
     def spec(self) -> dict[str, Any]:
         """The contender as plain data (part of the cache key): the whole configuration."""
-        return {"name": self.name, "kind": self.kind, "untrained": True,
-                "config": Config().replace(**self.config).to_dict()}  # fmt: skip
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "untrained": True,
+            "config": Config().replace(**self.config).to_dict(),
+        }
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """All the evaluation starts (no early stop), as :func:`protocol.check` runs them."""
@@ -461,14 +506,35 @@ class Untrained:
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
         starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
-        ev = evaluate(world, learner.prbf, config, starts=starts, seed=crit.eval_seed,
-                      keep_paths=False, clearance=False)  # fmt: skip
+        ev = evaluate(
+            world,
+            learner.prbf,
+            config,
+            starts=starts,
+            seed=crit.eval_seed,
+            keep_paths=False,
+            clearance=False,
+        )
         rate = ev.success_rate
         ratio = ev.path_ratio_median if math.isfinite(ev.path_ratio_median) else None
         met = crit.met(rate, ratio)
         seconds = time.perf_counter() - t0
-        return PeerRun(self.name, self.kind, world.name, seed, 0, 0 if met else None, 0, 0,
-                       seconds, seconds, rate, ratio, True, [[0, rate, ratio, True, met]])  # fmt: skip
+        return PeerRun(
+            self.name,
+            self.kind,
+            world.name,
+            seed,
+            0,
+            0 if met else None,
+            0,
+            0,
+            seconds,
+            seconds,
+            rate,
+            ratio,
+            True,
+            [[0, rate, ratio, True, met]],
+        )
 
 
 def planner_policy(world: World, planner: str) -> Policy:
@@ -562,8 +628,14 @@ def resolve_maps(specs: Sequence[str]) -> list[MapEntry]:
 
 
 def _key(contender: Contender, entry: MapEntry, seed: int, settings: PeerSettings) -> dict:
-    return {"format": FORMAT, "contender": contender.spec(), "map": entry.label,
-            "map_sha256": entry.sha256, "seed": seed, **settings.key()}  # fmt: skip
+    return {
+        "format": FORMAT,
+        "contender": contender.spec(),
+        "map": entry.label,
+        "map_sha256": entry.sha256,
+        "seed": seed,
+        **settings.key(),
+    }
 
 
 def run_path(out: Path, map_label: str, contender: str, seed: int) -> Path:
@@ -596,8 +668,9 @@ def check_selection(contenders: Sequence[Contender], only: Sequence[str] | None)
         return names
     for name in only:
         if name not in names:
-            raise ConfigError(f"unknown contender {name!r}: choose from {', '.join(names)}",
-                              source="--only")  # fmt: skip
+            raise ConfigError(
+                f"unknown contender {name!r}: choose from {', '.join(names)}", source="--only"
+            )
     return [n for n in names if n in only]
 
 
@@ -671,8 +744,10 @@ def run_peers(
                 "not reached" if run.steps_to_criterion is None else f"{run.steps_to_criterion:,}"
             )
             rate = "" if run.success_rate is None else f", success {run.success_rate:.2f}"
-            bar.write(f"{c.name} on {entry.label}, seed {seed}: steps to criterion {steps}"
-                      f"{rate}, {run.seconds:.0f} s")  # fmt: skip
+            bar.write(
+                f"{c.name} on {entry.label}, seed {seed}: steps to criterion {steps}"
+                f"{rate}, {run.seconds:.0f} s"
+            )
     finally:
         bar.close()
     return summary
@@ -725,30 +800,50 @@ def summarise_peers(
     rows, ratios, ratios_ref, best = [], {}, {}, {}
     for label in labels:
         for c in contenders:
-            mine = sorted((r for r in runs if r.map == label and r.contender == c.name),
-                          key=lambda r: r.seed)  # fmt: skip
+            mine = sorted(
+                (r for r in runs if r.map == label and r.contender == c.name), key=lambda r: r.seed
+            )
             if not mine:
                 continue
             to_crit = [r.steps_to_criterion for r in mine]
             stats = summarise(to_crit)
-            rows.append({
-                "map": label, "contender": c.name, "kind": c.kind, "budget": c.budget,
-                "seeds": len(mine), "reached": sum(r.reached for r in mine),
-                "steps_to_criterion": to_crit, "median_steps": stats["median"],
-                "q1_steps": stats["q1"], "q3_steps": stats["q3"],
-                "median_sim_steps": summarise([r.sim_steps if r.reached else None for r in mine])["median"],
-                "median_seconds": finite_median([r.seconds for r in mine]),
-                "median_train_seconds": finite_median([r.train_seconds for r in mine]),
-                "final_success": finite_median([r.success_rate for r in mine]),
-                "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
-                "final_complete": all(r.complete for r in mine),
-            })  # fmt: skip
-        ours = [r for r in rows if r["map"] == label and r["kind"] == "ours"
-                and r["median_steps"] is not None]  # fmt: skip
+            rows.append(
+                {
+                    "map": label,
+                    "contender": c.name,
+                    "kind": c.kind,
+                    "budget": c.budget,
+                    "seeds": len(mine),
+                    "reached": sum(r.reached for r in mine),
+                    "steps_to_criterion": to_crit,
+                    "median_steps": stats["median"],
+                    "q1_steps": stats["q1"],
+                    "q3_steps": stats["q3"],
+                    "median_sim_steps": summarise(
+                        [r.sim_steps if r.reached else None for r in mine]
+                    )["median"],
+                    "median_seconds": finite_median([r.seconds for r in mine]),
+                    "median_train_seconds": finite_median([r.train_seconds for r in mine]),
+                    "final_success": finite_median([r.success_rate for r in mine]),
+                    "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
+                    "final_complete": all(r.complete for r in mine),
+                }
+            )
+        ours = [
+            r
+            for r in rows
+            if r["map"] == label and r["kind"] == "ours" and r["median_steps"] is not None
+        ]
         top = min(ours, key=lambda r: r["median_steps"]) if ours else None
         best[label] = top["contender"] if top else None
-        ref = next((r for r in rows if r["map"] == label and r["kind"] == "ours"
-                    and r["contender"] == reference), None)  # fmt: skip
+        ref = next(
+            (
+                r
+                for r in rows
+                if r["map"] == label and r["kind"] == "ours" and r["contender"] == reference
+            ),
+            None,
+        )
         ratios[label], ratios_ref[label] = {}, {}
         for r in rows:
             if r["map"] == label and r["kind"] == "sb3":
@@ -831,10 +926,16 @@ def summary_markdown(summary: dict) -> str:
                 sim = _num(r["median_sim_steps"], ",.0f")
                 wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
             vs, vs_ref = _ratio_text(r.get("vs_ours")), _ratio_text(r.get("vs_reference"))
-            lines.append(f"| {r['contender']} | {reached} | {steps} | {sim} | {wall} | "
-                         f"{_num(r['final_success'], '.2f')} | {_num(r['final_path_ratio'], '.2f')} "
-                         f"| {vs} | {vs_ref} |")  # fmt: skip
+            lines.append(
+                f"| {r['contender']} | {reached} | {steps} | {sim} | {wall} | "
+                f"{_num(r['final_success'], '.2f')} | {_num(r['final_path_ratio'], '.2f')} "
+                f"| {vs} | {vs_ref} |"
+            )
         best = summary["best_ours"].get(label)
-        lines += ["", f"*ours* = {best}, the fastest of our learner's contenders that reached"
-                  if best else "*ours*: none of our learner's contenders reached the criterion"]  # fmt: skip
+        lines += [
+            "",
+            f"*ours* = {best}, the fastest of our learner's contenders that reached"
+            if best
+            else "*ours*: none of our learner's contenders reached the criterion",
+        ]
     return "\n".join(lines) + "\n"

@@ -23,8 +23,9 @@ def _curve_on(grid: np.ndarray, run: dict, column: int = 1) -> np.ndarray:
     criterion (it stopped because it had learned), else NaN.
     """
     steps = np.array([p[0] for p in run["curve"]], dtype=np.float64)
-    value = np.array([np.nan if p[column] is None else p[column] for p in run["curve"]],
-                     dtype=np.float64)  # fmt: skip
+    value = np.array(
+        [np.nan if p[column] is None else p[column] for p in run["curve"]], dtype=np.float64
+    )
     idx = np.searchsorted(steps, grid, side="right") - 1
     out = np.where(idx >= 0, value[np.clip(idx, 0, None)], np.nan)
     if run["steps_to_criterion"] is None:
@@ -58,10 +59,19 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     maps = [m["label"] for m in summary["maps"]]
     specs = {c["name"]: c for c in summary["contenders"]}
     colours = {n: plt.get_cmap("tab10")(i % 10) for i, n in enumerate(specs)}
-    styles = {n: ("-", "--", "-.", ":")[i % 4] for i, n in
-              enumerate(n for n, c in specs.items() if c["kind"] == "ours")}  # fmt: skip
-    fig, axes = plt.subplots(2, len(maps), figsize=(6.5 * len(maps), 8.0), squeeze=False,
-                             sharex="col", sharey="row", height_ratios=[3, 2])  # fmt: skip
+    styles = {
+        n: ("-", "--", "-.", ":")[i % 4]
+        for i, n in enumerate(n for n, c in specs.items() if c["kind"] == "ours")
+    }
+    fig, axes = plt.subplots(
+        2,
+        len(maps),
+        figsize=(6.5 * len(maps), 8.0),
+        squeeze=False,
+        sharex="col",
+        sharey="row",
+        height_ratios=[3, 2],
+    )
     crit = summary["criterion"]
     for col, label in enumerate(maps):
         top, bottom = axes[0][col], axes[1][col]
@@ -87,8 +97,14 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
                 if column == 2:
                     values = np.minimum(values, _RATIO_TOP)
                 med, low, high = _band(values)
-                ax.plot(grid, med, color=colour, ls=ls, lw=lw,
-                        label=f"{name} ({len(mine)} seeds)" if column == 1 else None)  # fmt: skip
+                ax.plot(
+                    grid,
+                    med,
+                    color=colour,
+                    ls=ls,
+                    lw=lw,
+                    label=f"{name} ({len(mine)} seeds)" if column == 1 else None,
+                )
                 ax.fill_between(grid, low, high, color=colour, alpha=0.15, lw=0)
         top.axhline(crit["success_rate"], color="0.3", ls=":", lw=1)
         bottom.axhline(crit["path_ratio_median"], color="0.3", ls=":", lw=1)

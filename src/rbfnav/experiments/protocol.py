@@ -14,6 +14,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -43,7 +44,9 @@ class Criterion:
     def to_dict(self) -> dict:
         return asdict(self)
 
-    def met(self, success_rate: float, path_ratio_median: float | None, complete: bool = True) -> bool:
+    def met(
+        self, success_rate: float, path_ratio_median: float | None, complete: bool = True
+    ) -> bool:
         """Whether an evaluation with these figures meets the criterion (None or NaN: no success)."""
         ratio = path_ratio_median
         return (
@@ -108,19 +111,35 @@ class RunResult:
         return self.episodes_to_criterion is not None
 
 
-def check(
-    learner: TDLearner, criterion: Criterion, starts
-) -> tuple[bool, float, float | None, bool]:
-    """Evaluate the learner's greedy policy: (met, success rate, median path ratio, complete)."""
+class Check(NamedTuple):
+    """One evaluation of a learner's greedy policy against the criterion."""
+
+    met: bool
+    success_rate: float
+    path_ratio_median: float | None
+    """None when no rollout succeeded."""
+    complete: bool
+    """False when the evaluation stopped early, once the criterion could no longer be met."""
+
+
+def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
+    """Evaluate the learner's greedy policy from ``starts`` against ``criterion``."""
     ev = evaluate(
-        learner.world, learner.prbf, learner.config, starts=starts, seed=criterion.eval_seed,
+        learner.world,
+        learner.prbf,
+        learner.config,
+        starts=starts,
+        seed=criterion.eval_seed,
         max_failures=criterion.max_failures,
-        max_slow=(criterion.path_ratio_median, criterion.max_slow), keep_paths=False,
+        max_slow=(criterion.path_ratio_median, criterion.max_slow),
+        keep_paths=False,
         clearance=False,
-    )  # fmt: skip
+    )
     ratio = ev.path_ratio_median
     ratio = None if not math.isfinite(ratio) else ratio
-    return criterion.met(ev.success_rate, ratio, ev.complete), ev.success_rate, ratio, ev.complete
+    return Check(
+        criterion.met(ev.success_rate, ratio, ev.complete), ev.success_rate, ratio, ev.complete
+    )
 
 
 def run_to_criterion(

@@ -30,8 +30,36 @@ from .protocol import Criterion, run_to_criterion, summarise
 
 
 @dataclass(frozen=True)
+class Panel:
+    """One panel of a figure of the paper, redrawn from our runs."""
+
+    kind: str
+    """'episode': one learning episode from ``starts[0]``; 'greedy': greedy rollouts (learning
+    off) from ``starts``; 'surface' and 'heatmap': V(x) over ``region``."""
+    title: str
+    """The caption; ``{episodes}``, ``{episode}``, ``{verdict}``, ``{wins}`` and ``{n}`` are filled in."""
+    after: int | None = None
+    """Training episodes before the panel is made (None: the illustration's budget)."""
+    starts: tuple[tuple[float, float], ...] = ()
+    """Start points of the panel's trajectories."""
+    region: tuple[float, float, float, float] | None = None
+    """(xmin, ymin, xmax, ymax) of a value panel; None: the whole map."""
+
+
+@dataclass(frozen=True)
+class Scene:
+    """The picture of one figure: the variant whose seed-0 run it shows, and its panels in order."""
+
+    variant: str
+    title: str
+    panels: tuple[Panel, ...]
+    size: tuple[float, float]
+    """Figure size in inches."""
+
+
+@dataclass(frozen=True)
 class Figure:
-    """One of the paper's experiments: a map, its variants, and the paper's claim."""
+    """One of the paper's experiments: a map, its variants, the paper's claim and its picture."""
 
     map: str
     variants: dict[str, dict[str, Any]]
@@ -39,15 +67,22 @@ class Figure:
     """What the paper reports, in its words and numbers."""
     paper_episodes: dict[str, str]
     """The paper's episode count for each variant it gives one for."""
+    scene: Scene
 
 
 NEGATIVE = {"negative_reward": 1e-4}  # section 4.1: 0.0001, with r = 10 only at the end
+ROOMS = (0.0, 2.5, 6.5, 8.0)  # the bounded rooms of paper-fig4
 FIGURES: dict[str, Figure] = {
     "fig3": Figure(
         "paper-fig3",
         {"basic": {}, "negative": NEGATIVE},
         "negative reinforcement learns in about 50 episodes; without it about 500 (10 times longer)",
         {"basic": "~500", "negative": "~50"},
+        Scene("negative", "Fig. 3: successive learning phases with negative reinforcement", (
+            Panel("episode", "first episode (episode {episode}, learning on)", 0, ((1.5, 5.0),)),
+            Panel("episode", "after 10 episodes (episode {episode}, learning on)", 10, ((1.5, 5.0),)),
+            Panel("episode", "after 50 episodes (episode {episode}, learning on)", 50, ((1.5, 5.0),)),
+        ), (15, 5)),
     ),
     "fig4": Figure(
         "paper-fig4",
@@ -55,12 +90,22 @@ FIGURES: dict[str, Figure] = {
         "in bounded rooms negative reinforcement creates local maxima that trap the robot; "
         "the stuck check helps only for a moment",
         {"negative": "trapped", "negative+stuck": "trapped"},
+        Scene("negative", "Fig. 4: negative reinforcement in bounded rooms", (
+            Panel("greedy", "greedy trajectory after {episodes} episodes ({verdict})",
+                  starts=((2.0, 6.5),)),
+            Panel("surface", "V(x) near the rooms", region=ROOMS),
+            Panel("heatmap", "V(x) near the rooms, heat map", region=ROOMS),
+        ), (16, 5.2)),
     ),
     "fig5": Figure(
         "paper-fig5",
         {"basic": {}, "bypass-random": {"bypass": "random"}, "bypass-fixed": {"bypass": "fixed"}},
         "heuristic bypass learns in about 40 episodes",
         {"bypass-random": "~40", "bypass-fixed": "~40"},
+        Scene("bypass-random", "Fig. 5: heuristic bypass, random duration", (
+            Panel("episode", "first episode, bypassing obstacles", 0, ((1.0, 5.5),)),
+            Panel("greedy", "greedy trajectory after {episodes} episodes", 40, ((1.0, 5.5),)),
+        ), (11, 5.4)),
     ),
     "fig6": Figure(
         "paper-fig6",
@@ -68,8 +113,13 @@ FIGURES: dict[str, Figure] = {
         "gradual learning learns a complicated environment in about 500 episodes; "
         "without it learning fails completely",
         {"basic": "fails", "gradual": "~500"},
+        Scene("gradual", "Fig. 6: after gradual learning", (
+            Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
+                  starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
+            Panel("heatmap", "V(x) after {episodes} episodes"),
+        ), (12, 5.6)),
     ),
-}
+}  # fmt: skip
 
 
 def figure_names(which: str) -> list[str]:
@@ -88,11 +138,16 @@ def _run_job(job: dict) -> dict:
     config = Config().replace(**fig.variants[job["variant"]])
     r = run_to_criterion(world, config, job["seed"], Criterion(**job["criterion"]))
     return {
-        "figure": job["figure"], "variant": job["variant"], "seed": job["seed"],
-        "episodes_to_criterion": r.episodes_to_criterion, "steps_to_criterion": r.steps_to_criterion,
-        "episodes": r.episodes, "steps": r.steps, "seconds": r.seconds,
+        "figure": job["figure"],
+        "variant": job["variant"],
+        "seed": job["seed"],
+        "episodes_to_criterion": r.episodes_to_criterion,
+        "steps_to_criterion": r.steps_to_criterion,
+        "episodes": r.episodes,
+        "steps": r.steps,
+        "seconds": r.seconds,
         "curve": [(c.episodes, c.success_rate, c.path_ratio_median, c.complete) for c in r.curve],
-    }  # fmt: skip
+    }
 
 
 # --- the pictures' data ----------------------------------------------------------
@@ -100,48 +155,42 @@ def _run_job(job: dict) -> dict:
 
 def _greedy(learner: TDLearner, start, seed: int = 0) -> dict:
     rng = np.random.default_rng(seed)
-    run = Simulation(learner.world, learner.config, learner.prbf).episode(start, 0.0, rng, learn=False)
+    run = Simulation(learner.world, learner.config, learner.prbf).episode(
+        start, 0.0, rng, learn=False
+    )
     return {"path": run.path.copy(), "success": run.success, "steps": run.steps}
 
 
 def _illustrate(job: dict) -> dict:
-    """The trajectories and value functions behind one figure (seed 0 of its key variant)."""
-    name = job["figure"]
-    fig = FIGURES[name]
+    """The data of one figure's panels (seed 0 of its scene's variant), in the scene's order."""
+    fig = FIGURES[job["figure"]]
+    scene = fig.scene
     world = load_map(fig.map)
-    out: dict[str, Any] = {"figure": name}
-    if name == "fig3":
-        learner = TDLearner(world, Config().replace(**fig.variants["negative"]), seed=0)
-        start = (1.5, 5.0)
-        panels = []
-        for done in (0, 10, 50):
-            learner.learn(done - learner.episodes_done)
-            record, path = learner.episode(start=start)
-            panels.append({"path": path, "success": record.success, "episode": done + 1})
-        out["panels"] = panels
-    elif name == "fig4":
-        learner = TDLearner(world, Config().replace(**fig.variants["negative"]), seed=0)
-        learner.learn(job["episodes"])
-        out["trapped"] = _greedy(learner, (2.0, 6.5))
-        out["weights"] = learner.prbf.weights.copy()
-        out["episodes"] = learner.episodes_done
-    elif name == "fig5":
-        learner = TDLearner(world, Config().replace(**fig.variants["bypass-random"]), seed=0)
-        start = (1.0, 5.5)
-        record, first = learner.episode(start=start)
-        out["first"] = {"path": first, "success": record.success}
-        learner.learn(39)
-        out["learned"] = _greedy(learner, start)
-        out["episodes"] = learner.episodes_done
-    elif name == "fig6":
-        learner = TDLearner(world, Config().replace(**fig.variants["gradual"]), seed=0)
-        learner.learn(job["episodes"])
-        out["rollouts"] = [
-            _greedy(learner, (x, 1.2), seed=k) for k, x in enumerate((1.0, 3.0, 6.0, 8.0, 9.3))
-        ]
-        out["weights"] = learner.prbf.weights.copy()
-        out["episodes"] = learner.episodes_done
-    return out
+    learner = TDLearner(world, Config().replace(**fig.variants[scene.variant]), seed=0)
+    panels = []
+    for panel in scene.panels:
+        after = job["episodes"] if panel.after is None else panel.after
+        learner.learn(max(0, after - learner.episodes_done))
+        data: dict[str, Any] = {"episodes": learner.episodes_done}
+        if panel.kind == "episode":
+            record, path = learner.episode(start=panel.starts[0])
+            data.update(
+                paths=[path],
+                successes=[record.success],
+                steps=[record.steps],
+                episode=learner.episodes_done,
+            )
+        elif panel.kind == "greedy":
+            runs = [_greedy(learner, start, seed=k) for k, start in enumerate(panel.starts)]
+            data.update(
+                paths=[r["path"] for r in runs],
+                successes=[r["success"] for r in runs],
+                steps=[r["steps"] for r in runs],
+            )
+        else:
+            data["weights"] = learner.prbf.weights.copy()
+        panels.append(data)
+    return {"figure": job["figure"], "panels": panels}
 
 
 def _dispatch(item: tuple[str, dict]) -> dict:
@@ -159,8 +208,10 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
     for name in dict.fromkeys(r["figure"] for r in runs):
         fig = FIGURES[name]
         for variant in fig.variants:
-            rs = sorted((r for r in runs if r["figure"] == name and r["variant"] == variant),
-                        key=lambda r: r["seed"])  # fmt: skip
+            rs = sorted(
+                (r for r in runs if r["figure"] == name and r["variant"] == variant),
+                key=lambda r: r["seed"],
+            )
             eps = [r["episodes_to_criterion"] for r in rs]
             stats = summarise(eps)
             steps = summarise([r["steps_to_criterion"] for r in rs])
@@ -168,19 +219,26 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
             last_ratio = [
                 r["curve"][-1][2] for r in rs if r["curve"] and r["curve"][-1][2] is not None
             ]
-            experiments.append({
-                "figure": name, "map": fig.map, "variant": variant, "seeds": len(rs),
-                "episodes_to_criterion": eps,
-                "steps_to_criterion": [r["steps_to_criterion"] for r in rs],
-                "median_episodes": stats["median"], "q1_episodes": stats["q1"],
-                "q3_episodes": stats["q3"], "reached_fraction": stats["reached_fraction"],
-                "median_steps": steps["median"],
-                "last_success_rate": float(np.median(last_rate)) if last_rate else None,
-                "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
-                "paper": fig.paper_episodes.get(variant, ""),
-                "config": Config().replace(**fig.variants[variant]).to_dict(),
-                "seconds": float(sum(r["seconds"] for r in rs)),
-            })  # fmt: skip
+            experiments.append(
+                {
+                    "figure": name,
+                    "map": fig.map,
+                    "variant": variant,
+                    "seeds": len(rs),
+                    "episodes_to_criterion": eps,
+                    "steps_to_criterion": [r["steps_to_criterion"] for r in rs],
+                    "median_episodes": stats["median"],
+                    "q1_episodes": stats["q1"],
+                    "q3_episodes": stats["q3"],
+                    "reached_fraction": stats["reached_fraction"],
+                    "median_steps": steps["median"],
+                    "last_success_rate": float(np.median(last_rate)) if last_rate else None,
+                    "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
+                    "paper": fig.paper_episodes.get(variant, ""),
+                    "config": Config().replace(**fig.variants[variant]).to_dict(),
+                    "seconds": float(sum(r["seconds"] for r in rs)),
+                }
+            )
     return {"criterion": criterion.to_dict(), "seeds": seeds, "experiments": experiments}
 
 
@@ -258,12 +316,23 @@ def reproduce(
     items: list[tuple[str, dict]] = [
         ("illustrate", {"figure": n, "episodes": min(criterion.max_episodes, 300)}) for n in names
     ]
-    items += [("run", {"figure": n, "variant": v, "seed": s, "criterion": crit})
-              for n in names for v in FIGURES[n].variants for s in range(seeds)]  # fmt: skip
+    items += [
+        ("run", {"figure": n, "variant": v, "seed": s, "criterion": crit})
+        for n in names
+        for v in FIGURES[n].variants
+        for s in range(seeds)
+    ]
     # the longest jobs first, so that the pool is not left waiting for one at the end
     order = sorted(range(len(items)), key=lambda k: _expected_cost(items[k]), reverse=True)
-    results = run_jobs(_dispatch, [items[k] for k in order], backend=backend, n_jobs=n_jobs,
-                       address=address, desc="reproducing", progress_bar=progress_bar)  # fmt: skip
+    results = run_jobs(
+        _dispatch,
+        [items[k] for k in order],
+        backend=backend,
+        n_jobs=n_jobs,
+        address=address,
+        desc="reproducing",
+        progress_bar=progress_bar,
+    )
     by_item = [None] * len(items)
     for k, r in zip(order, results, strict=True):
         by_item[k] = r
@@ -276,13 +345,17 @@ def reproduce(
 
     out.mkdir(parents=True, exist_ok=True)
     for pic in pictures:
-        world = load_map(FIGURES[pic["figure"]].map)
-        model = None
-        if "weights" in pic:
-            prbf = PRBF.for_world(world, Config(), np.random.default_rng(0))
-            prbf.weights[:] = pic["weights"]
-            model = Model(world, Config(), prbf)
-        picture = plotting.reproduction_figure(pic, world, model)
+        fig = FIGURES[pic["figure"]]
+        world = load_map(fig.map)
+        models = []
+        for data in pic["panels"]:
+            model = None
+            if "weights" in data:
+                prbf = PRBF.for_world(world, Config(), np.random.default_rng(0))
+                prbf.weights[:] = data["weights"]
+                model = Model(world, Config(), prbf)
+            models.append(model)
+        picture = plotting.reproduction_figure(fig.scene, pic["panels"], world, models)
         plotting.save_figure(picture, out / f"{pic['figure']}.png")
     curves = {(r["figure"], r["variant"]): [] for r in runs}
     for r in runs:

@@ -40,8 +40,15 @@ from ..world import World
 from .backends import run_jobs
 
 _KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}
-METRICS = ("episodes", "success_rate", "path_ratio_median", "path_ratio_mean", "min_clearance",
-           "train_steps", "train_success_rate")  # fmt: skip
+METRICS = (
+    "episodes",
+    "success_rate",
+    "path_ratio_median",
+    "path_ratio_mean",
+    "min_clearance",
+    "train_steps",
+    "train_success_rate",
+)
 TIMINGS = ("train_seconds", "eval_seconds")
 
 
@@ -132,9 +139,15 @@ def load_spec(path: str | Path) -> Spec:
     base = data.get("config") or {}
     if not isinstance(base, dict):
         raise ConfigError("expected a mapping of parameters", source=src, field="config")
-    spec = Spec(maps, seeds, _int(data["episodes"], src, "episodes", 1), {str(k): v for k, v in grid.items()},
-                base, _int(data.get("eval_starts", 100), src, "eval_starts", 1),
-                _int(data.get("eval_seed", 0), src, "eval_seed", 0))  # fmt: skip
+    spec = Spec(
+        maps,
+        seeds,
+        _int(data["episodes"], src, "episodes", 1),
+        {str(k): v for k, v in grid.items()},
+        base,
+        _int(data.get("eval_starts", 100), src, "eval_starts", 1),
+        _int(data.get("eval_seed", 0), src, "eval_seed", 0),
+    )
     for point in spec.points():
         from_mapping({**base, **point}, source=src)
     return spec
@@ -153,13 +166,19 @@ def _run_job(job: dict) -> dict:
     )
     s = ev.summary()
     row = {"map": job["map"], "seed": job["seed"], **job["point"]}
-    row.update({
-        "episodes": job["episodes"], "success_rate": s["success_rate"],
-        "path_ratio_median": s["path_ratio_median"], "path_ratio_mean": s["path_ratio_mean"],
-        "min_clearance": s["min_clearance"], "train_steps": sum(r.steps for r in records),
-        "train_success_rate": float(np.mean([r.success for r in records])),
-        "train_seconds": t1 - t0, "eval_seconds": time.perf_counter() - t1,
-    })  # fmt: skip
+    row.update(
+        {
+            "episodes": job["episodes"],
+            "success_rate": s["success_rate"],
+            "path_ratio_median": s["path_ratio_median"],
+            "path_ratio_mean": s["path_ratio_mean"],
+            "min_clearance": s["min_clearance"],
+            "train_steps": sum(r.steps for r in records),
+            "train_success_rate": float(np.mean([r.success for r in records])),
+            "train_seconds": t1 - t0,
+            "eval_seconds": time.perf_counter() - t1,
+        }
+    )
     return row
 
 
@@ -169,12 +188,19 @@ def jobs_of(spec: Spec) -> list[dict]:
     for name, world in spec.maps:
         for point in spec.points():
             for seed in spec.seeds:
-                out.append({
-                    "map": name, "world": world.to_dict(), "grid": world.grid_array(),
-                    "point": point, "config": {**spec.base, **point}, "seed": seed,
-                    "episodes": spec.episodes, "eval_starts": spec.eval_starts,
-                    "eval_seed": spec.eval_seed,
-                })  # fmt: skip
+                out.append(
+                    {
+                        "map": name,
+                        "world": world.to_dict(),
+                        "grid": world.grid_array(),
+                        "point": point,
+                        "config": {**spec.base, **point},
+                        "seed": seed,
+                        "episodes": spec.episodes,
+                        "eval_starts": spec.eval_starts,
+                        "eval_seed": spec.eval_seed,
+                    }
+                )
     return out
 
 
@@ -226,8 +252,11 @@ def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
             mean, median, lo, hi = _ci(vals)
             out += [f"{mean:.3f}", f"{median:.3f}", f"[{lo:.3f}, {hi:.3f}]"]
         lines.append("| " + " | ".join(out) + " |")
-    lines += ["", "The path ratio is over each job's successful rollouts; a job with none is left out "
-              "of that column's statistics."]  # fmt: skip
+    lines += [
+        "",
+        "The path ratio is over each job's successful rollouts; a job with none is left out "
+        "of that column's statistics.",
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -247,8 +276,15 @@ def sweep(
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))
     jobs = jobs_of(spec)
-    rows = run_jobs(_run_job, jobs, backend=backend, n_jobs=n_jobs, address=address,
-                    desc="sweeping", progress_bar=progress_bar)  # fmt: skip
+    rows = run_jobs(
+        _run_job,
+        jobs,
+        backend=backend,
+        n_jobs=n_jobs,
+        address=address,
+        desc="sweeping",
+        progress_bar=progress_bar,
+    )
     params = list(spec.grid)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write(out / "results.csv", lambda f: f.write(results_csv(rows, params).encode()))

@@ -28,8 +28,18 @@ from ..errors import MapError
 from ..world import OccupancyGrid, World
 from .yaml_format import number, parse_yaml_text, point
 
-_KEYS = {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode",
-         "target", "target_radius", "name"}  # fmt: skip
+_KEYS = {
+    "image",
+    "resolution",
+    "origin",
+    "negate",
+    "occupied_thresh",
+    "free_thresh",
+    "mode",
+    "target",
+    "target_radius",
+    "name",
+}
 _REQUIRED = ("image", "resolution", "origin", "occupied_thresh", "free_thresh")
 #: Largest image accepted (pixels); bigger ones are refused before decoding.
 MAX_PIXELS = 25_000_000
@@ -44,8 +54,9 @@ def _read_image(path: Path, source: str) -> np.ndarray:
             if img.width * img.height > MAX_PIXELS:
                 raise MapError(
                     f"image of {img.width} x {img.height} pixels is too large (limit {MAX_PIXELS})",
-                    source=source, field="image",
-                )  # fmt: skip
+                    source=source,
+                    field="image",
+                )
             img.load()
             if img.mode in ("I;16", "I;16B", "I;16L", "I"):
                 a = np.asarray(img, dtype=np.float64)
@@ -56,8 +67,11 @@ def _read_image(path: Path, source: str) -> np.ndarray:
     except MapError:
         raise
     except Image.DecompressionBombError:  # Pillow's own guard, for images far over ours
-        raise MapError(f"image {path.name} is too large (limit {MAX_PIXELS} pixels)",
-                       source=source, field="image") from None  # fmt: skip
+        raise MapError(
+            f"image {path.name} is too large (limit {MAX_PIXELS} pixels)",
+            source=source,
+            field="image",
+        ) from None
     except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
         raise MapError(
             f"corrupt or unreadable image {path.name}: {exc}", source=source, field="image"
@@ -97,15 +111,19 @@ def load_ros(
     if not 0.0 <= free_t < occ_t <= 1.0:
         raise MapError(
             f"thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1 (got {free_t:g}, {occ_t:g})",
-            source=src, field="free_thresh",
-        )  # fmt: skip
+            source=src,
+            field="free_thresh",
+        )
     mode = data.get("mode", "trinary")
     if mode != "trinary":
         raise MapError(f"only mode 'trinary' is supported, got {mode!r}", source=src, field="mode")
     if target is None:
         if "target" not in data:
-            raise MapError("no target: add 'target: [x, y]' to the map file or pass --target X,Y",
-                           source=src, field="target")  # fmt: skip
+            raise MapError(
+                "no target: add 'target: [x, y]' to the map file or pass --target X,Y",
+                source=src,
+                field="target",
+            )
         target = point(data["target"], src, "target")
     radius = number(data.get("target_radius", 0.3), src, "target_radius", positive=True)
     name = data.get("name", path.stem)

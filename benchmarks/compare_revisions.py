@@ -1,0 +1,98 @@
+"""The compiled core of two revisions, measured in one process, turn about: a fair speed ratio.
+
+Two ``rbfnav bench`` runs in separate processes, one after the other, differ
+by 20 % or more on these shared machines even for the same code (where a
+process lands matters as much as the code). This script instead loads the
+package of another git revision beside the working tree's, under another
+name, and runs each revision's own ``rbfnav bench`` measurements
+(``bench.sim_rate`` and ``bench.learning_step_seconds``) in turn, alternating
+which goes first, and reports the medians and their ratios.
+
+    python benchmarks/compare_revisions.py 49f6054 --rounds 8
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import subprocess
+import sys
+import tarfile
+import tempfile
+from io import BytesIO
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def load_revision(rev: str, where: Path):
+    """Import ``src/rbfnav`` of git revision ``rev`` as the package ``rbfnav_<rev>``."""
+    blob = subprocess.run(
+        ["git", "archive", rev, "src/rbfnav"], cwd=ROOT, capture_output=True, check=True
+    ).stdout
+    with tarfile.open(fileobj=BytesIO(blob)) as tar:
+        tar.extractall(where, filter="data")
+    name = f"rbfnav_{rev.replace('~', '_').replace('^', '_')}"
+    (where / "src" / "rbfnav").rename(where / name)
+    sys.path.insert(0, str(where))
+    return importlib.import_module(name)
+
+
+def measure(pkg, steps: int, learning_steps: int) -> dict:
+    """One round of the bench's core figures for one revision's package."""
+    world = pkg.load_map("paper-fig3")
+    b = importlib.import_module(f"{pkg.__name__}.bench")
+    return {
+        "sim_steps_per_s": b.sim_rate(world, pkg.Config(), steps, 1)[0],
+        "learning_step_seconds_21x21": b.learning_step_seconds(world, 21, learning_steps, 1)[0],
+        "learning_step_seconds_401x401": b.learning_step_seconds(world, 401, learning_steps, 1)[0],
+    }
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("rev", help="the reference revision (a commit, tag or HEAD~1)")
+    p.add_argument("--rounds", type=int, default=8, help="rounds of both (default: 8)")
+    p.add_argument("--steps", type=int, default=300_000, help="simulation steps per round")
+    p.add_argument("--learning-steps", type=int, default=20_000, help="learning steps per round")
+    args = p.parse_args()
+    sys.path.insert(0, str(ROOT / "src"))
+    import rbfnav
+
+    with tempfile.TemporaryDirectory(prefix="rbfnav-rev-") as tmp:
+        old = load_revision(args.rev, Path(tmp))
+        measure(old, 20_000, 500)  # compile or load both before timing
+        measure(rbfnav, 20_000, 500)
+        runs = {"reference": [], "current": []}
+        for k in range(args.rounds):
+            order = [("reference", old), ("current", rbfnav)]
+            for label, pkg in order if k % 2 == 0 else order[::-1]:
+                runs[label].append(measure(pkg, args.steps, args.learning_steps))
+                print(f"round {k + 1} {label:<9} {runs[label][-1]}", file=sys.stderr, flush=True)
+    med = {
+        label: {key: float(np.median([r[key] for r in rs])) for key in rs[0]}
+        for label, rs in runs.items()
+    }
+    cur, ref = med["current"], med["reference"]
+    result = {
+        "reference": args.rev,
+        "rounds": args.rounds,
+        "median": med,
+        "sim_steps_per_s_current_over_reference": cur["sim_steps_per_s"] / ref["sim_steps_per_s"],
+        "per_round_sim_ratio": [
+            c["sim_steps_per_s"] / r["sim_steps_per_s"]
+            for c, r in zip(runs["current"], runs["reference"], strict=True)
+        ],
+        "step_cost_ratio_401_over_21": {
+            label: m["learning_step_seconds_401x401"] / m["learning_step_seconds_21x21"]
+            for label, m in med.items()
+        },
+    }
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    main()
