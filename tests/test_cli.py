@@ -269,3 +269,79 @@ def test_ctrl_c_outside_training_exits_130(monkeypatch, capsys):
     monkeypatch.setitem(cli.COMMANDS, "maps", interrupted)
     assert cli.main(["maps"]) == 130
     assert capsys.readouterr().err.strip() == "rbfnav: interrupted"
+
+
+# --- nothing already written is overwritten without --force ---------------------------------
+
+
+def _snapshot(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_train_refuses_a_folder_holding_a_run_and_force_starts_over(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "paper-fig6", "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    before = _snapshot(out)
+    assert set(before) == {"model.npz", "checkpoint.npz", "episodes.csv"}
+    capsys.readouterr()
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "is not empty" in err and f"--resume {out}" in err and "--force" in err
+    assert len(err.strip().splitlines()) == 1
+    assert _snapshot(out) == before  # untouched
+    args = ["train", "paper-fig3", "--out", str(out), "--episodes", "1", "--quiet", "--force"]
+    assert main(args) == 0
+    assert load_model(out / "model.npz").world.name == "paper-fig3"
+    # --resume continues in its own folder as before, and refuses another non-empty one
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "keep.txt").write_text("mine")
+    resume = ["train", "--resume", str(out), "--out", str(other), "--episodes", "1", "--quiet"]
+    assert main(resume) == 2 and (other / "keep.txt").read_text() == "mine"
+    assert main(["train", "--resume", str(out), "--episodes", "1", "--quiet"]) == 0
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["plot", "MODEL", "--starts", "1"],
+        ["draw", "paper-fig3"],
+        ["animate", "RUN"],
+        ["evaluate", "MODEL", "--starts", "1", "--trajectories", "OUT"],
+    ],
+    ids=["plot", "draw", "animate", "evaluate-trajectories"],
+)
+def test_file_outputs_are_not_overwritten_without_force(tmp_path, capsys, command):
+    run_dir = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(run_dir), "--episodes", "1", "--quiet"]) == 0
+    target = tmp_path / "existing.out"
+    target.write_bytes(b"earlier result")
+    args = [str(run_dir / "model.npz") if a == "MODEL" else a for a in command]
+    args = [str(run_dir) if a == "RUN" else a for a in args]
+    if "OUT" in args:
+        args = [str(target) if a == "OUT" else a for a in args]
+    else:
+        args += ["--out", str(target)]
+    capsys.readouterr()
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "exists already" in err and "--force" in err and str(target) in err
+    assert target.read_bytes() == b"earlier result"
+    assert main([*args, "--force"]) == 0
+    assert target.read_bytes() != b"earlier result"
+
+
+@pytest.mark.parametrize("command", ["reproduce", "sweep", "ablate"])
+def test_experiment_folders_are_not_overwritten_without_force(tmp_path, capsys, command):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "summary.md").write_text("an earlier study")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("maps: [paper-fig3]\nvariants: {a: {}}\n")
+    args = {"reproduce": ["reproduce", "fig3"], "sweep": ["sweep", str(spec)]}.get(
+        command, ["ablate", str(spec)]
+    )
+    assert main([*args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "is not empty" in err and "--force" in err
+    assert _snapshot(out) == {"summary.md": b"an earlier study"}

@@ -148,6 +148,11 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
     t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     t.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    t.add_argument(
+        "--force",
+        action="store_true",
+        help="start over in an output folder that holds files (default: refuse)",
+    )
     _add_config_flags(t)
 
     e = sub.add_parser("evaluate", help="greedy rollouts of a trained model, learning off")
@@ -158,12 +163,14 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--trajectories", type=Path, metavar="FILE.json", help="write every rollout's path"
     )
+    _add_force_flag(e, "FILE.json")
 
     pl = sub.add_parser("plot", help="map, trajectories and the learned V(x) of a model")
     pl.add_argument("model", type=Path)
     pl.add_argument("--out", required=True, type=Path, metavar="FIG.png")
     pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
     pl.add_argument("--seed", type=int, default=0)
+    _add_force_flag(pl, "FIG.png")
 
     r = sub.add_parser(
         "reproduce", help="reproduce the paper's experiments with statistics over seeds"
@@ -171,6 +178,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("figure", choices=["fig3", "fig4", "fig5", "fig6", "all"])
     r.add_argument("--out", required=True, type=Path, help="output folder")
     r.add_argument("--seeds", type=int, default=20, help="seeds per variant, 0..N-1 (default: 20)")
+    _add_force_flag(r)
     _add_parallel_flags(r)
     crit = r.add_argument_group("the criterion (see docs/reproduction.md)")
     crit.add_argument(
@@ -187,6 +195,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
     )
     _add_parallel_flags(sw)
+    _add_force_flag(sw)
 
     ab = sub.add_parser(
         "ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)"
@@ -199,6 +208,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ab.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the spec's)")
     _add_parallel_flags(ab)
+    _add_force_flag(ab)
 
     an = sub.add_parser("animate", help="an animated GIF of the robot learning, episode by episode")
     an.add_argument(
@@ -207,6 +217,7 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--out", required=True, type=Path, metavar="learn.gif")
     an.add_argument("--every", type=int, default=1, help="a frame every N episodes (default: 1)")
     an.add_argument("--fps", type=int, default=6, help="frames per second (default: 6)")
+    _add_force_flag(an, "learn.gif")
 
     b = sub.add_parser("bench", help="measure the compiled core against the numpy reference")
     b.add_argument("--json", action="store_true", help="print one JSON object")
@@ -219,7 +230,33 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("map")
     d.add_argument("--out", required=True, type=Path, metavar="FIG.png")
     d.add_argument("--target", type=_pair, metavar="X,Y")
+    _add_force_flag(d, "FIG.png")
     return p
+
+
+def _add_force_flag(p: argparse.ArgumentParser, what: str = "the output folder") -> None:
+    p.add_argument(
+        "--force", action="store_true", help=f"replace {what} if it exists (default: refuse)"
+    )
+
+
+def _fresh_folder(path: Path, force: bool, hint: str = "") -> None:
+    """Refuse an output folder that already holds files, unless ``force``: nothing is overwritten."""
+    if path.exists() and not path.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(path))
+    if path.is_dir() and not force and any(path.iterdir()):
+        raise ConfigError(
+            f"is not empty: an earlier run's files would be overwritten ({hint}give another --out, "
+            "or --force to replace them)",
+            source=str(path),
+        )
+
+
+def _fresh_file(path: Path, what: str, force: bool) -> None:
+    """Refuse to overwrite an existing output file, unless ``force``."""
+    _check_out_file(path, what)
+    if path.exists() and not force:
+        raise ConfigError("exists already (give --force to replace it)", source=str(path))
 
 
 def _check_out_file(path: Path, what: str) -> None:
@@ -260,6 +297,8 @@ def _start_or_resume(args):
                 source="command line",
             )
         out = args.out or args.resume
+        if out.resolve() != args.resume.resolve():
+            _fresh_folder(out, args.force)
         learner, planned, meta = load_checkpoint(args.resume / "checkpoint.npz")
         if args.episodes is not None:
             planned = learner.episodes_done + args.episodes
@@ -267,8 +306,7 @@ def _start_or_resume(args):
     if args.map is None or args.out is None:
         raise ConfigError("give a MAP and --out (or --resume DIR)", source="command line")
     config = _config_from_args(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise ConfigError("exists and is not a folder", source=str(args.out))
+    _fresh_folder(args.out, args.force, hint=f"continue it with --resume {args.out}, ")
     world = load_map(args.map, target=args.target)
     planned = args.episodes if args.episodes is not None else 100
     return TDLearner(world, config, seed=args.seed), args.out, planned, str(args.map)
@@ -284,6 +322,8 @@ def cmd_train(args) -> int:
         raise ConfigError("must be >= 0", source="command line", field="--checkpoint-every")
     learner, out, planned, map_name = _start_or_resume(args)
     out.mkdir(parents=True, exist_ok=True)
+    if args.force and args.resume is None:
+        (out / "model.npz").unlink(missing_ok=True)  # the earlier run's result goes first
 
     def checkpoint() -> None:
         save_checkpoint(
@@ -345,7 +385,7 @@ def cmd_evaluate(args) -> int:
 
     _positive(args.starts, "--starts")
     if args.trajectories is not None:
-        _check_out_file(args.trajectories, "--trajectories")
+        _fresh_file(args.trajectories, "--trajectories", args.force)
     model = load_model(args.model)
     ev = evaluate(
         model.world,
@@ -382,7 +422,7 @@ def cmd_plot(args) -> int:
     from .plotting import model_figure, save_figure
 
     _positive(args.starts, "--starts")
-    _check_out_file(args.out, "--out")
+    _fresh_file(args.out, "--out", args.force)
     model = load_model(args.model)
     ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed)
     title = f"{model.world.name}: {model.meta.get('episodes', '?')} episodes, success {ev.success_rate:.2f}"
@@ -395,7 +435,7 @@ def cmd_draw(args) -> int:
     from .maps import load_map
     from .plotting import map_figure, save_figure
 
-    _check_out_file(args.out, "--out")
+    _fresh_file(args.out, "--out", args.force)
     world = load_map(args.map, target=args.target)
     save_figure(map_figure(world), args.out)
     return 0
@@ -409,6 +449,7 @@ def cmd_reproduce(args) -> int:
         _positive(getattr(args, name), "--" + name.replace("_", "-"))
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
+    _fresh_folder(args.out, args.force)
     crit = Criterion(
         max_episodes=args.max_episodes, eval_every=args.eval_every, eval_starts=args.eval_starts
     )
@@ -442,6 +483,7 @@ def cmd_sweep(args) -> int:
 
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
+    _fresh_folder(args.out, args.force)
     command = (
         "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
     )
@@ -465,8 +507,7 @@ def cmd_ablate(args) -> int:
         _positive(args.jobs, "--jobs")
     if args.seeds is not None:
         _positive(args.seeds, "--seeds")
-    if args.out.exists() and not args.out.is_dir():
-        raise ConfigError("exists and is not a folder", source=str(args.out))
+    _fresh_folder(args.out, args.force)
     spec = load_ablation(args.spec, args.seeds)
     command = "rbfnav " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["ablate"] else "rbfnav ablate"
     cells = ablate(
@@ -490,7 +531,7 @@ def cmd_animate(args) -> int:
 
     _positive(args.every, "--every")
     _positive(args.fps, "--fps")
-    _check_out_file(args.out, "--out")
+    _fresh_file(args.out, "--out", args.force)
     model = load_model(args.run / "model.npz" if args.run.is_dir() else args.run)
     frames, X, Y = replay_training(model, every=args.every)
     gif = learning_animation(frames, X, Y, model.world, fps=args.fps)
