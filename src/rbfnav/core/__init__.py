@@ -37,7 +37,7 @@ jit = njit(cache=True, error_model="numpy")
 #: callers (at numba's IR level), so that the Kit they take is not passed by value on every call.
 inline = njit(cache=True, error_model="numpy", inline="always")
 
-_HERE = Path(__file__).resolve().parent
+_HERE = Path(os.path.dirname(os.path.abspath(__file__)))
 _STAMP = "rbfnav-core-sources.sha256"
 
 
@@ -45,8 +45,9 @@ def _cache_dirs() -> list[Path]:
     """Where numba keeps this package's cache: beside the sources, or under NUMBA_CACHE_DIR."""
     dirs = [_HERE / "__pycache__"]
     root = os.environ.get("NUMBA_CACHE_DIR")
-    if root:
-        dirs.append(Path(root) / str(_HERE).lstrip(os.sep))
+    if root:  # numba's own naming of a source folder there: its name and a hash of its path
+        digest = hashlib.sha1(str(_HERE).encode()).hexdigest()
+        dirs.append(Path(root) / f"{_HERE.name}_{digest}")
     return dirs
 
 
