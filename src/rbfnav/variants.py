@@ -21,6 +21,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from .errors import ConfigError
+
 if TYPE_CHECKING:
     from .config import Config
 
@@ -100,8 +102,6 @@ RULES: tuple[Rule, ...] = (
 
 def check(config: Config, source: str = "config") -> None:
     """Raise :class:`rbfnav.ConfigError` for an unknown option value or a combination in :data:`RULES`."""
-    from .errors import ConfigError
-
     for option, values in OPTIONS.items():
         value = getattr(config, option)
         if value not in values:
