@@ -26,7 +26,6 @@ from .config import Config, validate
 from .core import behaviours, learning, planning, sensors, value
 from .core.loop import (
     CAPPED,
-    DUE,
     REACHED,
     S_LENGTH,
     S_PENALISED,
@@ -425,4 +424,4 @@ def obstacle_index(segs: np.ndarray, circles: np.ndarray, bounds, cell: float) -
     )
 
 
-__all__ = ["DUE", "Drive", "EpisodeResult", "Simulation"]
+__all__ = ["Drive", "EpisodeResult", "Simulation"]
