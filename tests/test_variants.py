@@ -23,6 +23,7 @@ def test_the_papers_learner_and_the_fast_preset():
         "spread": "nearest",
         "contact": "reflex",
         "within": "none",
+        "discount": "interval",
         "between": (),
     }
     assert variants.select(load_preset("fast")) == {
@@ -31,6 +32,7 @@ def test_the_papers_learner_and_the_fast_preset():
         "spread": "nlms",
         "contact": "reflex",
         "within": "dyna",
+        "discount": "interval",
         "between": ("plan",),
     }
 
@@ -42,6 +44,7 @@ def test_the_papers_learner_and_the_fast_preset():
         ({"bypass": "fixed"}, "contact", "bypass-fixed"),
         ({"candidate_filter": "ring"}, "step", "sensed-td"),
         ({"update": "lookahead", "eta": 1.0, "replay_sweeps": 2}, "between", ("replay",)),
+        ({"discount": "elapsed"}, "discount", "elapsed"),
     ],
 )
 def test_options_select_their_parts(changes, seam, part):

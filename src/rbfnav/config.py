@@ -62,6 +62,10 @@ class Config:
     """eta: step-size parameter of the TD update, in (0, 1]."""
     gamma: float = 0.9
     """gamma: discount rate, in (0, 1]."""
+    discount: str = "interval"
+    """Eq. (6)'s gamma when a reflex or bypass made the last interval longer: 'interval' (one gamma per learning step, as before) or 'elapsed' (gamma^k for the k learning intervals of time that passed)."""
+    nearest_tie: str = "grid"
+    """Eq. (6)'s neuron closest to x when the target neuron and a grid neuron are equally close (the target on a grid node): 'grid' (as before; the target neuron is then never updated) or 'target'."""
 
     # --- 4.1 negative reinforcement and the stuck check --------------------
     negative_reward: float = 0.0

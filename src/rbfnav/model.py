@@ -86,7 +86,9 @@ def load_model(path: str | Path) -> Model:
             raise ModelError("weights and centres do not match", source=src)
         if not np.isfinite(weights).all():
             raise ModelError("weights are not finite", source=src)
-        prbf = PRBF(centers, weights, float(data["sigma"]), grid)
+        prbf = PRBF(
+            centers, weights, float(data["sigma"]), grid, target_ties=config.nearest_tie == "target"
+        )
     except ModelError:
         raise
     except RbfnavError as exc:

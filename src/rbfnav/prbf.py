@@ -66,6 +66,7 @@ class PRBF:
         sigma: float,
         grid: tuple,
         window: int | None = None,
+        target_ties: bool = False,
     ):
         self.centers = np.ascontiguousarray(centers, dtype=np.float64)
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
@@ -76,6 +77,8 @@ class PRBF:
         #: Half-width (cells) of the window V is summed over; by default the
         #: smallest that keeps the truncation below TRUNCATION_TOLERANCE.
         self.window = window_for(min(hx, hy), self.sigma) if window is None else int(window)
+        #: Whether the target neuron is the nearest when as near as a grid neuron (``nearest_tie``).
+        self.target_ties = bool(target_ties)
 
     @classmethod
     def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
@@ -95,7 +98,7 @@ class PRBF:
         centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
         weights = initial_weights(centers, world, config, rng)
         grid = (xmin, ymin, xs[1] - xs[0], ys[1] - ys[0], nx, ny)
-        return cls(centers, weights, config.sigma, grid)
+        return cls(centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target")
 
     def __call__(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """V at points (x, y), any matching shapes (summed over the window around each point)."""

@@ -53,6 +53,7 @@ PART_CODES: dict[str, dict[str, int]] = {
     "spread": value.PARTS,
     "contact": behaviours.PARTS,
     "within": planning.PARTS,
+    "discount": learning.DISCOUNTS,
 }
 #: Largest obstacle index the project will allocate (cells).
 MAX_INDEX_CELLS = 64_000_000
@@ -241,7 +242,7 @@ class Simulation:
     def heading_at(self, x: float, y: float, psi: float = 0.0) -> float:
         """The greedy policy's heading at (x, y), with the variant's sensors (nothing learns)."""
         self._need_value("heading_at")
-        return float(learning.learning_step(x, y, psi, False, -1, 0.0, self.kit)[0])
+        return float(learning.learning_step(x, y, psi, False, -1, 0.0, self.prm.gamma, self.kit)[0])
 
     def learning_steps_at(self, xs: np.ndarray, ys: np.ndarray) -> float:
         """A learning step at each point, each updating the last one's neuron (``rbfnav bench``)."""
@@ -338,6 +339,7 @@ def network(prbf: PRBF) -> Net:
         int(prbf.window),
         np.exp(-((j * hx) ** 2) * inv),
         np.exp(-((j * hy) ** 2) * inv),
+        int(prbf.target_ties),
     )
 
 
@@ -346,7 +348,7 @@ def _placeholder_network(world: World) -> Net:
     xmin, ymin, xmax, ymax = world.bounds
     centers = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax], world.target])
     q = np.ones(3)
-    return Net(centers, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q)
+    return Net(centers, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0)
 
 
 def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

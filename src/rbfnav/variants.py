@@ -34,6 +34,8 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "update": ("td", "lookahead"),
     "spread": ("nearest", "phi"),
     "dyna": ("off", "sweep"),
+    "discount": ("interval", "elapsed"),
+    "nearest_tie": ("grid", "target"),
 }
 
 
@@ -42,7 +44,7 @@ class Part:
     """A part of the core at one seam, and the configurations that select it."""
 
     seam: str
-    """'step', 'sense', 'spread', 'contact', 'within' or 'between'."""
+    """'step', 'sense', 'spread', 'contact', 'within', 'discount' or 'between'."""
     name: str
     """The part's name in its seam's ``PARTS`` (core/) or, for 'between', a Simulation hook."""
     when: Callable[[Config], bool]
@@ -67,10 +69,12 @@ PARTS: tuple[Part, ...] = (
     Part("contact", "reflex", _always),
     Part("within", "dyna", lambda c: c.dyna == "sweep" and c.dyna_every > 0),
     Part("within", "none", _always),
+    Part("discount", "elapsed", lambda c: c.discount == "elapsed"),
+    Part("discount", "interval", _always),
     Part("between", "replay", lambda c: c.replay_sweeps > 0),
     Part("between", "plan", lambda c: c.dyna == "sweep"),
 )
-SEAMS = ("step", "sense", "spread", "contact", "within")
+SEAMS = ("step", "sense", "spread", "contact", "within", "discount")
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,10 @@ function. The seam here is the learning step itself (:func:`learning_step`):
 
 When no candidate is free, the sensed steps fall back to the paper's step
 (the reflex then turns the robot).
+
+A second seam here is the discount of the bootstrapped value (:func:`discount`):
+one gamma per learning step, or gamma^k for the k learning intervals of time
+that passed since the last step (a reflex or a bypass makes an interval longer).
 """
 
 from __future__ import annotations
@@ -26,39 +30,55 @@ from .value import eq6, move_towards, nearest_neuron, value_into
 # Parts of the learning-step seam (see :func:`learning_step`).
 STEP_PAPER, STEP_SENSED_TD, STEP_LOOKAHEAD = 0, 1, 2
 PARTS = {"paper": STEP_PAPER, "sensed-td": STEP_SENSED_TD, "lookahead": STEP_LOOKAHEAD}
+# Parts of the discount seam (see :func:`discount`).
+DISCOUNT_INTERVAL, DISCOUNT_ELAPSED = 0, 1
+DISCOUNTS = {"interval": DISCOUNT_INTERVAL, "elapsed": DISCOUNT_ELAPSED}
 
 
 @inline
-def learning_step(x, y, psi, learn, prev_k, reward, kit):
+def discount(elapsed, kit):
+    """The discount seam: gamma for a learning step ``elapsed`` simulation steps after the last.
+
+    ``DISCOUNT_INTERVAL``: gamma, whatever the time (the learning step is the
+    unit). ``DISCOUNT_ELAPSED``: gamma^(elapsed / learning_interval).
+    """
+    prm = kit.prm
+    if kit.variant.discount == DISCOUNT_INTERVAL:
+        return prm.gamma
+    return prm.gamma ** (elapsed / prm.learning_interval)
+
+
+@inline
+def learning_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     """The learning-step seam: one learning step at (x, y); returns (heading, neuron for the next
     update, or -1).
 
     ``prev_k`` < 0 means there is no previous state (the episode's first
     step); ``reward`` is r_{t-1}, the reinforcement of the interval that just
-    ended. With ``learn`` False the step only chooses the heading: the greedy
-    policy.
+    ended, and ``gamma_t`` its discount (:func:`discount`). With ``learn``
+    False the step only chooses the heading: the greedy policy.
     """
     code = kit.variant.step
     if code == STEP_PAPER:
-        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+        return paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
     if code == STEP_SENSED_TD:
-        return sensed_td_step(x, y, psi, learn, prev_k, reward, kit)
-    return lookahead_step(x, y, psi, learn, prev_k, reward, kit)
+        return sensed_td_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
+    return lookahead_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
 
 
 @jit
-def td_previous(x, y, prev_k, reward, weights, net, prm, scratch):
+def td_previous(x, y, prev_k, reward, gamma_t, weights, net, eta, scratch):
     """Equation (6) for the previous learning-step state's neuron, bootstrapped from V at (x, y)."""
     if prev_k >= 0:
         v = value_into(x, y, weights, net, scratch)
-        eq6(weights, prev_k, reward + prm.gamma * v, prm.eta)
+        eq6(weights, prev_k, reward + gamma_t * v, eta)
 
 
 @inline
-def paper_step(x, y, psi, learn, prev_k, reward, kit):
+def paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     """Points 3 and 1 of section 3: eq. (6) for the previous state, then the greedy heading."""
     if learn:
-        td_previous(x, y, prev_k, reward, kit.weights, kit.net, kit.prm, kit.scratch)
+        td_previous(x, y, prev_k, reward, gamma_t, kit.weights, kit.net, kit.prm.eta, kit.scratch)
     a, _, _ = best_candidate(
         x, y, psi, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE
     )
@@ -66,7 +86,7 @@ def paper_step(x, y, psi, learn, prev_k, reward, kit):
 
 
 @inline
-def sensed_td_step(x, y, psi, learn, prev_k, reward, kit):
+def sensed_td_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     """The greedy search over the sensed-free candidates by their backup, then eq. (6)."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn)
@@ -74,14 +94,14 @@ def sensed_td_step(x, y, psi, learn, prev_k, reward, kit):
         x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
     )
     if not found:
-        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+        return paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
     if learn:
-        td_previous(x, y, prev_k, reward, kit.weights, kit.net, kit.prm, kit.scratch)
+        td_previous(x, y, prev_k, reward, gamma_t, kit.weights, kit.net, kit.prm.eta, kit.scratch)
     return a, nearest_neuron(x, y, kit.net)
 
 
 @inline
-def lookahead_step(x, y, psi, learn, prev_k, reward, kit):
+def lookahead_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     """The one-step backup at the current state: V(x) <- best backup (plus the step's reinforcement)."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn)
@@ -89,7 +109,7 @@ def lookahead_step(x, y, psi, learn, prev_k, reward, kit):
         x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
     )
     if not found:
-        return paper_step(x, y, psi, learn, prev_k, reward, kit)
+        return paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
     if learn:
         move_towards(x, y, q + reward, kit)
         remember(x, y, psi, free, kit.memory, kit.prm.n_candidates)
@@ -117,5 +137,5 @@ def learning_steps_at(xs, ys, kit):
     psi = 0.0
     k = 0
     for i in range(xs.shape[0]):
-        psi, k = learning_step(xs[i], ys[i], psi, True, k, 0.0, kit)
+        psi, k = learning_step(xs[i], ys[i], psi, True, k, 0.0, kit.prm.gamma, kit)
     return psi

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import jit
 from .behaviours import BYPASS, ESCAPE, NORMAL, follow_heading, follow_reach, on_obstacle
-from .learning import learning_step
+from .learning import discount, learning_step
 from .planning import within_episode
 from .sensors import cast_gathered, gather
 from .value import eq6
@@ -27,8 +27,8 @@ CONTACT_GAP = 1e-9
 
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
-S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS = 8, 9, 10, 11, 12
-STATE_SIZE = 13
+S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED = 8, 9, 10, 11, 12, 13
+STATE_SIZE = 14
 # What stopped :func:`advance`.
 DUE, REACHED, CAPPED = 0, 1, 2
 
@@ -74,6 +74,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     ref_y = st[S_REF_Y]
     length = st[S_LENGTH]
     step = int(st[S_STEPS])
+    elapsed = int(st[S_ELAPSED])  # simulation steps since the last learning step
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
     tr2 = prm.target_radius * prm.target_radius
@@ -85,7 +86,9 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
                 break
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
-            psi, prev_k = learning_step(x, y, psi, learn, prev_k, r, kit)
+            gamma_t = discount(elapsed, kit)
+            psi, prev_k = learning_step(x, y, psi, learn, prev_k, r, gamma_t, kit)
+            elapsed = 0
             penalised = False
             since = 0
             counters[0] += 1
@@ -101,6 +104,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
                 ref_y = y
 
         step += 1
+        elapsed += 1
         ns, nc = gather(x, y, reach, geo, near)
         if mode == BYPASS:
             psi = follow_heading(x, y, psi, side, geo, prm, near, ns, nc)
@@ -145,6 +149,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     st[S_REF_Y] = ref_y
     st[S_LENGTH] = length
     st[S_STEPS] = step
+    st[S_ELAPSED] = elapsed
     return outcome
 
 

@@ -63,6 +63,8 @@ class Variant(NamedTuple):
     """What the robot does when its forward sensor sees an obstacle (core/behaviours.py)."""
     within: int
     """What runs after each learning step inside an episode (core/planning.py)."""
+    discount: int
+    """How the bootstrapped value of a learning step is discounted (core/learning.py)."""
 
 
 class Memory(NamedTuple):
@@ -104,6 +106,8 @@ class Net(NamedTuple):
     """exp(-j^2 hx^2 / (2 sigma^2)) for j = -m..m."""
     qy: np.ndarray
     """exp(-j^2 hy^2 / (2 sigma^2)) for j = -m..m."""
+    target_ties: int
+    """1: the target neuron is the nearest when it is as near as the nearest grid neuron."""
 
 
 class Geometry(NamedTuple):

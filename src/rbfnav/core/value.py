@@ -158,7 +158,11 @@ def values(xs, ys, weights, net):
 
 @jit
 def nearest_neuron(x, y, net):
-    """Index of the neuron closest to (x, y): grid arithmetic, then the target neuron."""
+    """Index of the neuron closest to (x, y): grid arithmetic, then the target neuron.
+
+    When the target neuron and the nearest grid neuron are equally close (the
+    target on a grid node), the grid neuron wins, unless ``net.target_ties``.
+    """
     i = min(max(int(math.floor((x - net.gx0) / net.ghx + 0.5)), 0), net.gnx - 1)
     j = min(max(int(math.floor((y - net.gy0) / net.ghy + 0.5)), 0), net.gny - 1)
     k = j * net.gnx + i
@@ -166,6 +170,8 @@ def nearest_neuron(x, y, net):
     t = c.shape[0] - 1
     dg = (x - c[k, 0]) ** 2 + (y - c[k, 1]) ** 2
     dt = (x - c[t, 0]) ** 2 + (y - c[t, 1]) ** 2
+    if net.target_ties:
+        return t if dt <= dg else k
     return t if dt < dg else k
 
 
