@@ -69,7 +69,7 @@ def test_train_evaluate_plot(tmp_path):
     summary = json.loads(proc.stdout)
     assert proc.stdout.count("\n") == 1 and summary["n_starts"] == 10
     traj = json.loads((tmp_path / "t.json").read_text())
-    assert len(traj) == 10 and set(traj[0]) == {"start", "success", "path"}
+    assert len(traj) == 10 and set(traj[0]) == {"start", "success", "contacts", "path"}
     assert sum(t["success"] for t in traj) == round(summary["success_rate"] * 10)
     run("plot", out / "model.npz", "--out", tmp_path / "fig.png", "--starts", 3)
     assert (tmp_path / "fig.png").read_bytes()[:4] == b"\x89PNG"
@@ -345,3 +345,23 @@ def test_experiment_folders_are_not_overwritten_without_force(tmp_path, capsys, 
     err = capsys.readouterr().err
     assert "is not empty" in err and "--force" in err
     assert _snapshot(out) == {"summary.md": b"an earlier study"}
+
+
+def test_evaluate_on_blocked_starts_reports_p90_and_contacts(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    traj = tmp_path / "t.json"
+    args = ["evaluate", str(out / "model.npz"), "--starts", "6", "--start-set", "blocked"]
+    capsys.readouterr()
+    assert main([*args, "--optimum", "body", "--json", "--trajectories", str(traj)]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert {"path_ratio_p90", "contacts_per_rollout"} <= set(summary)
+    rollouts = json.loads(traj.read_text())
+    assert len(rollouts) == 6 and all(isinstance(r["contacts"], int) for r in rollouts)
+    assert summary["contacts_per_rollout"] == sum(r["contacts"] for r in rollouts) / 6
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "6 blocked starts" in text and "path ratio p90" in text and "contacts/rollout" in text
+    with pytest.raises(SystemExit) as bad:  # argparse's own exit, one line on stderr
+        main([*args[:-1], "ghost"])
+    assert bad.value.code == 2 and "invalid choice: 'ghost'" in capsys.readouterr().err

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from rbfnav import Config, Rectangle, TDLearner, World, evaluate
+from rbfnav import Config, ConfigError, Evaluation, Rectangle, TDLearner, World, evaluate, load_map
 from rbfnav.evaluation import Geodesic, eval_starts
 
 
@@ -62,3 +62,79 @@ def test_metrics_and_success_really_end_in_the_target(wall_world):
         "n_starts",
     }
     assert s["success_rate"] == np.mean([r.success for r in ev.rollouts])
+
+
+# --- the pieces of criterion v2: blocked starts, quantiles with failures, the body's optimum ---
+
+
+def test_blocked_starts_all_have_their_straight_way_blocked():
+    import shapely
+
+    from rbfnav.evaluation import blocked_starts
+
+    world = load_map("paper-fig5")
+    c = Config()
+    starts = blocked_starts(world, c, 60, seed=3)
+    assert len(starts) == 60 and starts == blocked_starts(world, c, 60, seed=3)
+    assert starts != blocked_starts(world, c, 60, seed=4)
+    walls = shapely.union_all(
+        [ob.geometry() for ob in world.obstacles] + [shapely.box(*world.bounds).exterior]
+    )
+    for x, y in starts:
+        way = shapely.LineString([(x, y), world.target]).buffer(c.robot_radius)
+        assert way.intersects(walls)
+        assert world.clearance(x, y)[0] >= c.robot_radius  # and each is a free start
+    # the uniform set mixes both kinds: some of its starts see the target straight ahead
+    uniform = eval_starts(world, c, 60, seed=3)
+    clear = [
+        s
+        for s in uniform
+        if not shapely.LineString([s, world.target]).buffer(c.robot_radius).intersects(walls)
+    ]
+    assert clear  # some uniform starts see the target
+
+
+def test_a_map_without_blocked_starts_is_a_clear_error(empty_world):
+    from rbfnav.evaluation import blocked_starts
+
+    with pytest.raises(ConfigError, match="too few starts whose straight way"):
+        blocked_starts(empty_world, Config(), 5, seed=0)
+
+
+def _rollouts(ratios):
+    from rbfnav.evaluation import Rollout
+
+    return [
+        Rollout((0.0, 0.0), r is not None, 10, 1.0, 1.0, math.nan if r is None else r, 0.2)
+        for r in ratios
+    ]
+
+
+def test_quantiles_count_a_failure_as_infinite():
+    ev = Evaluation(_rollouts([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, None]), [])
+    assert ev.path_ratio_p90 == 9.0  # the failure is the 10 % above
+    assert ev.path_ratio_median == 5.0  # today's median: over the successes
+    assert ev.path_ratio_quantile(0.5) == 5.0
+    two = Evaluation(_rollouts([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, None, None]), [])
+    assert two.path_ratio_p90 == math.inf and two.summary()["path_ratio_p90"] is None
+    half = Evaluation(_rollouts([1.0, 1.1, None, None]), [])
+    assert half.path_ratio_quantile(0.5) == 1.1 and half.path_ratio_quantile(0.51) == math.inf
+
+
+def test_body_optimum_and_contacts_on_blocked_starts():
+    world = load_map("paper-fig3")
+    learner = TDLearner(world, Config(), seed=0)
+    kw = {"start_set": "blocked", "keep_paths": False}
+    point = evaluate(world, learner.prbf, learner.config, 12, seed=0, **kw)
+    body = evaluate(world, learner.prbf, learner.config, 12, seed=0, optimum="body", **kw)
+    assert [r.start for r in point.rollouts] == [r.start for r in body.rollouts]
+    assert all(
+        b.geodesic >= p.geodesic - 1e-9 for p, b in zip(point.rollouts, body.rollouts, strict=True)
+    )
+    assert any(
+        b.geodesic > p.geodesic + 0.05 for p, b in zip(point.rollouts, body.rollouts, strict=True)
+    )
+    assert sum(r.contacts for r in point.rollouts) > 0  # an obstacle stands on each straight way
+    assert point.contacts_per_rollout == np.mean([r.contacts for r in point.rollouts])
+    with pytest.raises(ConfigError, match="optimum"):
+        evaluate(world, learner.prbf, learner.config, 2, seed=0, optimum="ghost")

@@ -161,6 +161,20 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--seed", type=int, default=0, help="seed of the starts (default: 0)")
     e.add_argument("--json", action="store_true", help="print one JSON object on one line")
     e.add_argument(
+        "--start-set",
+        choices=["uniform", "blocked"],
+        default="uniform",
+        help="uniform free starts, or only those whose straight way to the target is blocked "
+        "(default: uniform)",
+    )
+    e.add_argument(
+        "--optimum",
+        choices=["point", "body"],
+        default="point",
+        help="the path ratio's geodesic: for a point, or for the robot's body (obstacles grown "
+        "by its radius) (default: point)",
+    )
+    e.add_argument(
         "--trajectories", type=Path, metavar="FILE.json", help="write every rollout's path"
     )
     _add_force_flag(e, "FILE.json")
@@ -394,6 +408,8 @@ def cmd_evaluate(args) -> int:
         args.starts,
         args.seed,
         progress_bar=not args.json and sys.stderr.isatty(),
+        start_set=args.start_set,
+        optimum=args.optimum,
     )
     if args.trajectories is not None:
         text = json.dumps(ev.trajectories())
@@ -406,10 +422,20 @@ def cmd_evaluate(args) -> int:
         def fmt(v):
             return "n/a" if v is None else f"{v:.3f}"
 
-        print(f"map {model.world.name}, {s['n_starts']} starts (seed {args.seed})")
+        print(
+            f"map {model.world.name}, {s['n_starts']} {args.start_set} starts (seed {args.seed}), "
+            f"path ratio against the {args.optimum}'s geodesic"
+        )
         print(f"  success rate       {fmt(s['success_rate'])}")
-        print(f"  path ratio median  {fmt(s['path_ratio_median'])}")
-        print(f"  path ratio mean    {fmt(s['path_ratio_mean'])}")
+        print(f"  path ratio median  {fmt(s['path_ratio_median'])} (successful rollouts)")
+        print(f"  path ratio mean    {fmt(s['path_ratio_mean'])} (successful rollouts)")
+        p90 = (
+            "inf (more than 10 % failed)"
+            if s["path_ratio_p90"] is None
+            else fmt(s["path_ratio_p90"])
+        )
+        print(f"  path ratio p90     {p90} (failures count as inf)")
+        print(f"  contacts/rollout   {fmt(s['contacts_per_rollout'])} (reflexes and bypasses)")
         print(
             f"  min clearance      {fmt(s['min_clearance'])} m (robot radius {model.config.robot_radius})"
         )

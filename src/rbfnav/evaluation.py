@@ -18,8 +18,9 @@ import skfmm
 from tqdm.auto import tqdm
 
 from .config import Config
+from .errors import ConfigError
 from .prbf import PRBF
-from .sim import Simulation
+from .sim import Simulation, sweep
 from .starts import FreeSpace
 from .world import World
 
@@ -38,6 +39,14 @@ class Rollout:
     """path_length / geodesic for a successful rollout; NaN for a failed one."""
     min_clearance: float
     """Smallest distance from the robot's centre to an obstacle surface along the path."""
+    contacts: int = 0
+    """Obstacles sensed on the way: reflexes plus bypasses started."""
+
+
+#: The sets of evaluation starts (see :func:`eval_starts`).
+START_SETS = ("uniform", "blocked")
+#: Where the geodesic optimum is measured: for a point, or for the robot's body (configuration space).
+GEODESICS = ("point", "body")
 
 
 @dataclass(frozen=True)
@@ -71,6 +80,28 @@ class Evaluation:
         r = self._ratios()
         return float(np.mean(r)) if r.size else math.nan
 
+    def path_ratio_quantile(self, q: float) -> float:
+        """The q-quantile of the path ratio over every rollout, a failure counting as +inf.
+
+        The quantile is the inverted-CDF one (no interpolation, so an infinite
+        value never mixes with a finite one): inf as soon as more than a
+        fraction 1 - q of the rollouts failed.
+        """
+        if not self.rollouts:
+            return math.nan
+        r = np.array([x.path_ratio if x.success else math.inf for x in self.rollouts])
+        return float(np.quantile(r, q, method="inverted_cdf"))
+
+    @property
+    def path_ratio_p90(self) -> float:
+        """90th percentile of the path ratio, failures as +inf (:meth:`path_ratio_quantile`)."""
+        return self.path_ratio_quantile(0.9)
+
+    @property
+    def contacts_per_rollout(self) -> float:
+        """Mean number of obstacles sensed on the way (reflexes and bypasses) per rollout."""
+        return float(np.mean([r.contacts for r in self.rollouts])) if self.rollouts else math.nan
+
     @property
     def min_clearance(self) -> float:
         """Smallest clearance over all rollouts."""
@@ -86,15 +117,23 @@ class Evaluation:
             "success_rate": clean(self.success_rate),
             "path_ratio_median": clean(self.path_ratio_median),
             "path_ratio_mean": clean(self.path_ratio_mean),
+            "path_ratio_p90": clean(self.path_ratio_p90),
+            "contacts_per_rollout": clean(self.contacts_per_rollout),
             "min_clearance": clean(self.min_clearance),
             "n_starts": self.n_starts,
             "mean_steps": clean(float(np.mean([r.steps for r in self.rollouts]))),
         }
 
     def trajectories(self) -> list[dict]:
-        """Each rollout as ``{"start", "success", "path"}`` (the path at every simulation step)."""
+        """Each rollout as ``{"start", "success", "contacts", "path"}`` (the path at every
+        simulation step)."""
         return [
-            {"start": list(r.start), "success": r.success, "path": p.tolist()}
+            {
+                "start": list(r.start),
+                "success": r.success,
+                "contacts": r.contacts,
+                "path": p.tolist(),
+            }
             for r, p in zip(self.rollouts, self.paths, strict=True)
         ]
 
@@ -135,21 +174,66 @@ class Geodesic:
         return float(v)
 
 
-_GEODESICS: weakref.WeakKeyDictionary[World, Geodesic] = weakref.WeakKeyDictionary()
+_GEODESICS: weakref.WeakKeyDictionary[World, dict[float, Geodesic]] = weakref.WeakKeyDictionary()
 
 
-def geodesic(world: World) -> Geodesic:
-    """The world's :class:`Geodesic`, computed once per world."""
-    if world not in _GEODESICS:
-        _GEODESICS[world] = Geodesic(world)
-    return _GEODESICS[world]
+def geodesic(world: World, inflate: float = 0.0) -> Geodesic:
+    """The world's :class:`Geodesic` (obstacles grown by ``inflate``), computed once per world."""
+    cache = _GEODESICS.setdefault(world, {})
+    if inflate not in cache:
+        cache[inflate] = Geodesic(world, inflate)
+    return cache[inflate]
 
 
-def eval_starts(world: World, config: Config, n: int, seed: int) -> list[tuple[float, float]]:
-    """The ``n`` evaluation starts for ``seed``: the same starts for the same seed and map."""
+def eval_starts(
+    world: World, config: Config, n: int, seed: int, start_set: str = "uniform"
+) -> list[tuple[float, float]]:
+    """The ``n`` evaluation starts for ``seed``: the same starts for the same seed and map.
+
+    ``start_set='uniform'``: uniform over the robot's free space.
+    ``'blocked'``: only starts whose straight way to the target is blocked, see
+    :func:`blocked_starts`.
+    """
+    if start_set == "blocked":
+        return blocked_starts(world, config, n, seed)
+    if start_set != "uniform":
+        raise ConfigError(
+            f"must be one of {', '.join(START_SETS)}, got {start_set!r}", field="start_set"
+        )
     rng = np.random.default_rng([seed, 0x5EED])
     free = FreeSpace(world, config.robot_radius)
     return [free.sample(rng) for _ in range(n)]
+
+
+#: Draws per wanted start before :func:`blocked_starts` gives up on a map.
+BLOCKED_TRIES = 200
+
+
+def blocked_starts(world: World, config: Config, n: int, seed: int) -> list[tuple[float, float]]:
+    """``n`` seeded free starts whose straight segment to the target, widened by the robot's
+    radius, meets an obstacle or a wall: the starts where the obstacles matter.
+
+    Uniform free starts are drawn and kept when the robot's body, swept
+    straight from the start to the target point, would touch an obstacle on
+    the way (an exact swept-disc test). A map with too few such starts is a
+    :class:`ConfigError`.
+    """
+    rng = np.random.default_rng([seed, 0xB10C])
+    free = FreeSpace(world, config.robot_radius)
+    tx, ty = world.target
+    out: list[tuple[float, float]] = []
+    for _ in range(BLOCKED_TRIES * n):
+        x, y = free.sample(rng)
+        d = math.hypot(tx - x, ty - y)
+        if sweep(world, x, y, (tx - x) / d, (ty - y) / d, config.robot_radius) < d:
+            out.append((x, y))
+            if len(out) == n:
+                return out
+    raise ConfigError(
+        f"{world.name or 'this map'} has too few starts whose straight way to the target is "
+        f"blocked ({len(out)} of {n} wanted in {BLOCKED_TRIES * n} draws)",
+        field="start_set",
+    )
 
 
 def evaluate(
@@ -165,6 +249,8 @@ def evaluate(
     max_slow: tuple[float, int] | None = None,
     keep_paths: bool = True,
     clearance: bool = True,
+    start_set: str = "uniform",
+    optimum: str = "point",
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
@@ -173,11 +259,18 @@ def evaluate(
     n-th whose path ratio exceeds ``ratio`` (the result is then marked
     incomplete): a criterion on the success rate and the median path ratio
     can be decided without running every rollout. ``clearance=False`` skips
-    the clearance computation (``min_clearance`` is then NaN).
+    the clearance computation (``min_clearance`` is then NaN). ``start_set``
+    chooses the seeded starts (:func:`eval_starts`); ``optimum='body'``
+    measures the path ratio against the geodesic of the robot's body
+    (obstacles grown by its radius) instead of a point's.
     """
+    if optimum not in GEODESICS:
+        raise ConfigError(
+            f"must be one of {', '.join(GEODESICS)}, got {optimum!r}", field="optimum"
+        )
     if starts is None:
-        starts = eval_starts(world, config, n_starts, seed)
-    geo = geodesic(world)
+        starts = eval_starts(world, config, n_starts, seed, start_set)
+    geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
     sim = Simulation(world, config, prbf)
     rollouts, paths = [], []
     failures = slow = 0
@@ -192,7 +285,16 @@ def evaluate(
         ratio = length / g if success and g > 0 else math.nan
         clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
         rollouts.append(
-            Rollout((float(start[0]), float(start[1])), success, steps, length, g, ratio, clear)
+            Rollout(
+                (float(start[0]), float(start[1])),
+                success,
+                steps,
+                length,
+                g,
+                ratio,
+                clear,
+                run.reflexes + run.bypasses,
+            )
         )
         if keep_paths:
             paths.append(path.copy())

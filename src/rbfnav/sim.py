@@ -366,6 +366,12 @@ def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
     return int(value.nearest_neuron(x, y, network(prbf)))
 
 
+def sweep(world: World, x: float, y: float, ux: float, uy: float, radius: float) -> float:
+    """How far a disc of ``radius`` at (x, y) can move along unit (ux, uy) before touching an
+    obstacle or a wall (exact; inf when nothing is in the way)."""
+    return float(sensors.cast_disc(x, y, ux, uy, radius, world.segments, world.circles))
+
+
 def clearance(
     segments: np.ndarray, circles: np.ndarray, xs: np.ndarray, ys: np.ndarray
 ) -> np.ndarray:
