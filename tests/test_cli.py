@@ -131,7 +131,7 @@ BAD_INPUTS = {
     "eta zero": (["train", "paper-fig3", "--eta", "0"], "eta"),
     "nan speed": (["train", "paper-fig3", "--speed", "nan"], "finite"),
     "bad bypass": (["train", "paper-fig3", "--bypass", "maybe"], "invalid choice"),
-    "bad gradual": (["train", "paper-fig3", "--gradual", "1"], "X,Y"),
+    "bad gradual": (["train", "paper-fig3", "--gradual", "1"], "R0,DR"),
     "zero episodes": (["train", "paper-fig3", "--episodes", "0"], "episodes"),
     "unknown flag": (["train", "paper-fig3", "--colour", "red"], "unrecognized"),
     "unknown preset": (["train", "paper-fig3", "--preset", "slow"], "unknown preset"),
@@ -314,7 +314,8 @@ def test_train_refuses_a_folder_holding_a_run_and_force_starts_over(tmp_path, ca
 def test_file_outputs_are_not_overwritten_without_force(tmp_path, capsys, command):
     run_dir = tmp_path / "run"
     assert main(["train", "paper-fig3", "--out", str(run_dir), "--episodes", "1", "--quiet"]) == 0
-    target = tmp_path / "existing.out"
+    suffix = {"plot": ".png", "draw": ".svg", "animate": ".gif"}.get(command[0], ".json")
+    target = tmp_path / f"existing{suffix}"
     target.write_bytes(b"earlier result")
     args = [str(run_dir / "model.npz") if a == "MODEL" else a for a in command]
     args = [str(run_dir) if a == "RUN" else a for a in args]
@@ -365,3 +366,51 @@ def test_evaluate_on_blocked_starts_reports_p90_and_contacts(tmp_path, capsys):
     with pytest.raises(SystemExit) as bad:  # argparse's own exit, one line on stderr
         main([*args[:-1], "ghost"])
     assert bad.value.code == 2 and "invalid choice: 'ghost'" in capsys.readouterr().err
+
+
+# --- a new user's first hour: formats, messages that point the right way ---------------------
+
+
+@pytest.mark.parametrize(
+    "suffix, magic",
+    [(".png", b"\x89PNG"), (".svg", b"<?xml"), (".pdf", b"%PDF"), (".jpg", b"\xff\xd8")],
+)
+def test_draw_writes_the_format_of_the_extension(tmp_path, suffix, magic):
+    out = tmp_path / f"map{suffix}"
+    assert main(["draw", "paper-fig3", "--out", str(out)]) == 0
+    assert out.read_bytes().startswith(magic)
+
+
+def test_unknown_image_formats_and_a_non_gif_animation_are_refused(tmp_path, capsys):
+    assert main(["draw", "paper-fig3", "--out", str(tmp_path / "x.pdff")]) == 2
+    assert "unknown image format .pdff" in capsys.readouterr().err
+    assert not (tmp_path / "x.pdff").exists()
+    run_dir = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(run_dir), "--episodes", "1", "--quiet"]) == 0
+    assert main(["plot", str(run_dir / "model.npz"), "--out", str(tmp_path / "fig")]) == 2
+    assert main(["animate", str(run_dir), "--out", str(tmp_path / "a.png")]) == 2
+    assert "GIF" in capsys.readouterr().err and not (tmp_path / "a.png").exists()
+
+
+def test_a_bad_target_flag_is_blamed_on_the_flag(capsys):
+    assert main(["draw", "paper-fig5", "--out", "unused.png", "--target", "20,20"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("rbfnav: error: command line: --target: ") and "(map paper-fig5)" in err
+    assert "paper-fig5.yaml" not in err
+
+
+def test_the_gradual_flag_names_its_own_form(capsys):
+    with pytest.raises(SystemExit):
+        main(["train", "paper-fig3", "--out", "unused", "--gradual", "1"])
+    assert "expected two numbers as R0,DR, got '1'" in capsys.readouterr().err
+
+
+def test_resuming_a_finished_run_says_so_and_touches_nothing(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    before = _snapshot(out)
+    capsys.readouterr()
+    assert main(["train", "--resume", str(out)]) == 0
+    said = capsys.readouterr().out
+    assert "is complete (2 of 2 episodes planned)" in said and "--episodes N" in said
+    assert _snapshot(out) == before

@@ -35,14 +35,24 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def _pair(text: str) -> tuple[float, float]:
-    try:
-        a, b = (float(v) for v in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected two numbers as X,Y, got {text!r}") from None
-    if not (math.isfinite(a) and math.isfinite(b)):
-        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
-    return a, b
+def _pair_of(names: str):
+    """An argparse type for two numbers written ``A,B``; ``names`` (``X,Y``) goes into errors."""
+
+    def pair(text: str) -> tuple[float, float]:
+        try:
+            a, b = (float(v) for v in text.split(","))
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected two numbers as {names}, got {text!r}"
+            ) from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise argparse.ArgumentTypeError(f"expected finite numbers as {names}, got {text!r}")
+        return a, b
+
+    return pair
+
+
+_pair = _pair_of("X,Y")
 
 
 def _add_config_flags(p: argparse.ArgumentParser) -> None:
@@ -63,7 +73,7 @@ def _add_config_flags(p: argparse.ArgumentParser) -> None:
         )
     g.add_argument(
         "--gradual",
-        type=_pair,
+        type=_pair_of("R0,DR"),
         metavar="R0,DR",
         default=None,
         help="gradual learning (section 4.3): start-disc radius R0 in the first episode, "
@@ -180,10 +190,16 @@ def build_parser() -> argparse.ArgumentParser:
     _add_force_flag(e, "FILE.json")
 
     pl = sub.add_parser("plot", help="map, trajectories and the learned V(x) of a model")
-    pl.add_argument("model", type=Path)
-    pl.add_argument("--out", required=True, type=Path, metavar="FIG.png")
+    pl.add_argument("model", type=Path, help="a model.npz written by train")
+    pl.add_argument(
+        "--out",
+        required=True,
+        type=Path,
+        metavar="FIG.png",
+        help="the picture; its extension sets the format (png, svg, pdf, jpg)",
+    )
     pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
-    pl.add_argument("--seed", type=int, default=0)
+    pl.add_argument("--seed", type=int, default=0, help="seed of the drawn starts (default: 0)")
     _add_force_flag(pl, "FIG.png")
 
     r = sub.add_parser(
@@ -196,10 +212,17 @@ def build_parser() -> argparse.ArgumentParser:
     _add_parallel_flags(r)
     crit = r.add_argument_group("the criterion (see docs/reproduction.md)")
     crit.add_argument(
-        "--max-episodes", type=int, default=1000, help="episodes before a run counts as not reached"
+        "--max-episodes",
+        type=int,
+        default=1000,
+        help="episodes before a run counts as not reached (default: 1000)",
     )
-    crit.add_argument("--eval-every", type=int, default=10, help="episodes between evaluations")
-    crit.add_argument("--eval-starts", type=int, default=100, help="starts of each evaluation")
+    crit.add_argument(
+        "--eval-every", type=int, default=10, help="episodes between evaluations (default: 10)"
+    )
+    crit.add_argument(
+        "--eval-starts", type=int, default=100, help="starts of each evaluation (default: 100)"
+    )
 
     sw = sub.add_parser("sweep", help="run a grid of (map, configuration, seed) jobs in parallel")
     sw.add_argument(
@@ -241,9 +264,15 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--map", default="paper-fig3", help="map to simulate (default: paper-fig3)")
 
     d = sub.add_parser("draw", help="a picture of a map")
-    d.add_argument("map")
-    d.add_argument("--out", required=True, type=Path, metavar="FIG.png")
-    d.add_argument("--target", type=_pair, metavar="X,Y")
+    d.add_argument("map", help="a built-in map name or a map file")
+    d.add_argument(
+        "--out",
+        required=True,
+        type=Path,
+        metavar="FIG.png",
+        help="the picture; its extension sets the format (png, svg, pdf, jpg)",
+    )
+    d.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     _add_force_flag(d, "FIG.png")
     return p
 
@@ -280,6 +309,21 @@ def _check_out_file(path: Path, what: str) -> None:
         raise ConfigError(f"folder {path.parent} does not exist", source=str(path))
 
 
+def _load_map(spec: str, target: tuple[float, float] | None):
+    """The map ``spec``; an impossible ``--target`` is blamed on the flag, not on the map file."""
+    from .errors import MapError
+    from .maps import load_map
+
+    try:
+        return load_map(spec, target=target)
+    except MapError as exc:
+        if target is None or exc.field != "target":
+            raise
+        raise ConfigError(
+            f"{exc.message} (map {spec})", source="command line", field="--target"
+        ) from None
+
+
 def _positive(n: int, name: str) -> None:
     if n < 1:
         raise ConfigError(f"must be >= 1, got {n}", source="command line", field=name)
@@ -296,7 +340,6 @@ def cmd_maps(args) -> int:
 def _start_or_resume(args):
     """The learner to train, its output folder, the total episodes planned, and the map's name."""
     from .learner import TDLearner
-    from .maps import load_map
     from .training import load_checkpoint
 
     if args.resume is not None:
@@ -321,7 +364,7 @@ def _start_or_resume(args):
         raise ConfigError("give a MAP and --out (or --resume DIR)", source="command line")
     config = _config_from_args(args)
     _fresh_folder(args.out, args.force, hint=f"continue it with --resume {args.out}, ")
-    world = load_map(args.map, target=args.target)
+    world = _load_map(args.map, args.target)
     planned = args.episodes if args.episodes is not None else 100
     return TDLearner(world, config, seed=args.seed), args.out, planned, str(args.map)
 
@@ -335,6 +378,12 @@ def cmd_train(args) -> int:
     if args.checkpoint_every < 0:
         raise ConfigError("must be >= 0", source="command line", field="--checkpoint-every")
     learner, out, planned, map_name = _start_or_resume(args)
+    if args.resume is not None and learner.episodes_done >= planned:
+        print(
+            f"the run in {args.resume} is complete ({learner.episodes_done} of {planned} episodes "
+            f"planned); nothing to do: --episodes N trains N more"
+        )
+        return 0
     out.mkdir(parents=True, exist_ok=True)
     if args.force and args.resume is None:
         (out / "model.npz").unlink(missing_ok=True)  # the earlier run's result goes first
@@ -445,24 +494,30 @@ def cmd_evaluate(args) -> int:
 def cmd_plot(args) -> int:
     from .evaluation import evaluate
     from .model import load_model
-    from .plotting import model_figure, save_figure
+    from .plotting import figure_format, model_figure, save_figure
 
     _positive(args.starts, "--starts")
     _fresh_file(args.out, "--out", args.force)
+    figure_format(args.out)
     model = load_model(args.model)
     ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed)
-    title = f"{model.world.name}: {model.meta.get('episodes', '?')} episodes, success {ev.success_rate:.2f}"
+    wins = sum(r.success for r in ev.rollouts)
+    title = (
+        f"{model.world.name} after {model.meta.get('episodes', '?')} training episodes: "
+        f"{wins} of the {ev.n_starts} drawn greedy trajectories reach the target "
+        "(rbfnav evaluate gives the success rate over 100 starts)"
+    )
     fig = model_figure(model, ev.paths, [r.success for r in ev.rollouts], title)
     save_figure(fig, args.out)
     return 0
 
 
 def cmd_draw(args) -> int:
-    from .maps import load_map
-    from .plotting import map_figure, save_figure
+    from .plotting import figure_format, map_figure, save_figure
 
     _fresh_file(args.out, "--out", args.force)
-    world = load_map(args.map, target=args.target)
+    figure_format(args.out)
+    world = _load_map(args.map, args.target)
     save_figure(map_figure(world), args.out)
     return 0
 
@@ -545,7 +600,10 @@ def cmd_ablate(args) -> int:
         address=args.address,
         progress_bar=sys.stderr.isatty(),
     )
-    print(f"ran {len(cells)} cells; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
+    print(
+        f"ran {len(cells)} cells; wrote {args.out / 'results.csv'}, {args.out / 'summary.json'} "
+        f"and {args.out / 'summary.md'}"
+    )
     return 0
 
 
@@ -558,6 +616,10 @@ def cmd_animate(args) -> int:
     _positive(args.every, "--every")
     _positive(args.fps, "--fps")
     _fresh_file(args.out, "--out", args.force)
+    if args.out.suffix.lower() != ".gif":
+        raise ConfigError(
+            "an animation is written as a GIF: give a .gif file", source=str(args.out)
+        )
     model = load_model(args.run / "model.npz" if args.run.is_dir() else args.run)
     frames, X, Y = replay_training(model, every=args.every)
     gif = learning_animation(frames, X, Y, model.world, fps=args.fps)

@@ -124,6 +124,24 @@ class Evaluation:
             "mean_steps": clean(float(np.mean([r.steps for r in self.rollouts]))),
         }
 
+    def __str__(self) -> str:
+        """The headline figures as a small table."""
+        s = self.summary()
+
+        def fmt(v: float | None, digits: int = 3) -> str:
+            return "n/a" if v is None else f"{v:.{digits}f}"
+
+        p90 = "inf" if s["path_ratio_p90"] is None and self.rollouts else fmt(s["path_ratio_p90"])
+        rows = [
+            ("rollouts", f"{self.n_starts}" + ("" if self.complete else " (stopped early)")),
+            ("success rate", fmt(s["success_rate"])),
+            ("path ratio median", fmt(s["path_ratio_median"]) + " (successful rollouts)"),
+            ("path ratio p90", p90 + " (failures count as inf)"),
+            ("contacts per rollout", fmt(s["contacts_per_rollout"], 2)),
+            ("min clearance", fmt(s["min_clearance"]) + " m"),
+        ]
+        return "\n".join(f"{name:<22}{value}" for name, value in rows)
+
     def trajectories(self) -> list[dict]:
         """Each rollout as ``{"start", "success", "contacts", "path"}`` (the path at every
         simulation step)."""

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib import patches
 from matplotlib.figure import Figure
 
+from .errors import ConfigError
 from .io import atomic_write
 from .model import Model
 from .world import Circle, Polygon, Rectangle, World
@@ -95,6 +96,35 @@ def draw_paths(ax, paths, successes=None, *, color=None, linewidth: float = 0.9)
         ax.plot(path[0, 0], path[0, 1], "o", color=c, markersize=3, zorder=7)
 
 
+def path_legend(ax, successes) -> None:
+    """A legend for :func:`draw_paths`' two line styles, under the axes."""
+    from matplotlib.lines import Line2D
+
+    n_ok = sum(bool(s) for s in successes)
+    handles = [
+        Line2D([], [], color="tab:blue", linestyle="-", label=f"reached the target ({n_ok})"),
+        Line2D(
+            [], [], color="tab:orange", linestyle="--", label=f"failed ({len(successes) - n_ok})"
+        ),
+    ]
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.12),
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
+
+
+def suptitle(fig: Figure, text: str) -> None:
+    """A figure title wrapped to the figure's width, so that it is never cut at the edges."""
+    import textwrap
+
+    width = max(20, int(fig.get_figwidth() * 9))  # about 9 characters per inch at 12 pt
+    fig.suptitle(textwrap.fill(text, width))
+
+
 def _mesh(world: World, n: int) -> tuple[np.ndarray, np.ndarray]:
     xmin, ymin, xmax, ymax = world.bounds
     return np.meshgrid(np.linspace(xmin, xmax, n), np.linspace(ymin, ymax, n))
@@ -133,7 +163,8 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     ax1 = fig.add_subplot(1, 3, 1)
     draw_world(ax1, model.world)
     draw_paths(ax1, paths, successes)
-    ax1.set_title("greedy trajectories")
+    path_legend(ax1, successes)
+    ax1.set_title(f"greedy trajectories from {len(paths)} seeded starts")
     ax2 = fig.add_subplot(1, 3, 2)
     im = draw_value(ax2, model)
     fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")
@@ -156,7 +187,7 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     ax3.view_init(elev=40, azim=-120)
     ax3.set_title("V(x) surface")
     if title:
-        fig.suptitle(title)
+        suptitle(fig, title)
     fig.tight_layout()
     return fig
 
@@ -172,10 +203,27 @@ def map_figure(world: World, title: str | None = None) -> Figure:
     return fig
 
 
+#: Image formats a figure can be saved in, by file extension.
+FIGURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf", ".jpg": "jpg", ".jpeg": "jpg"}
+
+
+def figure_format(path: str | Path) -> str:
+    """The image format of ``path``'s extension; :class:`ConfigError` for any other extension."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FIGURE_FORMATS:
+        raise ConfigError(
+            f"unknown image format {suffix or '(no extension)'}: use "
+            f"{', '.join(sorted(FIGURE_FORMATS))}",
+            source=str(path),
+        )
+    return FIGURE_FORMATS[suffix]
+
+
 def save_figure(fig: Figure, path: str | Path, dpi: int = 110) -> None:
-    """Write ``fig`` as a PNG atomically, then close it."""
+    """Write ``fig`` atomically in the format of ``path``'s extension, then close it."""
+    kind = figure_format(path)
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    fig.savefig(buf, format=kind, dpi=dpi)
     plt.close(fig)
     atomic_write(path, lambda f: f.write(buf.getvalue()))
 
@@ -196,7 +244,7 @@ def reproduction_figure(scene, panels: list[dict], world: World, models: list) -
         ax = fig.add_subplot(1, n, k + 1, projection="3d" if panel.kind == "surface" else None)
         _PANELS[panel.kind](fig, ax, panel, data, world, model)
         _panel_title(ax, "abcdefgh"[k], panel.title.format(**_caption_fields(data)))
-    fig.suptitle(f"{scene.title} ({world.name}, seed 0)")
+    suptitle(fig, f"{scene.title} ({world.name}, seed 0)")
     fig.tight_layout()
     return fig
 
@@ -300,8 +348,9 @@ def learning_curves(curves: dict, criterion) -> Figure:
         ax.set_ylabel("greedy success rate")
         ax.set_title(name)
         ax.legend(fontsize=8, loc="lower right")
-    fig.suptitle(
-        f"Learning curves: median and IQR over seeds ({criterion.eval_starts} evaluation starts)"
+    suptitle(
+        fig,
+        f"Learning curves: median and IQR over seeds ({criterion.eval_starts} evaluation starts)",
     )
     fig.tight_layout()
     return fig
