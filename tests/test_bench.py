@@ -15,8 +15,10 @@ KEYS = {
 
 def test_bench_quick_json(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
-    out = capsys.readouterr().out
+    captured = capsys.readouterr()
+    out = captured.out
     result = json.loads(out)
+    assert "rbfnav bench: 1/5 compiled simulation" in captured.err  # progress goes to stderr
     assert KEYS <= set(result) and out.count("\n") == 1
     assert result["sim_steps_per_s"] > 0 and result["reference_sim_steps_per_s"] > 0
     assert (

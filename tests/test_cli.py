@@ -414,3 +414,31 @@ def test_resuming_a_finished_run_says_so_and_touches_nothing(tmp_path, capsys):
     said = capsys.readouterr().out
     assert "is complete (2 of 2 episodes planned)" in said and "--episodes N" in said
     assert _snapshot(out) == before
+
+
+def test_a_long_run_animates_with_a_frame_cap_and_a_notice(tmp_path, capsys, monkeypatch):
+    from rbfnav import cli
+
+    out = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "5", "--quiet"]) == 0
+    monkeypatch.setattr(cli, "MAX_FRAMES", 2)
+    capsys.readouterr()
+    assert main(["animate", str(out), "--out", str(tmp_path / "a.gif")]) == 0
+    captured = capsys.readouterr()
+    assert "a frame every 3 episodes" in captured.err
+    assert "3 frames" in captured.out  # episodes 1, 4 and the last
+    assert main(["animate", str(out), "--out", str(tmp_path / "b.gif"), "--every", "1"]) == 0
+    assert "5 frames" in capsys.readouterr().out
+
+
+def test_the_first_run_says_it_builds_the_compiled_core_once(tmp_path):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    notices = []
+    for k in range(2):
+        proc = subprocess.run(
+            [sys.executable, "-m", "rbfnav.cli", "train", "paper-fig3", "--out",
+             str(tmp_path / f"r{k}"), "--episodes", "1"],
+            capture_output=True, text=True, env=env, timeout=600, check=True,
+        )  # fmt: skip
+        notices.append("building the compiled core" in proc.stderr)
+    assert notices == [True, False]

@@ -15,6 +15,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -174,14 +175,23 @@ def start_up_seconds(cache_dir: str) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def run_bench(sizes: BenchSizes = BenchSizes(), map_name: str = "paper-fig3") -> dict:
-    """All measurements, as one JSON-ready dictionary."""
+def run_bench(
+    sizes: BenchSizes = BenchSizes(),
+    map_name: str = "paper-fig3",
+    progress: Callable[[str], None] | None = None,
+) -> dict:
+    """All measurements, as one JSON-ready dictionary; ``progress(text)`` hears of each one."""
+    say = progress or (lambda text: None)
     world = load_map(map_name)
     config = Config()
+    say(f"1/5 compiled simulation, {sizes.repeats} x {sizes.sim_steps:,} steps")
     sim = sim_rate(world, config, sizes.sim_steps, sizes.repeats)
+    say(f"2/5 numpy reference, {sizes.repeats} x {sizes.reference_steps:,} steps")
     ref = reference_rate(world, config, sizes.reference_steps, sizes.repeats)
+    say("3/5 learning steps on 21 x 21 and 401 x 401 neurons")
     small = learning_step_seconds(world, 21, sizes.learning_steps, sizes.repeats)
     large = learning_step_seconds(world, 401, sizes.learning_steps, sizes.repeats)
+    say("4/5 the same at random positions")
     small_jump = learning_step_seconds(
         world, 21, sizes.learning_steps, sizes.repeats, random_positions=True
     )
@@ -209,6 +219,7 @@ def run_bench(sizes: BenchSizes = BenchSizes(), map_name: str = "paper-fig3") ->
         },
     }
     if sizes.compile:
+        say("5/5 start-up of fresh processes with a cold and a warm numba cache")
         with tempfile.TemporaryDirectory(prefix="rbfnav-numba-") as cache:
             cold = start_up_seconds(cache)
             warm = start_up_seconds(cache)

@@ -26,6 +26,8 @@ from .variants import OPTIONS
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
 _CHOICES = OPTIONS
+#: Most frames ``animate`` draws unless --every says otherwise.
+MAX_FRAMES = 200
 
 
 class _Parser(argparse.ArgumentParser):
@@ -252,7 +254,12 @@ def build_parser() -> argparse.ArgumentParser:
         "run", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
     )
     an.add_argument("--out", required=True, type=Path, metavar="learn.gif")
-    an.add_argument("--every", type=int, default=1, help="a frame every N episodes (default: 1)")
+    an.add_argument(
+        "--every",
+        type=int,
+        default=None,
+        help=f"a frame every N episodes (default: 1, or as many as keep at most {MAX_FRAMES} frames)",
+    )
     an.add_argument("--fps", type=int, default=6, help="frames per second (default: 6)")
     _add_force_flag(an, "learn.gif")
 
@@ -405,6 +412,13 @@ def cmd_train(args) -> int:
             checkpoint()
         return not stop
 
+    from .sim import core_is_cached, warm_up
+
+    if not args.quiet and not core_is_cached():
+        print(
+            "rbfnav: building the compiled core: once per installation, about 20 s", file=sys.stderr
+        )
+    warm_up(learner.world, learner.config, learner.prbf)
     first = learner.episodes_done
     try:
         learner.learn(
@@ -613,7 +627,8 @@ def cmd_animate(args) -> int:
     from .model import load_model
     from .plotting import learning_animation
 
-    _positive(args.every, "--every")
+    if args.every is not None:
+        _positive(args.every, "--every")
     _positive(args.fps, "--fps")
     _fresh_file(args.out, "--out", args.force)
     if args.out.suffix.lower() != ".gif":
@@ -621,8 +636,19 @@ def cmd_animate(args) -> int:
             "an animation is written as a GIF: give a .gif file", source=str(args.out)
         )
     model = load_model(args.run / "model.npz" if args.run.is_dir() else args.run)
-    frames, X, Y = replay_training(model, every=args.every)
-    gif = learning_animation(frames, X, Y, model.world, fps=args.fps)
+    every = args.every
+    episodes = model.meta.get("episodes")
+    if every is None:
+        every = max(1, math.ceil(episodes / MAX_FRAMES)) if isinstance(episodes, int) else 1
+        if every > 1:
+            print(
+                f"rbfnav: {episodes} episodes: a frame every {every} episodes (at most "
+                f"{MAX_FRAMES} frames; --every N to choose)",
+                file=sys.stderr,
+            )
+    bar = sys.stderr.isatty()
+    frames, X, Y = replay_training(model, every=every, progress_bar=bar)
+    gif = learning_animation(frames, X, Y, model.world, fps=args.fps, progress_bar=bar)
     atomic_write(args.out, lambda f: f.write(gif))
     print(f"wrote {args.out}: {len(frames)} frames")
     return 0
@@ -631,7 +657,10 @@ def cmd_animate(args) -> int:
 def cmd_bench(args) -> int:
     from .bench import QUICK, BenchSizes, run_bench
 
-    result = run_bench(QUICK if args.quick else BenchSizes(), args.map)
+    def progress(text: str) -> None:
+        print(f"rbfnav bench: {text}", file=sys.stderr, flush=True)
+
+    result = run_bench(QUICK if args.quick else BenchSizes(), args.map, progress)
     if args.json:
         print(json.dumps(result))
         return 0

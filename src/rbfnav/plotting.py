@@ -356,9 +356,12 @@ def learning_curves(curves: dict, criterion) -> Figure:
     return fig
 
 
-def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
+def learning_animation(
+    frames, X, Y, world: World, fps: int = 6, progress_bar: bool = False
+) -> bytes:
     """An animated GIF of the robot learning: each frame an episode's path and V(x) after it."""
     from PIL import Image
+    from tqdm.auto import tqdm
 
     top = max(float(np.nanmax(f.value)) for f in frames)
     low = max(min(float(np.nanmin(f.value)) for f in frames), top * 1e-6)
@@ -366,7 +369,7 @@ def learning_animation(frames, X, Y, world: World, fps: int = 6) -> bytes:
     xmin, ymin, xmax, ymax = world.bounds
     images = []
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), dpi=80)
-    for f in frames:
+    for f in tqdm(frames, desc="drawing", unit="frame", disable=not progress_bar):
         for ax in axes:
             ax.clear()
         draw_world(axes[0], world)

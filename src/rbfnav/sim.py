@@ -16,6 +16,7 @@ V at many points (:func:`values`), distances to obstacles
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -282,6 +283,23 @@ class Simulation:
             m.xy[:n] = np.asarray(state["xy"], dtype=np.float64)
             m.free[:n] = np.asarray(state["free"], dtype=np.uint8)
         m.count[0] = int(state["count"])
+
+
+def core_is_cached() -> bool:
+    """Whether the compiled core is in numba's cache already (else the first episode compiles it)."""
+    from . import core
+
+    return core.is_cached()
+
+
+def warm_up(world: World, config: Config, prbf: PRBF) -> None:
+    """Compile (or load from the cache) every kernel a training episode runs, so that a progress
+    bar's clock starts after it; ``prbf``, the learner and its generator are left untouched."""
+    clone = copy.copy(prbf)
+    clone.weights = prbf.weights.copy()
+    sim = Simulation(world, config.replace(max_steps=2), clone, remember=True)
+    sim.episode(world.target, 0.0, np.random.default_rng(0), learn=True)
+    sim.after_episode()
 
 
 # --- the pieces the simulation is built from ---------------------------------------------

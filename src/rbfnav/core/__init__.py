@@ -70,4 +70,11 @@ def _refresh_cache() -> None:
             continue
 
 
+def is_cached() -> bool:
+    """Whether the episode loop's compiled code is in the cache numba uses (a first run compiles
+    it): under NUMBA_CACHE_DIR when set, else beside the sources."""
+    folder = _cache_dirs()[-1]
+    return any(folder.glob("loop.run_episode-*.nbi"))
+
+
 _refresh_cache()

@@ -27,7 +27,7 @@ class Frame:
 
 
 def replay_training(
-    model: Model, *, every: int = 1, grid: int = 90
+    model: Model, *, every: int = 1, grid: int = 90, progress_bar: bool = False
 ) -> tuple[list[Frame], np.ndarray, np.ndarray]:
     """Re-run the model's training; a frame every ``every`` episodes. Returns frames and the grid's X, Y."""
     seed = model.meta.get("seed")
@@ -43,7 +43,7 @@ def replay_training(
         if record.episode % every == 0 or record.episode == episodes - 1:
             frames.append(Frame(record, path[:: max(1, len(path) // 2000)], learner.prbf(X, Y)))
 
-    learner.learn(episodes, callback=keep)
+    learner.learn(episodes, callback=keep, progress_bar=progress_bar)
     if not np.array_equal(learner.prbf.weights, model.prbf.weights):
         raise ModelError(
             "replaying the training did not reproduce the model's weights "
