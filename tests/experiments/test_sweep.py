@@ -144,3 +144,21 @@ def test_sigterm_stops_a_local_sweep_and_its_workers(tmp_path):
         )
         assert status == "Z", f"worker {pid} outlived the sweep"
     assert not (tmp_path / "out" / "results.csv").exists()
+
+
+def test_intervals_stay_in_range_and_count_the_values_they_use():
+    from rbfnav.experiments.sweep import _ci, summary_markdown
+
+    mean, _, lo, hi = _ci([0.0, 1.0])  # a t-interval here would be [-5.85, 6.85]
+    assert mean == 0.5 and 0.0 <= lo <= mean <= hi <= 1.0
+    assert _ci([0.9, 0.95, 1.0]) == _ci([0.9, 0.95, 1.0])  # seeded
+    assert _ci([1.067])[2:] == (None, None)  # one value: no interval
+    rows = [
+        {"map": "m", "seed": 0, "eta": 0.1, "success_rate": 0.2, "path_ratio_median": 1.067},
+        {"map": "m", "seed": 1, "eta": 0.1, "success_rate": 0.9, "path_ratio_median": None},
+    ]
+    md = summary_markdown(rows, ["eta"], "rbfnav sweep x")
+    line = next(x for x in md.splitlines() if x.startswith("| m |"))
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert cells[2] == "2" and cells[6] == "2"  # seeds, and the success-rate values used
+    assert cells[9] == "n/a (one value)" and cells[10] == "1"  # the path ratio had one value

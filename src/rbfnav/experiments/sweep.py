@@ -28,7 +28,6 @@ from typing import Any
 
 import numpy as np
 import yaml
-from scipy import stats
 
 from ..config import from_mapping
 from ..errors import ConfigError
@@ -221,14 +220,25 @@ def results_csv(rows: list[dict], params: list[str]) -> str:
     return buf.getvalue()
 
 
-def _ci(values: list[float]) -> tuple[float, float, float, float]:
-    """Mean, median and the 95% t-interval of the mean (NaN-free values)."""
+#: Resamples of the bootstrap interval.
+BOOTSTRAP = 10_000
+
+
+def _ci(values: list[float]) -> tuple[float, float, float | None, float | None]:
+    """Mean, median and a 95 % bootstrap percentile interval of the mean over the values.
+
+    The interval resamples the values themselves (seeded, so the same values give the same
+    interval), so it never leaves their range: a rate's interval stays within [0, 1]. With
+    fewer than two values there is no interval (None, None).
+    """
     a = np.asarray(values, dtype=float)
     mean, median = float(a.mean()), float(np.median(a))
-    if a.size < 2 or a.std() == 0:
-        return mean, median, mean, mean
-    half = float(stats.t.ppf(0.975, a.size - 1) * a.std(ddof=1) / math.sqrt(a.size))
-    return mean, median, mean - half, mean + half
+    if a.size < 2:
+        return mean, median, None, None
+    rng = np.random.default_rng(0)
+    means = a[rng.integers(0, a.size, size=(BOOTSTRAP, a.size))].mean(axis=1)
+    lo, hi = np.percentile(means, [2.5, 97.5])
+    return mean, median, float(lo), float(hi)
 
 
 def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
@@ -236,7 +246,7 @@ def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
     lines = ["# Sweep summary", "", f"Made by `{command}`.", ""]
     head = ["map", *params, "seeds"]
     for m in ("success_rate", "path_ratio_median"):
-        head += [f"{m} mean", "median", "95% CI"]
+        head += [f"{m} mean", "median", "95% CI", "n"]
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "---|" * len(head))
     cells: dict[tuple, list[dict]] = {}
@@ -247,15 +257,18 @@ def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
         for m in ("success_rate", "path_ratio_median"):
             vals = [r[m] for r in rs if r[m] is not None and math.isfinite(r[m])]
             if not vals:
-                out += ["n/a", "n/a", "n/a"]
+                out += ["n/a", "n/a", "n/a", "0"]
                 continue
             mean, median, lo, hi = _ci(vals)
-            out += [f"{mean:.3f}", f"{median:.3f}", f"[{lo:.3f}, {hi:.3f}]"]
+            ci = "n/a (one value)" if lo is None else f"[{lo:.3f}, {hi:.3f}]"
+            out += [f"{mean:.3f}", f"{median:.3f}", ci, str(len(vals))]
         lines.append("| " + " | ".join(out) + " |")
     lines += [
         "",
         "The path ratio is over each job's successful rollouts; a job with none is left out "
-        "of that column's statistics.",
+        "of that column's statistics, and *n* counts the values each statistic is over. The 95% "
+        "CI is a bootstrap percentile interval of the mean over those values (10,000 seeded "
+        "resamples), so it stays within their range: within [0, 1] for the success rate.",
     ]
     return "\n".join(lines) + "\n"
 
