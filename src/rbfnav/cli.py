@@ -230,9 +230,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument(
         "spec", type=Path, metavar="SPEC.yaml", help="the sweep (see docs/experiments.md)"
     )
-    sw.add_argument(
-        "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
-    )
+    sw.add_argument("--out", type=Path, help="output folder (results.csv, summary.md, jobs.jsonl)")
+    _add_resume_flag(sw)
     _add_parallel_flags(sw)
     _add_force_flag(sw)
 
@@ -243,8 +242,9 @@ def build_parser() -> argparse.ArgumentParser:
         "spec", type=Path, metavar="SPEC.yaml", help="the ablation (see docs/beyond.md)"
     )
     ab.add_argument(
-        "--out", required=True, type=Path, help="output folder (results.csv, summary.md)"
+        "--out", type=Path, help="output folder (results.csv, summary.md, summary.json, jobs.jsonl)"
     )
+    _add_resume_flag(ab)
     ab.add_argument("--seeds", type=int, default=None, help="seeds 0..N-1 (default: the spec's)")
     _add_parallel_flags(ab)
     _add_force_flag(ab)
@@ -282,6 +282,40 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     _add_force_flag(d, "FIG.png")
     return p
+
+
+def _add_resume_flag(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--resume",
+        type=Path,
+        metavar="DIR",
+        help="go on with the interrupted study in DIR: run only the jobs its jobs.jsonl lacks",
+    )
+
+
+def _study_folder(args) -> tuple[Path, bool]:
+    """The output folder of a sweep or ablation, and whether it resumes one."""
+    if args.resume is not None:
+        if args.out is not None and args.out.resolve() != args.resume.resolve():
+            raise ConfigError("give --resume DIR or --out DIR, not both", source="command line")
+        return args.resume, True
+    if args.out is None:
+        raise ConfigError("give --out DIR (or --resume DIR)", source="command line")
+    _fresh_folder(args.out, args.force)
+    return args.out, False
+
+
+def _interrupted_study(out: Path, what: str) -> int:
+    from .experiments.journal import NAME
+
+    path = out / NAME
+    done = max(0, len(path.read_text().splitlines()) - 1) if path.is_file() else 0
+    print(
+        f"rbfnav: interrupted; {done} finished jobs are in {path}: resume with "
+        f"rbfnav {what} --resume {out}",
+        file=sys.stderr,
+    )
+    return 130
 
 
 def _add_force_flag(p: argparse.ArgumentParser, what: str = "the output folder") -> None:
@@ -578,20 +612,24 @@ def cmd_sweep(args) -> int:
 
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
-    _fresh_folder(args.out, args.force)
+    out, resume = _study_folder(args)
     command = (
         "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
     )
-    rows = sweep(
-        args.spec,
-        args.out,
-        backend=args.backend,
-        n_jobs=args.jobs,
-        address=args.address,
-        progress_bar=sys.stderr.isatty(),
-        command=command,
-    )
-    print(f"ran {len(rows)} jobs; wrote {args.out / 'results.csv'} and {args.out / 'summary.md'}")
+    try:
+        rows = sweep(
+            args.spec,
+            out,
+            backend=args.backend,
+            n_jobs=args.jobs,
+            address=args.address,
+            progress_bar=sys.stderr.isatty(),
+            command=command,
+            resume=resume,
+        )
+    except KeyboardInterrupt:
+        return _interrupted_study(out, f"sweep {args.spec}")
+    print(f"ran {len(rows)} jobs; wrote {out / 'results.csv'} and {out / 'summary.md'}")
     return 0
 
 
@@ -602,21 +640,26 @@ def cmd_ablate(args) -> int:
         _positive(args.jobs, "--jobs")
     if args.seeds is not None:
         _positive(args.seeds, "--seeds")
-    _fresh_folder(args.out, args.force)
+    out, resume = _study_folder(args)
     spec = load_ablation(args.spec, args.seeds)
     command = "rbfnav " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["ablate"] else "rbfnav ablate"
-    cells = ablate(
-        spec,
-        args.out,
-        command,
-        backend=args.backend,
-        n_jobs=args.jobs,
-        address=args.address,
-        progress_bar=sys.stderr.isatty(),
-    )
+    try:
+        cells = ablate(
+            spec,
+            out,
+            command,
+            backend=args.backend,
+            n_jobs=args.jobs,
+            address=args.address,
+            progress_bar=sys.stderr.isatty(),
+            resume=resume,
+        )
+    except KeyboardInterrupt:
+        seeds = "" if args.seeds is None else f" --seeds {args.seeds}"
+        return _interrupted_study(out, f"ablate {args.spec}{seeds}")
     print(
-        f"ran {len(cells)} cells; wrote {args.out / 'results.csv'}, {args.out / 'summary.json'} "
-        f"and {args.out / 'summary.md'}"
+        f"ran {len(cells)} cells; wrote {out / 'results.csv'}, {out / 'summary.json'} "
+        f"and {out / 'summary.md'}"
     )
     return 0
 

@@ -30,7 +30,7 @@ from ..errors import ConfigError
 from ..evaluation import eval_starts, evaluate
 from ..io import atomic_write
 from ..world import World
-from .backends import run_jobs
+from .journal import run_journaled
 from .protocol import Criterion, finite_median, run_to_criterion, summarise
 from .sweep import read_spec, spec_maps, spec_seeds
 
@@ -215,11 +215,19 @@ def ablate(
     n_jobs: int | None = None,
     address: str | None = None,
     progress_bar: bool = True,
+    resume: bool = False,
 ) -> list[dict]:
-    """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``."""
-    rows = run_jobs(
+    """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``.
+
+    Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
+    jobs it lacks (:mod:`rbfnav.experiments.journal`).
+    """
+    rows = run_journaled(
         _run_job,
         jobs_of(spec),
+        out,
+        "ablation",
+        resume=resume,
         backend=backend,
         n_jobs=n_jobs,
         address=address,

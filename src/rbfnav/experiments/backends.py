@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
+import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -37,8 +39,12 @@ def run_jobs(
     address: str | None = None,
     desc: str = "jobs",
     progress_bar: bool = True,
+    on_result: Callable[[int, Any], None] | None = None,
 ) -> list[Any]:
-    """Run ``fn`` on every job, in parallel; results come back in the jobs' order."""
+    """Run ``fn`` on every job, in parallel; results come back in the jobs' order.
+
+    ``on_result(k, result)`` runs in this process as each job finishes (to write it down).
+    """
     if backend not in BACKENDS:
         raise ConfigError(
             f"unknown backend {backend!r}: choose one of {', '.join(BACKENDS)}", field="backend"
@@ -48,26 +54,32 @@ def run_jobs(
     bar = tqdm(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
     try:
         if backend == "ray":
-            return _run_ray(fn, jobs, n_jobs, address, bar)
-        return _run_local(fn, jobs, n_jobs or default_jobs(), bar)
+            return _run_ray(fn, jobs, n_jobs, address, bar, on_result)
+        return _run_local(fn, jobs, n_jobs or default_jobs(), bar, on_result)
     finally:
         bar.close()
 
 
-def _run_local(fn, jobs, n_jobs: int, bar) -> list[Any]:
+def _landed(results: list[Any], k: int, result: Any, bar, on_result) -> None:
+    results[k] = result
+    if on_result is not None:
+        on_result(k, result)
+    bar.update()
+
+
+def _run_local(fn, jobs, n_jobs: int, bar, on_result=None) -> list[Any]:
     results: list[Any] = [None] * len(jobs)
     if n_jobs == 1 or len(jobs) <= 1:
         for k, job in enumerate(jobs):
-            results[k] = fn(job)
-            bar.update()
+            _landed(results, k, fn(job), bar, on_result)
         return results
-    # spawn: workers start clean (no inherited threads or locks) and load the numba cache
+    # spawn: workers start clean (no inherited threads or locks) and load the numba cache; they
+    # ignore Ctrl-C, which reaches the whole process group: this process stops them cleanly
     ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(min(n_jobs, len(jobs)))
+    pool = ctx.Pool(min(n_jobs, len(jobs)), initializer=_worker_start)
     try:
         for k, result in pool.imap_unordered(_call, [(fn, k, job) for k, job in enumerate(jobs)]):
-            results[k] = result
-            bar.update()
+            _landed(results, k, result, bar, on_result)
     except BaseException:
         pool.terminate()  # Ctrl-C, SIGTERM or a failed job: no worker outlives the run
         raise
@@ -78,13 +90,24 @@ def _run_local(fn, jobs, n_jobs: int, bar) -> list[Any]:
     return results
 
 
+def _worker_start() -> None:
+    """A worker's start: SIGINT is for the parent, which terminates the pool.
+
+    tqdm's default lock is a multiprocessing semaphore, which a terminated worker could not
+    release (Python then warns of "leaked semaphore objects" at exit): workers, which show no
+    bars, take a thread lock instead.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    tqdm.set_lock(threading.RLock())
+
+
 def _call(item: tuple[Callable[[Any], Any], int, Any]) -> tuple[int, Any]:
     """Run one job in a worker: (index, result)."""
     fn, k, job = item
     return k, fn(job)
 
 
-def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar) -> list[Any]:
+def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar, on_result=None) -> list[Any]:
     try:
         import ray
     except ImportError:
@@ -108,8 +131,7 @@ def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar) -> list[Any
         while pending:
             done, pending = ray.wait(pending, num_returns=1)
             for ref in done:
-                results[index[ref]] = ray.get(ref)
-                bar.update()
+                _landed(results, index[ref], ray.get(ref), bar, on_result)
         return results
     finally:
         if started:

@@ -36,7 +36,7 @@ from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import load_map
 from ..world import World
-from .backends import run_jobs
+from .journal import run_journaled
 
 _KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}
 METRICS = (
@@ -282,16 +282,24 @@ def sweep(
     address: str | None = None,
     progress_bar: bool = True,
     command: str = "rbfnav sweep",
+    resume: bool = False,
 ) -> list[dict]:
-    """Run a sweep and write ``results.csv`` and ``summary.md`` into ``out``."""
+    """Run a sweep and write ``results.csv`` and ``summary.md`` into ``out``.
+
+    Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
+    jobs it lacks (:mod:`rbfnav.experiments.journal`).
+    """
     spec = load_spec(spec_path)
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))
     jobs = jobs_of(spec)
-    rows = run_jobs(
+    rows = run_journaled(
         _run_job,
         jobs,
+        out,
+        "sweep",
+        resume=resume,
         backend=backend,
         n_jobs=n_jobs,
         address=address,

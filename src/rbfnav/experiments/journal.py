@@ -1,0 +1,106 @@
+"""The journal of a study: each finished job written down as it lands, so that a study survives
+Ctrl-C or ``kill -9`` and resumes where it stopped.
+
+``DIR/jobs.jsonl`` holds a header line (what the study is, and a digest of its job list), then
+one line per finished job: the job and its result, as JSON. Each line is flushed and synced
+before the next job's result is taken, so a kill loses at most the line being written; a torn
+last line is ignored on resume. A resumed study runs only the jobs the journal lacks and
+assembles its tables from the journal, in the jobs' order: the same tables as an uninterrupted
+run (but for the seconds each job took).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from ..errors import ConfigError
+from .backends import run_jobs
+
+NAME = "jobs.jsonl"
+
+
+def _key(job: Any) -> str:
+    return json.dumps(job, sort_keys=True)
+
+
+class Journal:
+    """The finished jobs of one study in ``folder``; ``resume`` keeps what an earlier run wrote."""
+
+    def __init__(self, folder: Path, study: str, jobs: list[Any], *, resume: bool):
+        self.path = Path(folder) / NAME
+        self.jobs = jobs
+        self._keys = [_key(j) for j in jobs]
+        digest = hashlib.sha256("\n".join(self._keys).encode()).hexdigest()
+        self.header = {"study": study, "jobs": len(jobs), "digest": digest}
+        self.done: dict[int, Any] = {}
+        if resume:
+            self._read()
+        else:
+            self._write_line(self.header, mode="w")
+
+    def _read(self) -> None:
+        if not self.path.is_file():
+            raise ConfigError("holds no journal of finished jobs to resume", source=str(self.path))
+        lines = self.path.read_text().split("\n")
+        try:
+            header = json.loads(lines[0])
+        except json.JSONDecodeError:
+            raise ConfigError("is not a study journal", source=str(self.path)) from None
+        if header != self.header:
+            raise ConfigError(
+                f"was written for another study ({header.get('study')}, {header.get('jobs')} "
+                f"jobs): resume with the same spec and options",
+                source=str(self.path),
+            )
+        index = {k: i for i, k in enumerate(self._keys)}
+        for line in lines[1:]:
+            try:
+                entry = json.loads(line)
+            except json.JSONDecodeError:
+                continue  # the torn last line of a killed run (or the final newline)
+            k = index.get(_key(entry["job"]))
+            if k is not None:
+                self.done[k] = entry["result"]
+
+    def _write_line(self, obj: Any, mode: str = "a") -> None:
+        with open(self.path, mode) as f:
+            f.write(json.dumps(obj) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+    def pending(self) -> list[int]:
+        """Indexes of the jobs not finished yet."""
+        return [k for k in range(len(self.jobs)) if k not in self.done]
+
+    def record(self, k: int, result: Any) -> None:
+        """Write down that job ``k`` finished with ``result`` (JSON-safe data).
+
+        The result is kept as it reads back from JSON, so that a fresh and a resumed run
+        assemble their tables from the same data.
+        """
+        line = json.dumps({"job": self.jobs[k], "result": result})
+        self._write_line(json.loads(line))
+        self.done[k] = json.loads(line)["result"]
+
+    def results(self) -> list[Any]:
+        """Every job's result, in the jobs' order (all must be finished)."""
+        return [self.done[k] for k in range(len(self.jobs))]
+
+
+def run_journaled(
+    fn, jobs: list[Any], out: Path, study: str, *, resume: bool = False, **backend: Any
+) -> list[Any]:
+    """:func:`~rbfnav.experiments.backends.run_jobs` with every finished job written down in
+    ``out``'s journal as it lands; with ``resume``, only the jobs the journal lacks run."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    journal = Journal(out, study, jobs, resume=resume)
+    todo = journal.pending()
+    run_jobs(
+        fn, [jobs[k] for k in todo], on_result=lambda i, r: journal.record(todo[i], r), **backend
+    )
+    return journal.results()
