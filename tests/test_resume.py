@@ -70,31 +70,35 @@ def _episodes_done(out):
 
 def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path):
     out = tmp_path / "int"
-    proc = _start(out, 400)
+    proc = _start(out, 1_000_000)  # never done before the interrupt, however fast the machine
     _wait_for(out / "checkpoint.npz", proc)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130
     assert err.strip().count("\n") == 0 and "resume with" in err and "Traceback" not in err
     done = _episodes_done(out)
-    assert 2 <= done < 400 and not (out / "model.npz").exists()
+    assert 2 <= done < 1_000_000 and not (out / "model.npz").exists()
     rows = (out / "episodes.csv").read_text().splitlines()
     assert len(rows) == done + 1
+    # the stopped run's policy can be looked at before it is resumed
+    assert main(["evaluate", str(out / "checkpoint.npz"), "--starts", "2", "--json"]) == 0
 
 
 def test_kill_9_then_resume_gives_the_uninterrupted_run(tmp_path):
-    episodes = 300  # long enough (seconds) for the kill to land mid-run
-    assert train(*BASE, "--out", tmp_path / "whole", "--episodes", episodes) == 0
+    """Deterministic whatever the machine's speed: the run is planned far longer than the test
+    waits, killed once a checkpoint exists, and compared with a run of the length it reaches."""
     out = tmp_path / "killed"
-    proc = _start(out, episodes)
+    proc = _start(out, 1_000_000)
     _wait_for(out / "checkpoint.npz", proc)
     proc.kill()
     proc.communicate(timeout=60)
     assert proc.returncode == -signal.SIGKILL
     # whatever moment the kill came at, the files are whole
-    load_model(out / "checkpoint.npz")
+    done = _episodes_done(out)
     header = (out / "episodes.csv").read_text().splitlines()[0]
-    assert header.startswith("episode,")
-    assert train("--resume", out, "--quiet") == 0
+    assert header.startswith("episode,") and done >= 2
+    total = done + 6
+    assert train("--resume", out, "--episodes", 6, "--quiet") == 0
+    assert train(*BASE, "--out", tmp_path / "whole", "--episodes", total) == 0
     same_run(tmp_path / "whole", out)
-    assert json.loads(json.dumps(load_model(out / "model.npz").meta))["episodes"] == episodes
+    assert json.loads(json.dumps(load_model(out / "model.npz").meta))["episodes"] == total

@@ -484,7 +484,8 @@ def cmd_train(args) -> int:
         print(
             f"trained {len(records)} episodes on {learner.world.name} ({learner.episodes_done} in "
             f"all): {wins} reached the target ({sum(r.success for r in last)}/{len(last)} of the "
-            f"last {len(last)}); wrote {out / 'model.npz'} and {out / 'episodes.csv'}"
+            f"last {len(last)}); wrote {out / 'model.npz'}, {out / 'episodes.csv'} and "
+            f"{out / 'checkpoint.npz'}"
         )
     return 0
 
@@ -557,6 +558,10 @@ def cmd_plot(args) -> int:
     )
     fig = model_figure(model, ev.paths, [r.success for r in ev.rollouts], title)
     save_figure(fig, args.out)
+    print(
+        f"wrote {args.out}: {model.world.name}, {wins} of {ev.n_starts} greedy trajectories "
+        "reaching the target, V(x) as a heat map and a surface"
+    )
     return 0
 
 
@@ -567,6 +572,7 @@ def cmd_draw(args) -> int:
     figure_format(args.out)
     world = _load_map(args.map, args.target)
     save_figure(map_figure(world), args.out)
+    print(f"wrote {args.out}")
     return 0
 
 
