@@ -86,13 +86,18 @@ def paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
 
 
 @inline
-def sensed_td_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
-    """The greedy search over the sensed-free candidates by their backup, then eq. (6)."""
+def sensed_choice(x, y, psi, learn, kit):
+    """The sensors' reading at (x, y), then the best free candidate by its backup: (heading,
+    backed-up value, found); the reading is left in ``kit.memory.work``."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn)
-    a, _, found = best_candidate(
-        x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
-    )
+    return best_candidate(x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP)
+
+
+@inline
+def sensed_td_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
+    """The greedy search over the sensed-free candidates by their backup, then eq. (6)."""
+    a, _, found = sensed_choice(x, y, psi, learn, kit)
     if not found:
         return paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
     if learn:
@@ -103,16 +108,12 @@ def sensed_td_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
 @inline
 def lookahead_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     """The one-step backup at the current state: V(x) <- best backup (plus the step's reinforcement)."""
-    free = kit.memory.work
-    sense(x, y, psi, kit, free, learn)
-    a, q, found = best_candidate(
-        x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP
-    )
+    a, q, found = sensed_choice(x, y, psi, learn, kit)
     if not found:
         return paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit)
     if learn:
         move_towards(x, y, q + reward, kit)
-        remember(x, y, psi, free, kit.memory, kit.prm.n_candidates)
+        remember(x, y, psi, kit.memory.work, kit.memory, kit.prm.n_candidates)
     return a, -1
 
 
