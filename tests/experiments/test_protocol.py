@@ -1,7 +1,9 @@
+import math
+
 import numpy as np
 import pytest
 
-from rbfnav import Config, Rectangle, World
+from rbfnav import Config, Rectangle, World, load_map
 from rbfnav.evaluation import eval_starts, evaluate
 from rbfnav.experiments.protocol import Criterion, check, run_to_criterion, summarise
 from rbfnav.learner import TDLearner
@@ -50,7 +52,7 @@ def test_criterion_is_not_met_by_an_unlearned_policy_and_stops_early(small_world
     c = learner.prbf.centers
     learner.prbf.weights[:] = np.hypot(c[:, 0] - 4.0, c[:, 1] - 2.5)
     starts = eval_starts(small_world, learner.config, 40, 0)
-    met, rate, ratio, complete = check(learner, crit, starts)
+    met, rate, ratio, complete, _ = check(learner, crit, starts)
     assert not met and not complete and rate == 0.0 and ratio is None
     ev = evaluate(
         small_world, learner.prbf, learner.config, starts=starts, max_failures=crit.max_failures
@@ -62,3 +64,54 @@ def test_impossible_criterion_is_never_reached(small_world):
     crit = Criterion(eval_every=2, eval_starts=6, max_episodes=4, path_ratio_median=0.5)
     r = run_to_criterion(small_world, Config(max_steps=2000), seed=1, criterion=crit)
     assert r.episodes_to_criterion is None and r.steps_to_criterion is None and r.episodes == 4
+
+
+# --- criterion v2 --------------------------------------------------------------------------
+
+
+def _evaluation(ratios):
+    from rbfnav import Evaluation
+    from rbfnav.evaluation import Rollout
+
+    return Evaluation(
+        [
+            Rollout((0.0, 0.0), r is not None, 10, 1.0, 1.0, math.nan if r is None else r, 0.2)
+            for r in ratios
+        ],
+        [],
+    )
+
+
+def test_v2_counts_failures_in_its_quantiles_and_judges_the_90th_percentile():
+    from rbfnav.experiments.protocol import CRITERIA
+
+    v1, v2 = CRITERIA["v1"], CRITERIA["v2"]
+    good = _evaluation([1.1] * 96 + [None] * 4)
+    assert v1.judge(good).met and v2.judge(good).met
+    tail = _evaluation([1.1] * 85 + [1.6] * 11 + [None] * 4)  # 15 % above 1.5
+    assert v1.judge(tail).met and not v2.judge(tail).met
+    assert v2.judge(tail).path_ratio_p90 == 1.6
+    # most rollouts failing: v1's median (over successes) is fine, v2's is infinite
+    half = _evaluation([1.0] * 49 + [None] * 51)
+    assert v1.judge(half).path_ratio_median == 1.0 and v2.judge(half).path_ratio_median is None
+    assert v2.early_stop == (1.5, 10) and v1.early_stop == (v1.path_ratio_median, 50)
+    assert v2.start_set == "blocked" and v2.optimum == "body" and v2.untrained
+
+
+def test_an_untrained_policy_that_meets_a_criterion_has_met_it_before_learning():
+    """The untrained learner meets v1 on paper-fig3; with the episode-0 evaluation that is
+    reported as met before learning, and v2's blocked starts do not let it pass."""
+    from dataclasses import replace
+
+    from rbfnav.experiments.protocol import CRITERIA
+
+    world = load_map("paper-fig3")
+    v1 = replace(CRITERIA["v1"], untrained=True, max_episodes=10)
+    r = run_to_criterion(world, Config(), seed=0, criterion=v1)
+    assert r.met_before_learning and r.episodes_to_criterion == 0 and r.episodes == 0
+    assert r.untrained.met and r.untrained.success_rate >= 0.95
+    v2 = replace(CRITERIA["v2"], max_episodes=10, eval_starts=40)
+    r2 = run_to_criterion(world, Config(), seed=0, criterion=v2)
+    assert not r2.met_before_learning and not r2.untrained.met
+    assert r2.untrained.path_ratio_median is None or r2.untrained.path_ratio_median > 1.2
+    assert r2.episodes == 10 and len(r2.curve) == 1

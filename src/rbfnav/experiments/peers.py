@@ -414,7 +414,7 @@ class OurLearner:
                 run.episodes = learner.episodes_done
                 bar.update(min(run.steps, self.budget) - bar.n)
                 te = time.perf_counter()
-                met, rate, ratio, complete = check(learner, crit, starts)
+                met, rate, ratio, complete, _ = check(learner, crit, starts)
                 run.eval_seconds += time.perf_counter() - te
                 run.curve.append([run.steps, rate, ratio, complete, met])
                 bar.set_postfix(success=f"{rate:.2f}", refresh=False)

@@ -19,7 +19,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import Config
-from ..evaluation import eval_starts, evaluate
+from ..evaluation import Evaluation, eval_starts, evaluate
 from ..learner import TDLearner
 from ..world import World
 
@@ -40,9 +40,35 @@ class Criterion:
     """Episodes after which a run that has not met the criterion counts as not reached."""
     eval_seed: int = 0
     """Seed of the evaluation starts (the same for every variant and training seed)."""
+    name: str = "v1"
+    """Which criterion this is: 'v1' (uniform starts, median over successes) or 'v2'."""
+    start_set: str = "uniform"
+    """The evaluation starts: 'uniform' free starts, or only 'blocked' ones (whose straight way
+    to the target meets an obstacle)."""
+    optimum: str = "point"
+    """The path ratio's geodesic: a 'point''s, or the robot's 'body' (obstacles grown by its radius)."""
+    path_ratio_p90: float | None = None
+    """Largest 90th-percentile path ratio (failures count as +inf); None: not judged."""
+    failures_in_quantiles: bool = False
+    """True: the median is over every rollout, a failure counting as +inf; False: over successes."""
+    untrained: bool = False
+    """Evaluate every run before training too; a run that meets the criterion then has "met
+    before learning" (episodes to criterion 0), never "learned in N episodes"."""
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+    def judge(self, ev: Evaluation) -> Check:
+        """An evaluation against this criterion."""
+        if self.failures_in_quantiles:
+            median = ev.path_ratio_quantile(0.5) if ev.rollouts else math.nan
+        else:
+            median = ev.path_ratio_median
+        p90 = ev.path_ratio_p90
+        met = self.met(ev.success_rate, median, ev.complete) and (
+            self.path_ratio_p90 is None or p90 <= self.path_ratio_p90
+        )
+        return Check(met, ev.success_rate, _finite(median), ev.complete, _finite(p90))
 
     def met(
         self, success_rate: float, path_ratio_median: float | None, complete: bool = True
@@ -70,6 +96,33 @@ class Criterion:
         half of the successful rollouts above it, whatever the rest do.
         """
         return self.eval_starts // 2
+
+    @property
+    def early_stop(self) -> tuple[float, int]:
+        """(ratio, n): an evaluation may stop at the n+1-th successful rollout above ratio.
+
+        With a 90th-percentile threshold, more than a tenth of the starts above it fails the
+        criterion whatever the rest do; otherwise more than half above the median's threshold.
+        """
+        if self.path_ratio_p90 is not None:
+            return self.path_ratio_p90, math.floor(0.1 * self.eval_starts + 1e-9)
+        return self.path_ratio_median, self.max_slow
+
+
+def _finite(v: float) -> float | None:
+    return float(v) if math.isfinite(v) else None
+
+
+#: The project's criteria by name: 'v1' (until criterion v2 landed; kept so that its tables can
+#: be made again) and 'v2' (blocked starts, the body's optimum, failures as +inf in the
+#: quantiles, median <= 1.2 and 90th percentile <= 1.5, an evaluation before training).
+CRITERIA = {
+    "v1": Criterion(),
+    "v2": Criterion(
+        name="v2", success_rate=0.95, path_ratio_median=1.2, start_set="blocked", optimum="body",
+        path_ratio_p90=1.5, failures_in_quantiles=True, untrained=True,
+    ),
+}  # fmt: skip
 
 
 @dataclass
@@ -105,6 +158,10 @@ class RunResult:
     learning_steps_to_criterion: int | None = None
     learner: TDLearner | None = field(default=None, repr=False)
     """The learner as the run left it (at the criterion, or after ``max_episodes``)."""
+    untrained: Check | None = None
+    """The evaluation before training (criteria with ``untrained``)."""
+    met_before_learning: bool = False
+    """The untrained policy met the criterion already: nothing was learned to meet it."""
 
     @property
     def reached(self) -> bool:
@@ -117,9 +174,11 @@ class Check(NamedTuple):
     met: bool
     success_rate: float
     path_ratio_median: float | None
-    """None when no rollout succeeded."""
+    """None when it is infinite or undefined (no rollout succeeded)."""
     complete: bool
     """False when the evaluation stopped early, once the criterion could no longer be met."""
+    path_ratio_p90: float | None = None
+    """The 90th percentile, failures as +inf; None when infinite."""
 
 
 def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
@@ -131,15 +190,12 @@ def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
         starts=starts,
         seed=criterion.eval_seed,
         max_failures=criterion.max_failures,
-        max_slow=(criterion.path_ratio_median, criterion.max_slow),
+        max_slow=criterion.early_stop,
         keep_paths=False,
         clearance=False,
+        optimum=criterion.optimum,
     )
-    ratio = ev.path_ratio_median
-    ratio = None if not math.isfinite(ratio) else ratio
-    return Check(
-        criterion.met(ev.success_rate, ratio, ev.complete), ev.success_rate, ratio, ev.complete
-    )
+    return criterion.judge(ev)
 
 
 def run_to_criterion(
@@ -154,9 +210,21 @@ def run_to_criterion(
     criterion = criterion or Criterion()
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
-    starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
+    starts = eval_starts(
+        world, config, criterion.eval_starts, criterion.eval_seed, criterion.start_set
+    )
     result = RunResult(None, None, 0, 0)
     steps = 0
+    if criterion.untrained:
+        result.untrained = check(learner, criterion, starts)
+        if result.untrained.met:
+            result.met_before_learning = True
+            result.episodes_to_criterion = result.steps_to_criterion = 0
+            result.learning_steps_to_criterion = 0
+            if stop_at_criterion:
+                result.seconds = time.perf_counter() - t0
+                result.learner = learner
+                return result
     while result.episodes < criterion.max_episodes:
         for record in learner.learn(
             min(criterion.eval_every, criterion.max_episodes - result.episodes)
@@ -166,8 +234,11 @@ def run_to_criterion(
             result.train_success.append(record.success)
         result.episodes = learner.episodes_done
         result.steps = steps
-        met, rate, ratio, complete = check(learner, criterion, starts)
-        result.curve.append(CurvePoint(result.episodes, steps, rate, ratio, complete, met))
+        c = check(learner, criterion, starts)
+        met = c.met
+        result.curve.append(
+            CurvePoint(result.episodes, steps, c.success_rate, c.path_ratio_median, c.complete, met)
+        )
         if met and result.episodes_to_criterion is None:
             result.episodes_to_criterion = result.episodes
             result.steps_to_criterion = steps
