@@ -214,6 +214,14 @@ def build_parser() -> argparse.ArgumentParser:
     _add_parallel_flags(r)
     crit = r.add_argument_group("the criterion (see docs/reproduction.md)")
     crit.add_argument(
+        "--criterion",
+        choices=["v1", "v2"],
+        default="v1",
+        help="v1: uniform starts, median over successes; v2: blocked starts, the body's optimum, "
+        "failures as inf, median <= 1.2 and p90 <= 1.5, an evaluation before training "
+        "(default: v1)",
+    )
+    crit.add_argument(
         "--max-episodes",
         type=int,
         default=1000,
@@ -577,7 +585,9 @@ def cmd_draw(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
-    from .experiments.protocol import Criterion
+    from dataclasses import replace
+
+    from .experiments.protocol import CRITERIA
     from .experiments.reproduce import reproduce
 
     for name in ("seeds", "max_episodes", "eval_every", "eval_starts"):
@@ -585,8 +595,11 @@ def cmd_reproduce(args) -> int:
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
     _fresh_folder(args.out, args.force)
-    crit = Criterion(
-        max_episodes=args.max_episodes, eval_every=args.eval_every, eval_starts=args.eval_starts
+    crit = replace(
+        CRITERIA[args.criterion],
+        max_episodes=args.max_episodes,
+        eval_every=args.eval_every,
+        eval_starts=args.eval_starts,
     )
     command = (
         "rbfnav reproduce " + " ".join(sys.argv[2:])

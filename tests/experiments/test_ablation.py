@@ -104,3 +104,12 @@ def test_cli_ablate_bad_spec_is_one_line_and_writes_nothing(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "variants" in err[0]
     assert not out.exists()
+
+
+def test_a_spec_can_name_criterion_v2(tmp_path):
+    text = SPEC.replace("criterion: {max_episodes: 4,", "criterion: {name: v2, max_episodes: 4,")
+    spec = load_ablation(write_spec(tmp_path, text))
+    assert spec.criterion.name == "v2" and spec.criterion.starts == "blocked"
+    assert spec.criterion.max_episodes == 4 and spec.criterion.path_ratio_p90 == 1.5
+    with pytest.raises(RbfnavError, match="unknown criterion 'v9'"):
+        load_ablation(write_spec(tmp_path, SPEC.replace("criterion: {", "criterion: {name: v9, ")))

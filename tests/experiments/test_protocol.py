@@ -95,7 +95,7 @@ def test_v2_counts_failures_in_its_quantiles_and_judges_the_90th_percentile():
     half = _evaluation([1.0] * 49 + [None] * 51)
     assert v1.judge(half).path_ratio_median == 1.0 and v2.judge(half).path_ratio_median is None
     assert v2.early_stop == (1.5, 10) and v1.early_stop == (v1.path_ratio_median, 50)
-    assert v2.start_set == "blocked" and v2.optimum == "body" and v2.untrained
+    assert v2.starts == "blocked" and v2.optimum == "body" and v2.untrained
 
 
 def test_an_untrained_policy_that_meets_a_criterion_has_met_it_before_learning():

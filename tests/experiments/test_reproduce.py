@@ -62,3 +62,19 @@ def test_variants_cover_the_issue():
 def test_bad_figure_and_seeds(tmp_path, capsys):
     assert main(["reproduce", "fig3", "--out", str(tmp_path / "o"), "--seeds", "0"]) == 2
     assert "--seeds" in capsys.readouterr().err and not (tmp_path / "o").exists()
+
+
+def test_reproduce_under_criterion_v2_reports_the_untrained_learner(tmp_path, capsys):
+    out = tmp_path / "v2"
+    flags = "--seeds 1 --criterion v2 --max-episodes 10 --eval-every 10 --eval-starts 10 --jobs 1"
+    args = ["reproduce", "fig3", "--out", str(out), *flags.split()]
+    assert main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    crit = summary["criterion"]
+    assert crit["starts"] == "blocked" and crit["path_ratio_p90"] == 1.5 and crit["name"] == "v2"
+    for e in summary["experiments"]:
+        u = e["untrained"]
+        assert set(u) >= {"success_rate", "path_ratio_median", "path_ratio_p90", "met"}
+        assert e["met_before_learning"] == (1 if u["met"] else 0)
+    md = (out / "summary.md").read_text()
+    assert "Criterion v2" in md and "Before training" in md and "| fig3 | basic |" in md

@@ -31,7 +31,7 @@ from ..evaluation import eval_starts, evaluate
 from ..io import atomic_write
 from ..world import World
 from .journal import run_journaled
-from .protocol import Criterion, finite_median, run_to_criterion, summarise
+from .protocol import Criterion, criterion_from, finite_median, run_to_criterion, summarise
 from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
@@ -40,6 +40,7 @@ COLUMNS = (
     "variant",
     "seed",
     "episodes_to_criterion",
+    "met_before_learning",
     "learning_steps_to_criterion",
     "episodes",
     "learning_steps",
@@ -76,8 +77,8 @@ def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
     if not isinstance(crit, dict):
         raise ConfigError("'criterion' must be a mapping", source=src)
     try:
-        criterion = Criterion(**crit)
-    except TypeError as exc:
+        criterion = criterion_from(crit)
+    except (TypeError, ValueError) as exc:
         raise ConfigError(f"bad criterion: {exc}", source=src) from None
     variants = {}
     for name, params in data["variants"].items():
@@ -89,10 +90,19 @@ def _run_job(job: dict) -> dict:
     """One (map, variant, seed) run to the criterion and a full evaluation of where it stopped."""
     world = World.from_dict(job["world"], job["grid"])
     config = from_mapping(job["config"])
-    criterion = Criterion(**job["criterion"])
+    criterion = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], criterion)
-    starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
-    full = evaluate(world, r.learner.prbf, config, starts=starts, seed=criterion.eval_seed)
+    starts = eval_starts(
+        world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
+    )
+    full = evaluate(
+        world,
+        r.learner.prbf,
+        config,
+        starts=starts,
+        seed=criterion.eval_seed,
+        optimum=criterion.optimum,
+    )
     ev = full.summary()
     clearance = ev["min_clearance"]
     # the body's least clearance once the robot is AWAY_FROM_START metres from its start (a start
@@ -107,6 +117,7 @@ def _run_job(job: dict) -> dict:
         "variant": job["variant"],
         "seed": job["seed"],
         "episodes_to_criterion": r.episodes_to_criterion,
+        "met_before_learning": r.met_before_learning,
         "learning_steps_to_criterion": r.learning_steps_to_criterion,
         "episodes": r.episodes,
         "learning_steps": r.learning_steps,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -42,7 +42,7 @@ class Criterion:
     """Seed of the evaluation starts (the same for every variant and training seed)."""
     name: str = "v1"
     """Which criterion this is: 'v1' (uniform starts, median over successes) or 'v2'."""
-    start_set: str = "uniform"
+    starts: str = "uniform"
     """The evaluation starts: 'uniform' free starts, or only 'blocked' ones (whose straight way
     to the target meets an obstacle)."""
     optimum: str = "point"
@@ -119,7 +119,7 @@ def _finite(v: float) -> float | None:
 CRITERIA = {
     "v1": Criterion(),
     "v2": Criterion(
-        name="v2", success_rate=0.95, path_ratio_median=1.2, start_set="blocked", optimum="body",
+        name="v2", success_rate=0.95, path_ratio_median=1.2, starts="blocked", optimum="body",
         path_ratio_p90=1.5, failures_in_quantiles=True, untrained=True,
     ),
 }  # fmt: skip
@@ -168,6 +168,16 @@ class RunResult:
         return self.episodes_to_criterion is not None
 
 
+def criterion_from(data: dict | None) -> Criterion:
+    """A criterion from plain data: ``name`` ('v1' by default) picks one of :data:`CRITERIA`, the
+    other keys override its fields. Unknown keys raise TypeError, as the dataclass does."""
+    data = dict(data or {})
+    name = data.pop("name", "v1")
+    if name not in CRITERIA:
+        raise ValueError(f"unknown criterion {name!r} (criteria: {', '.join(CRITERIA)})")
+    return replace(CRITERIA[name], **data)
+
+
 class Check(NamedTuple):
     """One evaluation of a learner's greedy policy against the criterion."""
 
@@ -211,7 +221,7 @@ def run_to_criterion(
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
     starts = eval_starts(
-        world, config, criterion.eval_starts, criterion.eval_seed, criterion.start_set
+        world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
     )
     result = RunResult(None, None, 0, 0)
     steps = 0

@@ -26,7 +26,7 @@ from ..model import Model
 from ..prbf import PRBF
 from ..sim import Simulation
 from .backends import run_jobs
-from .protocol import Criterion, run_to_criterion, summarise
+from .protocol import Criterion, criterion_from, finite_median, run_to_criterion, summarise
 
 
 @dataclass(frozen=True)
@@ -136,7 +136,16 @@ def _run_job(job: dict) -> dict:
     fig = FIGURES[job["figure"]]
     world = load_map(fig.map)
     config = Config().replace(**fig.variants[job["variant"]])
-    r = run_to_criterion(world, config, job["seed"], Criterion(**job["criterion"]))
+    r = run_to_criterion(world, config, job["seed"], criterion_from(job["criterion"]))
+    untrained = None
+    if r.untrained is not None:
+        u = r.untrained
+        untrained = {
+            "success_rate": u.success_rate,
+            "path_ratio_median": u.path_ratio_median,
+            "path_ratio_p90": u.path_ratio_p90,
+            "met": u.met,
+        }
     return {
         "figure": job["figure"],
         "variant": job["variant"],
@@ -147,6 +156,8 @@ def _run_job(job: dict) -> dict:
         "steps": r.steps,
         "seconds": r.seconds,
         "curve": [(c.episodes, c.success_rate, c.path_ratio_median, c.complete) for c in r.curve],
+        "untrained": untrained,
+        "met_before_learning": r.met_before_learning,
     }
 
 
@@ -237,9 +248,26 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
                     "paper": fig.paper_episodes.get(variant, ""),
                     "config": Config().replace(**fig.variants[variant]).to_dict(),
                     "seconds": float(sum(r["seconds"] for r in rs)),
+                    "untrained": _untrained(rs),
+                    "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
                 }
             )
     return {"criterion": criterion.to_dict(), "seeds": seeds, "experiments": experiments}
+
+
+def _untrained(runs: list[dict]) -> dict | None:
+    """The evaluation before training, over the seeds: medians of its figures and whether every
+    seed met the criterion untrained (None when the criterion does not evaluate untrained)."""
+    us = [r["untrained"] for r in runs if r.get("untrained") is not None]
+    if not us:
+        return None
+    return {
+        "success_rate": finite_median([u["success_rate"] for u in us]),
+        "path_ratio_median": finite_median([u["path_ratio_median"] for u in us]),
+        "path_ratio_p90": finite_median([u["path_ratio_p90"] for u in us]),
+        "met": all(u["met"] for u in us),
+        "seeds": len(us),
+    }
 
 
 def _fmt(v: float | None) -> str:
@@ -258,10 +286,23 @@ def summary_markdown(summary: dict, command: str) -> str:
         "",
         f"Made by `{command}`.",
         "",
-        f"Criterion: greedy evaluation every {c['eval_every']} episodes from {c['eval_starts']} "
-        f"seeded starts; learned when the success rate is >= {c['success_rate']} and the median "
-        f"path ratio <= {c['path_ratio_median']}; runs that have not met it after "
-        f"{c['max_episodes']} episodes count as not reached (and sort last in the quartiles).",
+        f"Criterion {c.get('name', 'v1')}: greedy evaluation every {c['eval_every']} episodes "
+        f"from {c['eval_starts']} seeded {c.get('starts', 'uniform')} starts; learned when the "
+        f"success rate is >= {c['success_rate']} and the median path ratio <= "
+        f"{c['path_ratio_median']}"
+        + (
+            f" (failures as +inf) and its 90th percentile <= {c['path_ratio_p90']}"
+            if c.get("path_ratio_p90") is not None
+            else ""
+        )
+        + f"; runs that have not met it after {c['max_episodes']} episodes count as not reached "
+        "(and sort last in the quartiles)"
+        + (
+            "; every run is also evaluated before training, and one that meets the criterion "
+            "then counts as *met before learning*, not as learned."
+            if c.get("untrained")
+            else "."
+        ),
         "",
         "| figure | variant | map | seeds | reached | median episodes | IQR episodes | median steps "
         "| last success | last path ratio | paper |",
@@ -275,6 +316,23 @@ def summary_markdown(summary: dict, command: str) -> str:
             f"{_fmt(e['median_steps'])} | {_fmt2(e['last_success_rate'])} | "
             f"{_fmt2(e['last_path_ratio'])} | {e['paper']} |"
         )
+    before = [e for e in summary["experiments"] if e.get("untrained")]
+    if before:
+        lines += [
+            "",
+            "Before training (the untrained learner, medians over seeds):",
+            "",
+            "| figure | variant | success | median path ratio | p90 path ratio | meets the "
+            "criterion | runs met before learning |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for e in before:
+            u = e["untrained"]
+            lines.append(
+                f"| {e['figure']} | {e['variant']} | {_fmt2(u['success_rate'])} | "
+                f"{_fmt2(u['path_ratio_median'])} | {_fmt2(u['path_ratio_p90'])} | "
+                f"{'yes' if u['met'] else 'no'} | {e['met_before_learning']} of {e['seeds']} |"
+            )
     lines += [
         "",
         "*last success* and *last path ratio*: medians over seeds of each run's last evaluation "
