@@ -25,7 +25,6 @@ from .variants import OPTIONS
 
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
-_CHOICES = OPTIONS
 #: Most frames ``animate`` draws unless --every says otherwise.
 MAX_FRAMES = 200
 
@@ -69,8 +68,8 @@ def _add_config_flags(p: argparse.ArgumentParser) -> None:
             dest=f.name,
             type=kind,
             default=None,
-            choices=_CHOICES.get(f.name),
-            metavar=None if f.name in _CHOICES else f.name.upper(),
+            choices=OPTIONS.get(f.name),
+            metavar=None if f.name in OPTIONS else f.name.upper(),
             help=f"{docs.get(f.name, '')} (default: {f.default})".replace("%", "%%"),
         )
     g.add_argument(

@@ -56,12 +56,22 @@ class TDLearner:
     learning) and ends at the target or at the step cap.
     """
 
-    def __init__(self, world: World, config: Config | None = None, seed: int | None = None):
+    def __init__(
+        self,
+        world: World,
+        config: Config | None = None,
+        seed: int | None = None,
+        prbf: PRBF | None = None,
+    ):
         self.world = world
         self.config = validate(config or Config())
         self.seed = seed
         self.rng = np.random.default_rng(seed)
-        self.prbf = PRBF.for_world(world, self.config, self.rng)
+        fresh = PRBF.for_world(world, self.config, self.rng)
+        if prbf is not None and prbf.weights.shape != fresh.weights.shape:
+            raise ValueError("the weights do not fit this map and configuration")
+        #: The value function: a fresh one, or ``prbf`` (whose weights then go on learning).
+        self.prbf = fresh if prbf is None else prbf
         self.free = FreeSpace(world, self.config.robot_radius)
         self.free.mask  # noqa: B018 - fail early if the target cannot be reached
         self.starts = sampler(world, self.config, self.free)
@@ -122,11 +132,7 @@ class TDLearner:
     @classmethod
     def resume(cls, world: World, config: Config, prbf: PRBF, state: dict) -> TDLearner:
         """A learner that continues exactly where :meth:`training_state` was taken."""
-        learner = cls(world, config, seed=state["seed"])
-        if prbf.weights.shape != learner.prbf.weights.shape:
-            raise ValueError("the weights do not fit this map and configuration")
-        learner.prbf = prbf
-        learner.sim = Simulation(world, learner.config, prbf, remember=True)
+        learner = cls(world, config, seed=state["seed"], prbf=prbf)
         learner.rng.bit_generator.state = state["rng_state"]
         learner.episodes_done = int(state["episodes_done"])
         learner.history = [Episode(**row) for row in state["history"]]

@@ -117,7 +117,6 @@ class Simulation:
             **{seam: PART_CODES[seam][self.parts[seam]] for seam in variants.SEAMS}
         )
         self.prm = _params(world, c)
-        self.cap = self.prm.max_steps
         _, reach = behaviours.follow_reach(self.prm)
         self.geo = _geometry(world, reach)
         evidence = None
@@ -143,7 +142,7 @@ class Simulation:
             sensors.gather_buffer(self.geo),
             np.ones(c.n_candidates, dtype=np.uint8),
         )
-        self.path = np.empty((self.cap + 1, 2))
+        self.path = np.empty((self.prm.max_steps + 1, 2))
         self.counters = np.zeros(4, dtype=np.int64)
         self._state: np.ndarray | None = None
 
@@ -336,7 +335,7 @@ def _params(world: World, config: Config) -> Params:
         ymax=ymax,
         ring_margin=c.ring_margin,
         ring_range=c.ring_range,
-        dyna_every=c.dyna_every if c.dyna != "off" else 0,
+        dyna_every=c.dyna_every,
     )
 
 

@@ -41,14 +41,19 @@ _HERE = Path(os.path.dirname(os.path.abspath(__file__)))
 _STAMP = "rbfnav-core-sources.sha256"
 
 
-def _cache_dirs() -> list[Path]:
-    """Where numba keeps this package's cache: beside the sources, or under NUMBA_CACHE_DIR."""
-    dirs = [_HERE / "__pycache__"]
+def _active_cache_dir() -> Path:
+    """The folder numba caches this package in: under NUMBA_CACHE_DIR when set (named as numba
+    names a source folder there: its name and a hash of its path), else beside the sources."""
     root = os.environ.get("NUMBA_CACHE_DIR")
-    if root:  # numba's own naming of a source folder there: its name and a hash of its path
+    if root:
         digest = hashlib.sha1(str(_HERE).encode()).hexdigest()
-        dirs.append(Path(root) / f"{_HERE.name}_{digest}")
-    return dirs
+        return Path(root) / f"{_HERE.name}_{digest}"
+    return _HERE / "__pycache__"
+
+
+def _cache_dirs() -> list[Path]:
+    """Every folder that may hold this package's cache: beside the sources, and the active one."""
+    return list(dict.fromkeys([_HERE / "__pycache__", _active_cache_dir()]))
 
 
 def _refresh_cache() -> None:
@@ -73,8 +78,7 @@ def _refresh_cache() -> None:
 def is_cached() -> bool:
     """Whether the episode loop's compiled code is in the cache numba uses (a first run compiles
     it): under NUMBA_CACHE_DIR when set, else beside the sources."""
-    folder = _cache_dirs()[-1]
-    return any(folder.glob("loop.run_episode-*.nbi"))
+    return any(_active_cache_dir().glob("loop.run_episode-*.nbi"))
 
 
 _refresh_cache()

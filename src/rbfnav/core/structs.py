@@ -43,7 +43,7 @@ class Params(NamedTuple):
     ring_range: float
     """Range (metres) of the ring sensors' readings that go into the obstacle memory."""
     dyna_every: int
-    """Learning steps between Dyna plans within an episode."""
+    """Learning steps between Dyna plans within an episode (read by the 'dyna' within part only)."""
 
 
 class Variant(NamedTuple):

@@ -67,8 +67,11 @@ class Journal:
                 self.done[k] = entry["result"]
 
     def _write_line(self, obj: Any, mode: str = "a") -> None:
+        self._write_text(json.dumps(obj), mode)
+
+    def _write_text(self, line: str, mode: str = "a") -> None:
         with open(self.path, mode) as f:
-            f.write(json.dumps(obj) + "\n")
+            f.write(line + "\n")
             f.flush()
             os.fsync(f.fileno())
 
@@ -83,7 +86,7 @@ class Journal:
         assemble their tables from the same data.
         """
         line = json.dumps({"job": self.jobs[k], "result": result})
-        self._write_line(json.loads(line))
+        self._write_text(line)
         self.done[k] = json.loads(line)["result"]
 
     def results(self) -> list[Any]:
