@@ -34,6 +34,7 @@ def test_maps_lists_the_builtins(capsys):
         "paper-fig4",
         "paper-fig5",
         "paper-fig6",
+        "paper-fig6-traps",
     ]
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from rbfnav import Config, ConfigError, Evaluation, Rectangle, TDLearner, World, evaluate, load_map
-from rbfnav.evaluation import Geodesic, eval_starts
+from rbfnav.evaluation import Geodesic, eval_starts, geodesic
 
 
 def test_geodesic_in_free_space_is_the_straight_distance(empty_world):
@@ -138,3 +138,37 @@ def test_body_optimum_and_contacts_on_blocked_starts():
     assert point.contacts_per_rollout == np.mean([r.contacts for r in point.rollouts])
     with pytest.raises(ConfigError, match="optimum"):
         evaluate(world, learner.prbf, learner.config, 2, seed=0, optimum="ghost")
+
+
+def test_a_planner_drives_the_learners_robot_from_the_same_starts():
+    """evaluate_planner: the map-knowing descent reaches the target from blocked starts with few
+    contacts; a heading straight at the target runs into the obstacle and counts contacts."""
+    from rbfnav.baselines import GeodesicDescent
+    from rbfnav.evaluation import evaluate_planner
+
+    world = load_map("paper-fig3")
+    c = Config()
+    starts = eval_starts(world, c, 10, 0, "blocked")
+    good = evaluate_planner(world, c, GeodesicDescent(world).heading, starts)
+    assert good.success_rate == 1.0 and good.contacts_per_rollout <= 0.2
+    assert 1.0 <= good.path_ratio_quantile(0.5) < 1.2
+    tx, ty = world.target
+    straight = evaluate_planner(world, c, lambda x, y: math.atan2(ty - y, tx - x), starts)
+    assert straight.contacts_per_rollout >= 1.0
+    assert straight.clearance_median < good.clearance_median + 0.1
+    assert [r.start for r in straight.rollouts] == [tuple(s) for s in starts]
+
+
+def test_the_traps_map_is_as_near_by_path_as_by_straight_line():
+    """paper-fig6-traps (its header): free space whose geodesic is close to the straight line,
+    unlike paper-fig6's serpentine."""
+    ratios = {}
+    for name in ("paper-fig6", "paper-fig6-traps"):
+        world = load_map(name)
+        geo = geodesic(world, 0.1)
+        tx, ty = world.target
+        starts = eval_starts(world, Config(), 200, 1)
+        ratios[name] = np.median(
+            [geo(x, y) / (math.hypot(x - tx, y - ty) - world.target_radius) for x, y in starts]
+        )
+    assert ratios["paper-fig6-traps"] < 1.15 < 2.0 < ratios["paper-fig6"]

@@ -25,6 +25,16 @@ def test_target_initialisation_puts_the_maximum_at_the_target(empty_world):
     assert net.weights[k] == pytest.approx(10 * 0.9**8.5)
 
 
+def test_a_scaled_target_initialisation_keeps_the_shape_and_the_target_at_r(empty_world):
+    full = PRBF.for_world(empty_world, Config(), np.random.default_rng(0))
+    low = PRBF.for_world(empty_world, Config(init_scale=1e-3), np.random.default_rng(0))
+    np.testing.assert_allclose(low.weights[:-1], 1e-3 * full.weights[:-1], rtol=1e-12)
+    assert low.weights[-1] == full.weights[-1] == 10.0
+    # the greedy direction is unchanged far from the target, V is small there, large at it
+    assert np.argmax(low(np.array([1.0, 2.0, 3.0]), 2.0)) == 2
+    assert low(1.0, 2.0) < 1e-3 * 10 and low(5.0, 2.0) > 1.0
+
+
 def test_constant_and_random_initialisation(empty_world):
     const = PRBF.for_world(
         empty_world, Config(init="constant", init_scale=2.5), np.random.default_rng(0)

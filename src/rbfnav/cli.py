@@ -23,6 +23,10 @@ from .config import Config, field_docs, from_mapping, load_config, load_preset, 
 from .errors import ConfigError, RbfnavError
 from .variants import OPTIONS
 
+#: The figures of ``rbfnav reproduce`` (reproduce.FIGURES; kept here so that parsing the command
+#: line does not import the experiments; a test holds the two equal).
+REPRODUCE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig6-traps")
+
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
 #: Most frames ``animate`` draws unless --every says otherwise.
@@ -206,19 +210,31 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser(
         "reproduce", help="reproduce the paper's experiments with statistics over seeds"
     )
-    r.add_argument("figure", choices=["fig3", "fig4", "fig5", "fig6", "all"])
-    r.add_argument("--out", required=True, type=Path, help="output folder")
+    r.add_argument(
+        "figure", nargs="?", choices=[*REPRODUCE_FIGURES, "all"], help="a figure, or all of them"
+    )
+    r.add_argument("--out", type=Path, help="output folder (required unless --list-readings)")
     r.add_argument("--seeds", type=int, default=20, help="seeds per variant, 0..N-1 (default: 20)")
+    r.add_argument(
+        "--reading",
+        default="paper",
+        metavar="NAME|all",
+        help="the reading of the paper to run (a shipped file of Config fields; see "
+        "--list-readings), or all of them (default: paper)",
+    )
+    r.add_argument(
+        "--list-readings", action="store_true", help="list the shipped readings and exit"
+    )
     _add_force_flag(r)
     _add_parallel_flags(r)
     crit = r.add_argument_group("the criterion (see docs/reproduction.md)")
     crit.add_argument(
         "--criterion",
         choices=["v1", "v2"],
-        default="v1",
-        help="v1: uniform starts, median over successes; v2: blocked starts, the body's optimum, "
-        "failures as inf, median <= 1.2 and p90 <= 1.5, an evaluation before training "
-        "(default: v1)",
+        default="v2",
+        help="v2: blocked starts, the body's optimum, failures as inf, median <= 1.2 and p90 <= "
+        "1.5, an evaluation before training; v1 (before v2): uniform starts, median over "
+        "successes <= 1.25 (default: v2)",
     )
     crit.add_argument(
         "--max-episodes",
@@ -587,8 +603,21 @@ def cmd_reproduce(args) -> int:
     from dataclasses import replace
 
     from .experiments.protocol import CRITERIA
+    from .experiments.readings import load_reading, reading_names
     from .experiments.reproduce import reproduce
 
+    if args.list_readings:
+        for name in reading_names():
+            r = load_reading(name)
+            base = f" (changes {r.choice} of {r.based_on})" if r.based_on else ""
+            print(f"{name:<18}{r.summary}{base}")
+        return 0
+    if args.figure is None:
+        raise ConfigError("name a figure or all (or pass --list-readings)", field="figure")
+    if args.out is None:
+        raise ConfigError("the output folder is required", field="--out")
+    if args.reading != "all":
+        load_reading(args.reading)  # an unknown reading fails before any folder is made
     for name in ("seeds", "max_episodes", "eval_every", "eval_starts"):
         _positive(getattr(args, name), "--" + name.replace("_", "-"))
     if args.jobs is not None:
@@ -609,6 +638,7 @@ def cmd_reproduce(args) -> int:
         args.figure,
         args.out,
         seeds=args.seeds,
+        reading=args.reading,
         n_jobs=args.jobs,
         backend=args.backend,
         address=args.address,
@@ -620,7 +650,12 @@ def cmd_reproduce(args) -> int:
         med = (
             "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
         )
-        print(f"{e['figure']} {e['variant']:<15} reached {e['reached_fraction']:.2f}, median {med}")
+        print(
+            f"{e['reading']:<17} {e['figure']:<10} {e['variant']:<15} "
+            f"reached {e['reached_fraction']:.2f}, median {med}"
+        )
+    for claim in summary["claims"]:
+        print(f"claim {claim['claim']}: {claim['verdict']}")
     print(f"wrote {args.out}/summary.json, summary.md and figures in {summary['seconds']:.0f} s")
     return 0
 

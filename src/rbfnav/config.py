@@ -53,7 +53,7 @@ class Config:
     init: str = "target"
     """Initial weights: 'target' (a maximum at the target, falling as gamma per learning step of distance), 'constant' or 'random'."""
     init_scale: float = 1.0
-    """Weight value for init='constant'; upper bound of the uniform draw for init='random'."""
+    """init='target': factor on the grid neurons' weights, the target neuron held at r (1 = the obstacle-free world's values; 0.001 a pessimistic scale); init='constant': the weight value; init='random': upper bound of the uniform draw."""
 
     # --- TD learning (equation 6) -------------------------------------------
     reward: float = 10.0

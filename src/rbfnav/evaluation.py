@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import math
 import weakref
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from typing import NamedTuple
 
 import numpy as np
 import skfmm
@@ -106,6 +108,15 @@ class Evaluation:
     def min_clearance(self) -> float:
         """Smallest clearance over all rollouts."""
         return float(min(r.min_clearance for r in self.rollouts)) if self.rollouts else math.nan
+
+    @property
+    def clearance_median(self) -> float:
+        """Median over the rollouts of each one's least clearance (metres, centre to obstacle)."""
+        return (
+            float(np.median([r.min_clearance for r in self.rollouts]))
+            if self.rollouts
+            else math.nan
+        )
 
     def summary(self) -> dict:
         """The headline figures as plain data (NaN as None, for JSON)."""
@@ -298,22 +309,10 @@ def evaluate(
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
         run = sim.episode(start, heading, rng, learn=False)
-        steps, length, success, path = run.steps, run.path_length, run.success, run.path
-        g = geo(*start)
-        ratio = length / g if success and g > 0 else math.nan
-        clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
-        rollouts.append(
-            Rollout(
-                (float(start[0]), float(start[1])),
-                success,
-                steps,
-                length,
-                g,
-                ratio,
-                clear,
-                run.reflexes + run.bypasses,
-            )
-        )
+        success, path = run.success, run.path
+        rollout = _rollout(world, geo, start, run, path, clearance)
+        ratio = rollout.path_ratio
+        rollouts.append(rollout)
         if keep_paths:
             paths.append(path.copy())
         failures += not success
@@ -323,4 +322,60 @@ def evaluate(
         )
         if hopeless and k + 1 < len(starts):
             return Evaluation(rollouts, paths, complete=False)
+    return Evaluation(rollouts, paths)
+
+
+def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearance: bool) -> Rollout:
+    """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes`` and
+    ``bypasses``."""
+    g = geo(*start)
+    ratio = run.path_length / g if run.success and g > 0 else math.nan
+    clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
+    return Rollout(
+        (float(start[0]), float(start[1])),
+        bool(run.success),
+        int(run.steps),
+        float(run.path_length),
+        g,
+        ratio,
+        clear,
+        int(run.reflexes + run.bypasses),
+    )
+
+
+class _Driven(NamedTuple):
+    steps: int
+    path_length: float
+    success: bool
+    reflexes: int
+    bypasses: int
+
+
+def evaluate_planner(
+    world: World,
+    config: Config,
+    heading: Callable[[float, float], float],
+    starts: list[tuple[float, float]],
+    seed: int = 0,
+    *,
+    optimum: str = "body",
+) -> Evaluation:
+    """Rollouts of a planner's ``heading(x, y)`` (e.g. :mod:`rbfnav.baselines`) from ``starts``, with
+    the learner's robot, obstacle behaviour, decision interval, step cap and initial headings, so
+    that its paths, clearances and contacts compare with :func:`evaluate`'s."""
+    geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
+    sim = Simulation(world, config)
+    rollouts, paths = [], []
+    for k, start in enumerate(starts):
+        rng = np.random.default_rng([seed, k])
+        sim.begin(start, 2.0 * math.pi * rng.random())
+        while True:
+            drive = sim.drive(heading(*sim.position), rng)
+            if drive.reached or drive.capped:
+                break
+        path = sim.path[: sim.steps + 1]
+        n = sim.counters
+        run = _Driven(sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]))
+        rollouts.append(_rollout(world, geo, start, run, path, True))
+        paths.append(path.copy())
     return Evaluation(rollouts, paths)

@@ -131,12 +131,19 @@ def initial_weights(
     'target' sets y_p = r * gamma ** (n_p), with n_p the learning steps a
     straight, unobstructed run from c_p to the target disc would take: the
     value the robot would have if no obstacle were in the way. It is an
-    optimistic estimate, so that obstacles can only lower it.
+    optimistic estimate, so that obstacles can only lower it. ``init_scale``
+    scales the grid neurons' weights (the shape stays, the target neuron, the
+    last, stays at r): with a small scale, V is pessimistic everywhere but at
+    the target, and learning raises it along the ways that reach it.
     """
     if config.init == "target":
         d = np.hypot(centers[:, 0] - world.target[0], centers[:, 1] - world.target[1])
         n = np.maximum(0.0, d - world.target_radius) / config.step_length
-        return config.reward * config.gamma**n
+        weights = config.reward * config.gamma**n
+        if config.init_scale != 1.0:
+            weights = weights * config.init_scale
+            weights[-1] = config.reward
+        return weights
     if config.init == "constant":
         return np.full(len(centers), config.init_scale)
     return rng.uniform(0.0, config.init_scale, size=len(centers))

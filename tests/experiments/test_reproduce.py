@@ -3,10 +3,15 @@
 import json
 
 import pytest
+from shapely.geometry import LineString
+from shapely.ops import unary_union
 
-from rbfnav.cli import main
+from rbfnav import Config
+from rbfnav.cli import REPRODUCE_FIGURES, main
 from rbfnav.experiments.protocol import Criterion
+from rbfnav.experiments.readings import reading_names
 from rbfnav.experiments.reproduce import FIGURES, reproduce
+from rbfnav.maps import load_map
 
 REQUIRED = {
     "figure",
@@ -55,8 +60,23 @@ def test_variants_cover_the_issue():
         "fig4": {"basic", "negative", "negative+stuck"},
         "fig5": {"basic", "bypass-random", "bypass-fixed"},
         "fig6": {"basic", "gradual"},
+        "fig6-traps": {"basic", "gradual"},
     }
     assert {k: set(f.variants) for k, f in FIGURES.items()} == want
+    assert tuple(FIGURES) == REPRODUCE_FIGURES  # the command line's choices
+
+
+def test_the_pictures_trajectories_start_where_the_straight_way_is_blocked():
+    """Every start drawn in a figure's picture is a blocked start (the swept body meets an
+    obstacle on the straight way to the target), checked with shapely."""
+    config = Config()
+    for fig in FIGURES.values():
+        world = load_map(fig.map)
+        union = unary_union([o.geometry() for o in world.obstacles])
+        for panel in fig.scene.panels:
+            for start in panel.starts:
+                way = LineString([start, world.target]).buffer(config.robot_radius)
+                assert way.intersects(union), (fig.map, start)
 
 
 def test_bad_figure_and_seeds(tmp_path, capsys):
@@ -77,4 +97,30 @@ def test_reproduce_under_criterion_v2_reports_the_untrained_learner(tmp_path, ca
         assert set(u) >= {"success_rate", "path_ratio_median", "path_ratio_p90", "met"}
         assert e["met_before_learning"] == (1 if u["met"] else 0)
     md = (out / "summary.md").read_text()
-    assert "Criterion v2" in md and "Before training" in md and "| fig3 | basic |" in md
+    assert "Criterion v2" in md and "Before training" in md and "| paper | fig3 | basic |" in md
+    for e in summary["experiments"]:
+        assert e["reading"] == "paper" and e["config"]["init_scale"] == 0.001
+        assert set(e["final"]) >= {"success_rate", "contacts_per_rollout", "clearance_median"}
+    assert [c["claim"] for c in summary["claims"]] == ["fig3"]
+    assert "### fig3: " in md
+
+
+@pytest.mark.slow
+def test_reproduce_every_reading(tmp_path):
+    """``--reading all``: an experiment per reading and variant, a picture per reading, the
+    claims judged under each, the safe claim's planners evaluated from the same starts."""
+    crit = Criterion(name="v2", starts="blocked", eval_every=5, eval_starts=5, max_episodes=5)
+    summary = reproduce(
+        "fig5", tmp_path, seeds=1, reading="all", n_jobs=1, criterion=crit, progress_bar=False
+    )
+    names = reading_names()
+    assert [e["reading"] for e in summary["experiments"]] == [n for n in names for _ in range(3)]
+    assert list(summary["readings"]) == names
+    for n in names:
+        assert (tmp_path / f"fig5-{n}.png").stat().st_size > 0
+        assert (tmp_path / f"learning_curve-{n}.png").stat().st_size > 0
+    claims = {c["claim"]: c for c in summary["claims"]}
+    assert set(claims) == {"fig5", "safe"} and set(claims["fig5"]["readings"]) == set(names)
+    assert {p["planner"] for p in summary["planners"]} == {"PotentialField", "GeodesicDescent"}
+    bypass = {e["reading"]: e["config"] for e in summary["experiments"]}
+    assert bypass["short-bypass"]["bypass_steps"] == 100 and bypass["paper"]["bypass_steps"] == 200

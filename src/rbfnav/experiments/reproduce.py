@@ -17,8 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from .. import baselines
 from ..config import Config
 from ..errors import ConfigError
+from ..evaluation import eval_starts, evaluate, evaluate_planner
 from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import load_map
@@ -26,7 +28,16 @@ from ..model import Model
 from ..prbf import PRBF
 from ..sim import Simulation
 from .backends import run_jobs
-from .protocol import Criterion, criterion_from, finite_median, run_to_criterion, summarise
+from .claims import SAFE_RUNS, judge_claims
+from .protocol import (
+    CRITERIA,
+    Criterion,
+    criterion_from,
+    finite_median,
+    run_to_criterion,
+    summarise,
+)
+from .readings import DEFAULT, Reading, load_reading, reading_list
 
 
 @dataclass(frozen=True)
@@ -119,6 +130,18 @@ FIGURES: dict[str, Figure] = {
             Panel("heatmap", "V(x) after {episodes} episodes"),
         ), (12, 5.6)),
     ),
+    "fig6-traps": Figure(
+        "paper-fig6-traps",
+        {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}},
+        "(a second complicated environment, of traps) gradual learning learns a complicated "
+        "environment in about 500 episodes; without it learning fails completely",
+        {"basic": "fails", "gradual": "~500"},
+        Scene("gradual", "Fig. 6, second environment: after gradual learning", (
+            Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
+                  starts=((5.0, 9.3), (9.3, 5.0), (5.0, 0.7), (0.8, 0.8), (9.2, 9.2))),
+            Panel("heatmap", "V(x) after {episodes} episodes"),
+        ), (12, 5.6)),
+    ),
 }  # fmt: skip
 
 
@@ -131,12 +154,40 @@ def figure_names(which: str) -> list[str]:
     return [which]
 
 
+def variant_config(reading: Reading, figure: str, variant: str) -> Config:
+    """A figure's variant under a reading: the reading's fields, then the variant's."""
+    return reading.config().replace(**FIGURES[figure].variants[variant])
+
+
+#: The figures of the final evaluation kept per run: success, path ratios, contacts, clearance.
+FINAL_KEYS = (
+    "success_rate",
+    "path_ratio_median",
+    "path_ratio_p90",
+    "contacts_per_rollout",
+    "clearance_median",
+)
+
+
 def _run_job(job: dict) -> dict:
-    """One (figure, variant, seed) run against the criterion, as plain data."""
+    """One (reading, figure, variant, seed) run against the criterion, then a full greedy
+    evaluation (every start, with clearance) of where it stopped, as plain data."""
     fig = FIGURES[job["figure"]]
     world = load_map(fig.map)
-    config = Config().replace(**fig.variants[job["variant"]])
-    r = run_to_criterion(world, config, job["seed"], criterion_from(job["criterion"]))
+    config = variant_config(load_reading(job["reading"]), job["figure"], job["variant"])
+    crit = criterion_from(job["criterion"])
+    r = run_to_criterion(world, config, job["seed"], crit)
+    starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
+    ev = evaluate(
+        world,
+        r.learner.prbf,
+        config,
+        starts=starts,
+        seed=crit.eval_seed,
+        keep_paths=False,
+        optimum=crit.optimum,
+    )
+    final = _final_of(ev)
     untrained = None
     if r.untrained is not None:
         u = r.untrained
@@ -147,6 +198,7 @@ def _run_job(job: dict) -> dict:
             "met": u.met,
         }
     return {
+        "reading": job["reading"],
         "figure": job["figure"],
         "variant": job["variant"],
         "seed": job["seed"],
@@ -158,7 +210,33 @@ def _run_job(job: dict) -> dict:
         "curve": [(c.episodes, c.success_rate, c.path_ratio_median, c.complete) for c in r.curve],
         "untrained": untrained,
         "met_before_learning": r.met_before_learning,
+        "final": final,
     }
+
+
+def _finite(v: float) -> float | None:
+    return float(v) if np.isfinite(v) else None
+
+
+def _final_of(ev) -> dict:
+    """An evaluation's :data:`FINAL_KEYS` (the median with failures as +inf, None when infinite)."""
+    final = {k: _finite(getattr(ev, k)) for k in FINAL_KEYS if k != "path_ratio_median"}
+    final["path_ratio_median"] = _finite(ev.path_ratio_quantile(0.5))
+    return final
+
+
+def _planner_job(job: dict) -> dict:
+    """The map planners' full evaluations from the criterion's starts on one map."""
+    world = load_map(job["map"])
+    config = load_reading(DEFAULT).config()
+    crit = criterion_from(job["criterion"])
+    starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
+    out = {}
+    for name in ("PotentialField", "GeodesicDescent"):
+        heading = getattr(baselines, name)(world).heading
+        ev = evaluate_planner(world, config, heading, starts, crit.eval_seed, optimum=crit.optimum)
+        out[name] = _final_of(ev)
+    return {"map": job["map"], "planners": out}
 
 
 # --- the pictures' data ----------------------------------------------------------
@@ -177,7 +255,8 @@ def _illustrate(job: dict) -> dict:
     fig = FIGURES[job["figure"]]
     scene = fig.scene
     world = load_map(fig.map)
-    learner = TDLearner(world, Config().replace(**fig.variants[scene.variant]), seed=0)
+    config = variant_config(load_reading(job["reading"]), job["figure"], scene.variant)
+    learner = TDLearner(world, config, seed=0)
     panels = []
     for panel in scene.panels:
         after = job["episodes"] if panel.after is None else panel.after
@@ -201,28 +280,46 @@ def _illustrate(job: dict) -> dict:
         else:
             data["weights"] = learner.prbf.weights.copy()
         panels.append(data)
-    return {"figure": job["figure"], "panels": panels}
+    return {"figure": job["figure"], "reading": job["reading"], "panels": panels}
 
 
 def _dispatch(item: tuple[str, dict]) -> dict:
-    """A pool job: an illustration or a run."""
+    """A pool job: an illustration, the planners of a map, or a run."""
     kind, job = item
-    return _illustrate(job) if kind == "illustrate" else _run_job(job)
+    return {"illustrate": _illustrate, "planners": _planner_job, "run": _run_job}[kind](job)
 
 
 # --- summaries ----------------------------------------------------------------------
 
 
-def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
-    """The summary.json document."""
+def summarise_runs(
+    runs: list[dict],
+    criterion: Criterion,
+    seeds: int,
+    readings: list[Reading] | None = None,
+    planners: list[dict] | None = None,
+) -> dict:
+    """The summary.json document: an experiment per (reading, figure, variant), the readings,
+    the map planners' evaluations and the claims judged under every reading."""
+    readings = readings or [load_reading(DEFAULT)]
     experiments = []
-    for name in dict.fromkeys(r["figure"] for r in runs):
+    for reading, name in (
+        (reading, name) for reading in readings for name in dict.fromkeys(r["figure"] for r in runs)
+    ):
         fig = FIGURES[name]
         for variant in fig.variants:
             rs = sorted(
-                (r for r in runs if r["figure"] == name and r["variant"] == variant),
+                (
+                    r
+                    for r in runs
+                    if r["figure"] == name
+                    and r["variant"] == variant
+                    and r.get("reading", DEFAULT) == reading.name
+                ),
                 key=lambda r: r["seed"],
             )
+            if not rs:
+                continue
             eps = [r["episodes_to_criterion"] for r in rs]
             stats = summarise(eps)
             steps = summarise([r["steps_to_criterion"] for r in rs])
@@ -232,6 +329,7 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
             ]
             experiments.append(
                 {
+                    "reading": reading.name,
                     "figure": name,
                     "map": fig.map,
                     "variant": variant,
@@ -246,13 +344,43 @@ def summarise_runs(runs: list[dict], criterion: Criterion, seeds: int) -> dict:
                     "last_success_rate": float(np.median(last_rate)) if last_rate else None,
                     "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
                     "paper": fig.paper_episodes.get(variant, ""),
-                    "config": Config().replace(**fig.variants[variant]).to_dict(),
+                    "config": variant_config(reading, name, variant).to_dict(),
                     "seconds": float(sum(r["seconds"] for r in rs)),
                     "untrained": _untrained(rs),
                     "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
+                    "final": _final_medians(rs),
                 }
             )
-    return {"criterion": criterion.to_dict(), "seeds": seeds, "experiments": experiments}
+    by_map = {(p["map"], name): ev for p in planners or [] for name, ev in p["planners"].items()}
+    return {
+        "criterion": criterion.to_dict(),
+        "seeds": seeds,
+        "readings": {
+            r.name: {
+                "summary": r.summary,
+                "choice": r.choice,
+                "based_on": r.based_on,
+                "fields": r.fields,
+            }
+            for r in readings
+        },
+        "experiments": experiments,
+        "planners": [{"map": m, "planner": name, **ev} for (m, name), ev in sorted(by_map.items())],
+        "claims": judge_claims(experiments, by_map, [r.name for r in readings]),
+    }
+
+
+def _final_medians(runs: list[dict]) -> dict | None:
+    """Medians over seeds of the runs' final evaluations (an infinite value sorts last)."""
+    finals = [r["final"] for r in runs if r.get("final")]
+    if not finals:
+        return None
+    out: dict[str, float | None] = {}
+    for key in FINAL_KEYS:
+        vals = [np.inf if f[key] is None else f[key] for f in finals]
+        m = float(np.median(vals))
+        out[key] = m if np.isfinite(m) else None
+    return out
 
 
 def _untrained(runs: list[dict]) -> dict | None:
@@ -279,8 +407,10 @@ def _fmt2(v: float | None) -> str:
 
 
 def summary_markdown(summary: dict, command: str) -> str:
-    """The summary as a readable table."""
+    """The summary as readable tables: the runs, before training, the final evaluations, the map
+    planners, and the claims under every reading."""
     c = summary["criterion"]
+    exps = summary["experiments"]
     lines = [
         "# Reproduction summary",
         "",
@@ -304,34 +434,76 @@ def summary_markdown(summary: dict, command: str) -> str:
             else "."
         ),
         "",
-        "| figure | variant | map | seeds | reached | median episodes | IQR episodes | median steps "
-        "| last success | last path ratio | paper |",
+        "Readings (each a shipped file of Config fields, `rbfnav reproduce --list-readings`):",
+        "",
+    ]
+    for name, r in summary.get("readings", {}).items():
+        lines.append(f"- **{name}**: {r['summary']}")
+    lines += [
+        "",
+        "| reading | figure | variant | seeds | reached | median episodes | IQR episodes "
+        "| median steps | last success | last path ratio | paper |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for e in summary["experiments"]:
+    for e in exps:
         iqr = f"{_fmt(e['q1_episodes'])} to {_fmt(e['q3_episodes'])}"
         lines.append(
-            f"| {e['figure']} | {e['variant']} | {e['map']} | {e['seeds']} | "
+            f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | {e['seeds']} | "
             f"{e['reached_fraction']:.2f} | {_fmt(e['median_episodes'])} | {iqr} | "
             f"{_fmt(e['median_steps'])} | {_fmt2(e['last_success_rate'])} | "
             f"{_fmt2(e['last_path_ratio'])} | {e['paper']} |"
         )
-    before = [e for e in summary["experiments"] if e.get("untrained")]
+    before = [e for e in exps if e.get("untrained")]
     if before:
         lines += [
             "",
             "Before training (the untrained learner, medians over seeds):",
             "",
-            "| figure | variant | success | median path ratio | p90 path ratio | meets the "
-            "criterion | runs met before learning |",
-            "|---|---|---|---|---|---|---|",
+            "| reading | figure | variant | success | median path ratio | p90 path ratio | meets "
+            "the criterion | runs met before learning |",
+            "|---|---|---|---|---|---|---|---|",
         ]
         for e in before:
             u = e["untrained"]
             lines.append(
-                f"| {e['figure']} | {e['variant']} | {_fmt2(u['success_rate'])} | "
-                f"{_fmt2(u['path_ratio_median'])} | {_fmt2(u['path_ratio_p90'])} | "
-                f"{'yes' if u['met'] else 'no'} | {e['met_before_learning']} of {e['seeds']} |"
+                f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | "
+                f"{_fmt2(u['success_rate'])} | {_inf(u['path_ratio_median'])} | "
+                f"{_inf(u['path_ratio_p90'])} | {'yes' if u['met'] else 'no'} | "
+                f"{e['met_before_learning']} of {e['seeds']} |"
+            )
+    final = [e for e in exps if e.get("final")]
+    if final:
+        lines += [
+            "",
+            "Where the runs stopped (a full greedy evaluation from every start at the criterion "
+            "or after the last episode, medians over seeds; path ratios with failures as inf):",
+            "",
+            "| reading | figure | variant | success | median path ratio | p90 path ratio | contacts "
+            "per rollout | median least clearance (m) |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for e in final:
+            f = e["final"]
+            lines.append(
+                f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | "
+                f"{_fmt2(f['success_rate'])} | {_inf(f['path_ratio_median'])} | "
+                f"{_inf(f['path_ratio_p90'])} | {_fmt2(f['contacts_per_rollout'])} | "
+                f"{_fmt3(f['clearance_median'])} |"
+            )
+    if summary.get("planners"):
+        lines += [
+            "",
+            "Planners that know the map, from the same starts with the same robot:",
+            "",
+            "| map | planner | success | median path ratio | p90 path ratio | contacts per rollout "
+            "| median least clearance (m) |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for p in summary["planners"]:
+            lines.append(
+                f"| {p['map']} | {p['planner']} | {_fmt2(p['success_rate'])} | "
+                f"{_inf(p['path_ratio_median'])} | {_inf(p['path_ratio_p90'])} | "
+                f"{_fmt2(p['contacts_per_rollout'])} | {_fmt3(p['clearance_median'])} |"
             )
     lines += [
         "",
@@ -339,12 +511,31 @@ def summary_markdown(summary: dict, command: str) -> str:
         "(at the criterion, or after the last episode). An evaluation that stopped early, once the "
         "criterion could no longer be met, gives the success rate of the rollouts it ran.",
         "",
-        "Claims of the paper:",
+        "## Claims of the paper",
         "",
     ]
-    for name in dict.fromkeys(e["figure"] for e in summary["experiments"]):
-        lines.append(f"- **{name}**: {FIGURES[name].claim}.")
-    return "\n".join(lines) + "\n"
+    for claim in summary.get("claims", []):
+        lines += [
+            f"### {claim['claim']}: {claim['verdict']}",
+            "",
+            f"The paper: {claim['text']}. The rule: {claim['rule']}.",
+            "",
+            "| reading | holds | the figures |",
+            "|---|---|---|",
+        ]
+        for reading, j in claim["readings"].items():
+            holds = {True: "yes", False: "no", None: "n/a"}[j["holds"]]
+            lines.append(f"| {reading} | {holds} | {j['evidence']} |")
+        lines.append("")
+    return "\n".join(lines).rstrip("\n") + "\n"
+
+
+def _inf(v: float | None) -> str:
+    return "inf" if v is None else f"{v:.2f}"
+
+
+def _fmt3(v: float | None) -> str:
+    return "n/a" if v is None else f"{v:.3f}"
 
 
 def reproduce(
@@ -352,6 +543,7 @@ def reproduce(
     out: str | Path,
     *,
     seeds: int = 20,
+    reading: str = DEFAULT,
     n_jobs: int | None = None,
     backend: str = "local",
     address: str | None = None,
@@ -359,11 +551,13 @@ def reproduce(
     progress_bar: bool = True,
     command: str = "rbfnav reproduce",
 ) -> dict:
-    """Run the figures' experiments and write the summaries and pictures into ``out``."""
+    """Run the figures' experiments under one reading (or ``all``) and write the summaries,
+    the claims' verdicts and the pictures into ``out``."""
     from .. import plotting
 
-    criterion = criterion or Criterion()
+    criterion = criterion or CRITERIA["v2"]
     names = figure_names(which)
+    readings = reading_list(reading)
     if seeds < 1:
         raise ConfigError(f"must be >= 1, got {seeds}", field="--seeds")
     out = Path(out)
@@ -371,11 +565,17 @@ def reproduce(
         raise ConfigError("exists and is not a folder", source=str(out))
     t0 = time.perf_counter()
     crit = criterion.to_dict()
+    illustrated = min(criterion.max_episodes, 300)
     items: list[tuple[str, dict]] = [
-        ("illustrate", {"figure": n, "episodes": min(criterion.max_episodes, 300)}) for n in names
+        ("illustrate", {"figure": n, "episodes": illustrated, "reading": r.name})
+        for r in readings
+        for n in names
     ]
+    safe_maps = dict.fromkeys(FIGURES[f].map for f, _ in SAFE_RUNS if f in names)
+    items += [("planners", {"map": m, "criterion": crit}) for m in safe_maps]
     items += [
-        ("run", {"figure": n, "variant": v, "seed": s, "criterion": crit})
+        ("run", {"figure": n, "variant": v, "seed": s, "criterion": crit, "reading": r.name})
+        for r in readings
         for n in names
         for v in FIGURES[n].variants
         for s in range(seeds)
@@ -394,31 +594,39 @@ def reproduce(
     by_item = [None] * len(items)
     for k, r in zip(order, results, strict=True):
         by_item[k] = r
-    pictures = [r for (kind, _), r in zip(items, by_item, strict=True) if kind == "illustrate"]
-    runs = [r for (kind, _), r in zip(items, by_item, strict=True) if kind == "run"]
-    summary = summarise_runs(runs, criterion, seeds)
+    done = list(zip(items, by_item, strict=True))
+    pictures = [r for (kind, _), r in done if kind == "illustrate"]
+    planners = [r for (kind, _), r in done if kind == "planners"]
+    runs = [r for (kind, _), r in done if kind == "run"]
+    summary = summarise_runs(runs, criterion, seeds, readings, planners)
     summary["seconds"] = time.perf_counter() - t0
-    keys = ("figure", "variant", "seed", "episodes", "steps", "seconds", "curve")
+    keys = ("reading", "figure", "variant", "seed", "episodes", "steps", "seconds", "curve")
     summary["runs"] = [{k: r[k] for k in keys} for r in runs]
 
     out.mkdir(parents=True, exist_ok=True)
+    suffix = {r.name: "" if len(readings) == 1 else f"-{r.name}" for r in readings}
     for pic in pictures:
         fig = FIGURES[pic["figure"]]
         world = load_map(fig.map)
+        config = load_reading(pic["reading"]).config()
         models = []
         for data in pic["panels"]:
             model = None
             if "weights" in data:
-                prbf = PRBF.for_world(world, Config(), np.random.default_rng(0))
+                prbf = PRBF.for_world(world, config, np.random.default_rng(0))
                 prbf.weights[:] = data["weights"]
-                model = Model(world, Config(), prbf)
+                model = Model(world, config, prbf)
             models.append(model)
         picture = plotting.reproduction_figure(fig.scene, pic["panels"], world, models)
-        plotting.save_figure(picture, out / f"{pic['figure']}.png")
-    curves = {(r["figure"], r["variant"]): [] for r in runs}
-    for r in runs:
-        curves[(r["figure"], r["variant"])].append(r["curve"])
-    plotting.save_figure(plotting.learning_curves(curves, criterion), out / "learning_curve.png")
+        name = f"{pic['figure']}{suffix[pic['reading']]}.png"
+        plotting.save_figure(picture, out / name)
+    for r in readings:
+        curves: dict[tuple[str, str], list] = {}
+        for run in runs:
+            if run["reading"] == r.name:
+                curves.setdefault((run["figure"], run["variant"]), []).append(run["curve"])
+        picture = plotting.learning_curves(curves, criterion)
+        plotting.save_figure(picture, out / f"learning_curve{suffix[r.name]}.png")
     atomic_write(out / "summary.json", lambda f: f.write(json.dumps(summary, indent=1).encode()))
     atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
     return summary
@@ -427,5 +635,7 @@ def reproduce(
 def _expected_cost(item: tuple[str, dict]) -> float:
     """A rough guess of a job's length, to start the longest first."""
     kind, job = item
-    heavy = {"fig6": 4.0, "fig4": 3.0, "fig5": 2.0, "fig3": 1.0}[job["figure"]]
+    if kind == "planners":
+        return 0.5
+    heavy = {"fig6": 4.0, "fig6-traps": 4.0, "fig4": 3.0, "fig5": 2.0, "fig3": 1.0}[job["figure"]]
     return heavy * (0.5 if kind == "run" and job["variant"] == "gradual" else 1.0)

@@ -1,0 +1,240 @@
+"""The paper's claims, each with the rule that decides whether a reproduction supports it.
+
+The rules were written down before the runs they judge (docs/reproduction.md
+quotes them) and are the same for every reading. A rule reads one reading's
+experiments (``summary.json``'s, keyed by (figure, variant)) and the map
+planners' evaluations, and gives a :class:`Judgement`: whether the claim
+holds (None when the runs it needs are missing), and the figures behind it.
+A claim's verdict over several readings is "reproduced" (it holds under
+every reading of the paper), "reproduced under readings ..." or "not
+reproduced under any reading"; the ``defaults`` reading, the library's own
+defaults, is reported but not counted, as it is not a reading of the paper.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+Experiments = dict[tuple[str, str], dict[str, Any]]
+"""One reading's experiments by (figure, variant)."""
+Planners = dict[tuple[str, str], dict[str, Any]]
+"""The map planners' full evaluations by (map, planner), as :meth:`Evaluation.summary` gives."""
+
+#: Readings reported but not counted in verdicts (not readings of the paper).
+NOT_A_READING = ("defaults",)
+
+
+class Judgement(NamedTuple):
+    """Whether a claim holds under one reading, and why."""
+
+    holds: bool | None
+    """None: the experiments the rule needs were not run."""
+    evidence: str
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of the paper and its rule."""
+
+    name: str
+    text: str
+    """The paper's words."""
+    rule: str
+    """The rule, in words (as docs/reproduction.md quotes it)."""
+    judge: Callable[[Experiments, Planners], Judgement]
+
+
+def _episodes(e: dict) -> float:
+    """Median episodes to the criterion; a median among unreached runs counts as +inf."""
+    m = e["median_episodes"]
+    return float("inf") if m is None else float(m)
+
+
+def _final(e: dict, key: str) -> float | None:
+    return (e.get("final") or {}).get(key)
+
+
+def _fmt_ep(e: dict) -> str:
+    m = e["median_episodes"]
+    med = "not reached" if m is None else f"{m:g}"
+    return f"median {med} episodes, reached by {e['reached_fraction']:.2f} of seeds"
+
+
+def _need(exps: Experiments, *keys: tuple[str, str]) -> list[dict] | None:
+    found = [exps.get(k) for k in keys]
+    return None if any(f is None for f in found) else found  # type: ignore[return-value]
+
+
+def _missing(*keys: tuple[str, str]) -> Judgement:
+    return Judgement(None, "not run: " + ", ".join("/".join(k) for k in keys))
+
+
+def _fig3(exps: Experiments, _planners: Planners) -> Judgement:
+    keys = (("fig3", "basic"), ("fig3", "negative"))
+    found = _need(exps, *keys)
+    if found is None:
+        return _missing(*keys)
+    basic, negative = found
+    if negative["met_before_learning"] or basic["met_before_learning"]:
+        return Judgement(None, "met before learning: nothing was learned")
+    holds = negative["reached_fraction"] >= 0.5 and _episodes(basic) >= 5.0 * _episodes(negative)
+    ratio = ""
+    if math.isfinite(_episodes(negative)):
+        ratio = f"; basic / negative = {_episodes(basic) / max(_episodes(negative), 1.0):.3g}"
+    return Judgement(holds, f"negative {_fmt_ep(negative)}; basic {_fmt_ep(basic)}{ratio}")
+
+
+def _fig4(exps: Experiments, _planners: Planners) -> Judgement:
+    keys = (("fig4", "basic"), ("fig4", "negative"), ("fig4", "negative+stuck"))
+    found = _need(exps, *keys)
+    if found is None:
+        return _missing(*keys)
+    rates = [_final(e, "success_rate") for e in found]
+    if any(r is None for r in rates):
+        return Judgement(None, "no final evaluation")
+    basic, negative, stuck = rates
+    holds = negative <= basic - 0.1 and stuck <= basic - 0.1
+    return Judgement(
+        holds,
+        f"final success: basic {basic:.2f}, negative {negative:.2f}, negative+stuck {stuck:.2f}",
+    )
+
+
+def _fig5(exps: Experiments, _planners: Planners) -> Judgement:
+    keys = (("fig5", "bypass-random"), ("fig5", "bypass-fixed"))
+    found = _need(exps, *keys)
+    if found is None:
+        return _missing(*keys)
+    ok = [e["reached_fraction"] >= 0.5 and _episodes(e) <= 100 for e in found]
+    return Judgement(
+        any(ok), f"bypass-random {_fmt_ep(found[0])}; bypass-fixed {_fmt_ep(found[1])}"
+    )
+
+
+def _gradual(figure: str) -> Callable[[Experiments, Planners], Judgement]:
+    def judge(exps: Experiments, _planners: Planners) -> Judgement:
+        keys = ((figure, "basic"), (figure, "gradual"))
+        found = _need(exps, *keys)
+        if found is None:
+            return _missing(*keys)
+        basic, gradual = found
+        holds = gradual["reached_fraction"] >= 0.5 and basic["reached_fraction"] <= 0.1
+        return Judgement(holds, f"gradual {_fmt_ep(gradual)}; basic {_fmt_ep(basic)}")
+
+    return judge
+
+
+#: The learners whose trajectories the conclusion describes (Figs. 5 and 6).
+SAFE_RUNS = (("fig5", "bypass-random"), ("fig6", "gradual"), ("fig6-traps", "gradual"))
+
+
+def _safe(exps: Experiments, planners: Planners) -> Judgement:
+    parts, verdicts = [], []
+    for key in SAFE_RUNS:
+        e = exps.get(key)
+        if e is None or not e.get("final"):
+            continue
+        pf = planners.get((e["map"], "PotentialField"))
+        if pf is None:
+            continue
+        contacts = _final(e, "contacts_per_rollout")
+        clear = _final(e, "clearance_median")
+        ok = contacts <= 0.5 and clear >= 0.75 * pf["clearance_median"]
+        verdicts.append(ok)
+        parts.append(
+            f"{'/'.join(key)}: contacts {contacts:.2f} per rollout, median least clearance "
+            f"{clear:.3f} m (PotentialField {pf['clearance_median']:.3f} m)"
+        )
+    if not verdicts:
+        return _missing(*SAFE_RUNS)
+    return Judgement(all(verdicts), "; ".join(parts))
+
+
+CLAIMS: tuple[Claim, ...] = (
+    Claim(
+        "fig3",
+        "negative reinforcement learns in about 50 episodes; without it about 500 (10 times longer)",
+        "negative reaches the criterion in at least half of the seeds, and the median episodes of "
+        "basic (unreached = infinite) are at least 5 times negative's",
+        _fig3,
+    ),
+    Claim(
+        "fig4",
+        "in bounded rooms negative reinforcement creates local maxima that trap the robot; the "
+        "stuck check helps only for a moment",
+        "the final greedy success rate (median over seeds) of negative and of negative+stuck are "
+        "both at least 0.10 below basic's",
+        _fig4,
+    ),
+    Claim(
+        "fig5",
+        "heuristic bypass learns in about 40 episodes",
+        "bypass-random or bypass-fixed reaches the criterion in at least half of the seeds with a "
+        "median of at most 100 episodes",
+        _fig5,
+    ),
+    Claim(
+        "fig6",
+        "gradual learning learns a complicated environment in about 500 episodes; without it "
+        "learning fails completely (paper-fig6)",
+        "gradual reaches the criterion in at least half of the seeds (within the episode budget) "
+        "and basic in at most a tenth",
+        _gradual("fig6"),
+    ),
+    Claim(
+        "fig6-traps",
+        "the same, on the second complicated environment (paper-fig6-traps)",
+        "as fig6",
+        _gradual("fig6-traps"),
+    ),
+    Claim(
+        "safe",
+        "learned trajectories are very safe and smooth, at a large distance from obstacles, with "
+        "shapes similar to a potential field's",
+        "for each of fig5/bypass-random, fig6/gradual and fig6-traps/gradual run: at most 0.5 "
+        "contacts (reflexes or bypasses) per greedy rollout, and a median least clearance at "
+        "least 0.75 of PotentialField's from the same starts",
+        _safe,
+    ),
+)
+
+
+def verdict(holds: dict[str, bool | None]) -> str:
+    """A claim's verdict from whether it holds under each reading (``defaults`` not counted)."""
+    counted = {r: h for r, h in holds.items() if r not in NOT_A_READING and h is not None}
+    if not counted:
+        return "not judged"
+    yes = [r for r, h in counted.items() if h]
+    if len(yes) == len(counted):
+        return "reproduced" if len(counted) > 1 else f"reproduced under reading {yes[0]}"
+    if yes:
+        return "reproduced under readings " + ", ".join(yes)
+    return "not reproduced under any reading" if len(counted) > 1 else "not reproduced"
+
+
+def judge_claims(
+    experiments: list[dict], planners: Planners, readings: list[str]
+) -> list[dict[str, Any]]:
+    """Every claim judged under every reading, with its verdict, as plain data."""
+    out = []
+    for claim in CLAIMS:
+        per: dict[str, dict[str, Any]] = {}
+        for reading in readings:
+            exps = {(e["figure"], e["variant"]): e for e in experiments if e["reading"] == reading}
+            j = claim.judge(exps, planners)
+            per[reading] = {"holds": j.holds, "evidence": j.evidence}
+        if all(p["holds"] is None and p["evidence"].startswith("not run") for p in per.values()):
+            continue
+        out.append(
+            {
+                "claim": claim.name,
+                "text": claim.text,
+                "rule": claim.rule,
+                "readings": per,
+                "verdict": verdict({r: p["holds"] for r, p in per.items()}),
+            }
+        )
+    return out

@@ -1,0 +1,28 @@
+# The reading of the paper we argue is the most faithful: docs/algorithm.md, "The paper reading",
+# gives the sentence of the paper behind each line. Committed before any run of the claims on it.
+summary: the most faithful reading (argued in docs/algorithm.md)
+choice: none (the reference the other readings change one choice of)
+config:
+  # Initial V: "a good solution is to cause that function maximum is in the target point", at a
+  # scale where the paper's negative reinforcement of 0.0001 can make V near obstacles "smaller":
+  # the obstacle-free world's values times 0.001, the target neuron held at r = 10.
+  init: target
+  init_scale: 0.001
+  # Width: equation (6) changes "the weight y_p of the RBF neuron ... instead of the exact V(x)
+  # value", an approximation that holds where that neuron dominates V near its centre, i.e. a width
+  # of half the spacing (the neuron's share of V at its centre is 0.62 here, 0.16 at sigma = spacing).
+  grid_spacing: 0.5
+  sigma: 0.25
+  # The greedy search tests V "in a radius defining possible robot positions": every point of the
+  # circle (Fig. 2); the sensors only look "on its movement way".
+  candidate_filter: "off"
+  # Equation (6) backs x_{t-1} up from x_t with one gamma: learning stops during a reflex or bypass.
+  discount: interval
+  # "the RBF neuron which is closest to real state x_{t-1}": the target neuron is a neuron of the
+  # network, so it is updated when as close as a grid neuron (the target on a grid node).
+  nearest_tie: target
+  # Bypass duration, which the paper leaves to the supervisor: 200 steps (4 m) when fixed, 50 to
+  # 400 steps (1 to 8 m) when random.
+  bypass_steps: 200
+  bypass_min_steps: 50
+  bypass_max_steps: 400
