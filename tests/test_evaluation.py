@@ -172,3 +172,43 @@ def test_the_traps_map_is_as_near_by_path_as_by_straight_line():
             [geo(x, y) / (math.hypot(x - tx, y - ty) - world.target_radius) for x, y in starts]
         )
     assert ratios["paper-fig6-traps"] < 1.15 < 2.0 < ratios["paper-fig6"]
+
+
+def test_a_cut_evaluation_decides_as_a_full_one():
+    """cut_ratio: a complete evaluation is the full one, rollout for rollout; an early-stopped one
+    marks its cut rollouts; and the criterion's verdict is the full evaluation's."""
+    from rbfnav.experiments.protocol import Criterion, check
+
+    crit = Criterion(eval_starts=30)
+    for name, config, episodes in (
+        ("paper-fig5", Config(bypass="random"), 30),
+        ("paper-fig3", Config(), 0),
+        ("paper-fig3", Config().replace(candidate_filter="ring"), 20),
+    ):
+        world = load_map(name)
+        learner = TDLearner(world, config, seed=1)
+        learner.learn(episodes)
+        starts = eval_starts(world, config, crit.eval_starts, 0, "blocked")
+        kw = dict(starts=starts, keep_paths=False, optimum="body")
+        full = evaluate(world, learner.prbf, config, **kw)
+        whole = evaluate(world, learner.prbf, config, **kw, cut_ratio=1.5, max_slow=(1.5, 1000))
+        assert whole.records() == full.records() and whole.complete
+        short = evaluate(world, learner.prbf, config, **kw, cut_ratio=1.5, max_slow=(1.5, 3))
+        assert not any(r.cut for r in full.rollouts)
+        if not short.complete:
+            assert all(not r.success for r in short.rollouts if r.cut)
+            assert all(r.cut or r in full.rollouts for r in short.rollouts)
+        assert check(learner, crit, starts).met == crit.judge(full).met
+
+
+def test_an_episode_stops_once_its_path_is_longer_than_max_length():
+    from rbfnav.sim import Simulation
+
+    world = load_map("paper-fig3")
+    sim = Simulation(world, Config(), TDLearner(world, Config(), seed=0).prbf)
+    rng = np.random.default_rng(0)
+    run = sim.episode((1.0, 5.0), 0.0, rng, learn=False, max_length=1.0)
+    assert not run.success and 1.0 < run.path_length <= 1.0 + Config().speed
+    assert run.steps == len(run.path) - 1
+    again = sim.episode((1.0, 5.0), 0.0, np.random.default_rng(0), learn=False)
+    np.testing.assert_array_equal(again.path[: run.steps + 1], run.path)

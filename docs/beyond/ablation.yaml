@@ -3,7 +3,9 @@
 #   rbfnav ablate docs/beyond/ablation.yaml --out docs/beyond/ablation
 maps: [paper-fig3, paper-fig4, paper-fig5, paper-fig6]
 seeds: 20
-criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
+# criterion v2 (blocked starts, the body's optimum, failures as inf, p90 <= 1.5, an evaluation before
+# training) with stricter success and median thresholds
+criterion: {name: v2, success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
 variants:
   paper-basic: {}
   +ring: &ring {candidate_filter: ring}

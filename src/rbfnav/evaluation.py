@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -43,6 +43,9 @@ class Rollout:
     """Smallest distance from the robot's centre to an obstacle surface along the path."""
     contacts: int = 0
     """Obstacles sensed on the way: reflexes plus bypasses started."""
+    cut: bool = False
+    """Stopped, unsuccessful, once its path passed ``cut_ratio`` times its geodesic (only in an
+    evaluation that stopped early, see :func:`evaluate`)."""
 
 
 #: The sets of evaluation starts (see :func:`eval_starts`).
@@ -280,6 +283,7 @@ def evaluate(
     clearance: bool = True,
     start_set: str = "uniform",
     optimum: str = "point",
+    cut_ratio: float | None = None,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
@@ -292,6 +296,14 @@ def evaluate(
     chooses the seeded starts (:func:`eval_starts`); ``optimum='body'``
     measures the path ratio against the geodesic of the robot's body
     (obstacles grown by its radius) instead of a point's.
+
+    ``cut_ratio`` (with ``max_slow``, for a criterion whose quantiles count a
+    failure as +inf) stops a rollout once its path is longer than ``cut_ratio``
+    times its geodesic: it is then above ``max_slow``'s ratio whether it would
+    succeed or fail, and failures count towards ``max_slow``'s n too. A cut
+    rollout is run again in full only if the evaluation is still undecided
+    when every start has run, so a complete evaluation is the same as without
+    ``cut_ratio``, and an incomplete one lacks the cut rollouts.
     """
     if optimum not in GEODESICS:
         raise ConfigError(
@@ -301,27 +313,56 @@ def evaluate(
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
     sim = Simulation(world, config, prbf)
-    rollouts, paths = [], []
+    n = len(starts)
+    slots: list[tuple[Rollout, np.ndarray | None] | None] = [None] * n
+    cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
     failures = slow = 0
-    for k, start in enumerate(
-        tqdm(starts, desc="evaluating", unit="start", disable=not progress_bar)
-    ):
+
+    cuts: dict[int, Rollout] = {}
+
+    def partial() -> Evaluation:
+        """The rollouts that ran, in order, a cut one as unsuccessful (``cut``)."""
+        done = [s if s is not None else (cuts.get(k), None) for k, s in enumerate(slots)]
+        return Evaluation(
+            [r for r, _ in done if r is not None], [p for _, p in done if p is not None], False
+        )
+
+    def run_one(k: int, max_length: float) -> bool:
+        """Rollout k; False when it was cut (its path passed ``max_length``)."""
+        nonlocal failures, slow
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
-        run = sim.episode(start, heading, rng, learn=False)
-        success, path = run.success, run.path
-        rollout = _rollout(world, geo, start, run, path, clearance)
-        ratio = rollout.path_ratio
-        rollouts.append(rollout)
-        if keep_paths:
-            paths.append(path.copy())
-        failures += not success
-        slow += bool(max_slow is not None and success and ratio > max_slow[0])
-        hopeless = (max_failures is not None and failures > max_failures) or (
-            max_slow is not None and slow > max_slow[1]
+        run = sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
+        rollout = _rollout(world, geo, starts[k], run, run.path, clearance)
+        if not run.success and run.path_length > max_length:
+            cuts[k] = replace(rollout, cut=True)
+            return False
+        slots[k] = (rollout, run.path.copy() if keep_paths else None)
+        failures += not rollout.success
+        slow += bool(max_slow is not None and rollout.success and rollout.path_ratio > max_slow[0])
+        return True
+
+    def hopeless() -> bool:
+        over = slow + (failures + len(cut) if cut_ratio is not None else 0)
+        return (max_failures is not None and failures > max_failures) or (
+            max_slow is not None and over > max_slow[1]
         )
-        if hopeless and k + 1 < len(starts):
-            return Evaluation(rollouts, paths, complete=False)
+
+    for k in tqdm(range(n), desc="evaluating", unit="start", disable=not progress_bar):
+        g = geo(*starts[k])
+        cap = cut_ratio * g if cut_ratio is not None and g > 0 else math.inf
+        if not run_one(k, cap):
+            cut.append(k)
+        if hopeless() and k + 1 < n:
+            return partial()
+    # the decision needs the cut rollouts' outcomes: run them again in full (the same seeds give
+    # the same rollouts, whose first part was cut)
+    while cut:
+        run_one(cut.pop(0), math.inf)
+        if hopeless() and cut:
+            return partial()
+    rollouts = [s[0] for s in slots]  # type: ignore[index]
+    paths = [s[1] for s in slots if s[1] is not None]  # type: ignore[index]
     return Evaluation(rollouts, paths)
 
 

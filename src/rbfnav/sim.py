@@ -148,9 +148,19 @@ class Simulation:
 
     # --- whole episodes -------------------------------------------------------------
     def episode(
-        self, start: tuple[float, float], heading: float, rng: np.random.Generator, *, learn: bool
+        self,
+        start: tuple[float, float],
+        heading: float,
+        rng: np.random.Generator,
+        *,
+        learn: bool,
+        max_length: float = math.inf,
     ) -> EpisodeResult:
-        """One episode from ``start`` with initial ``heading``; the weights learn when ``learn``."""
+        """One episode from ``start`` with initial ``heading``; the weights learn when ``learn``.
+
+        The episode ends unsuccessful at the step cap, or once its path is longer than
+        ``max_length`` metres (an evaluation that only needs to know a path is too long).
+        """
         self._need_value("episode")
         steps, length, success = run_episode(
             float(start[0]),
@@ -161,6 +171,7 @@ class Simulation:
             rng,
             self.path,
             self.counters,
+            float(max_length),
         )
         n = self.counters
         return EpisodeResult(

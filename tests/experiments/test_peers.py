@@ -14,7 +14,7 @@ import rbfnav
 from rbfnav import Config, TDLearner, load_map
 from rbfnav.experiments import peers
 from rbfnav.experiments.peers_plot import plot_success
-from rbfnav.experiments.protocol import Criterion
+from rbfnav.experiments.protocol import Criterion, criterion_from
 
 matplotlib.use("Agg")
 
@@ -91,15 +91,28 @@ def test_our_learner_counts_learning_steps(name, budget):
 
 
 def test_untrained_is_the_initial_policy_on_every_start(fig3):
-    crit = Criterion(eval_starts=8)
-    run = peers.Untrained("untrained").run(fig3, 0, peers.PeerSettings(criterion=crit))
-    ev = rbfnav.evaluate(fig3, TDLearner(fig3, Config(), seed=0).prbf, Config(), n_starts=8)
-    assert run.success_rate == ev.success_rate and run.complete and run.steps == 0
-    assert run.reached == (ev.success_rate >= 0.95 and ev.path_ratio_median <= 1.25)
+    for crit in (Criterion(eval_starts=8), criterion_from({"name": "v1", "eval_starts": 8})):
+        run = peers.Untrained("untrained").run(fig3, 0, peers.PeerSettings(criterion=crit))
+        ev = rbfnav.evaluate(
+            fig3,
+            TDLearner(fig3, Config(), seed=0).prbf,
+            Config(),
+            n_starts=8,
+            start_set=crit.starts,
+            optimum=crit.optimum,
+        )
+        assert run.success_rate == ev.success_rate and run.complete and run.steps == 0
+        assert run.reached == crit.judge(ev).met
+    # under v1 the untrained learner meets the criterion on these 8 uniform starts, under v2 not
+    assert [
+        peers.Untrained("u").run(fig3, 0, peers.PeerSettings(criterion=c)).reached
+        for c in (criterion_from({"name": "v1", "eval_starts": 8}), Criterion(eval_starts=8))
+    ] == [True, False]
 
 
 def test_evaluator_early_stop_does_not_depend_on_the_chunk(fig3):
-    crit = Criterion(eval_starts=12, path_ratio_median=1.0)  # every rollout is "slow"
+    # every rollout is "slow" under v1's median rule
+    crit = criterion_from({"name": "v1", "eval_starts": 12, "path_ratio_median": 1.0})
     policy = peers.planner_policy(fig3, "GeodesicDescent")
     results = []
     for chunk in (1, 5, 12):

@@ -27,8 +27,8 @@ CONTACT_GAP = 1e-9
 
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
-S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED = 8, 9, 10, 11, 12, 13
-STATE_SIZE = 14
+S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED, S_MAX_LENGTH = 8, 9, 10, 11, 12, 13, 14
+STATE_SIZE = 15
 # What stopped :func:`advance`.
 DUE, REACHED, CAPPED = 0, 1, 2
 
@@ -46,13 +46,15 @@ def new_state(x, y, psi, prm):
     st[S_PREV_K] = -1.0
     st[S_REF_X] = x
     st[S_REF_Y] = y
+    st[S_MAX_LENGTH] = np.inf
     return st
 
 
 @jit
 def advance(st, counters, kit, learn, rng, path, stop_when_due):
-    """Run simulation steps from state ``st`` until the target, the step cap or, with
-    ``stop_when_due``, the moment the next learning step is due; returns REACHED, CAPPED or DUE.
+    """Run simulation steps from state ``st`` until the target, the step cap (or the state's
+    length cap, ``S_MAX_LENGTH``) or, with ``stop_when_due``, the moment the next learning step
+    is due; returns REACHED, CAPPED or DUE.
 
     ``path`` receives the position after every simulation step (row = step
     count). ``st`` and ``counters`` ([learning steps, reflexes, bypasses,
@@ -75,11 +77,12 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     length = st[S_LENGTH]
     step = int(st[S_STEPS])
     elapsed = int(st[S_ELAPSED])  # simulation steps since the last learning step
+    max_length = st[S_MAX_LENGTH]
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
     tr2 = prm.target_radius * prm.target_radius
     outcome = CAPPED
-    while step < prm.max_steps:
+    while step < prm.max_steps and length <= max_length:
         if mode == NORMAL and since >= prm.learning_interval:
             if stop_when_due:
                 outcome = DUE
@@ -154,8 +157,11 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
 
 
 @jit
-def run_episode(x, y, psi, kit, learn, rng, path, counters):
+def run_episode(x, y, psi, kit, learn, rng, path, counters, max_length):
     """One episode from (x, y) with heading psi; returns (steps, path length, success).
+
+    The episode also ends, unsuccessful, once its path is longer than ``max_length`` metres
+    (``inf``: only the step cap).
 
     ``kit.weights`` change in place when ``learn``. ``path`` (``max_steps +
     1`` rows) receives the start in row 0 and the position after every
@@ -164,6 +170,7 @@ def run_episode(x, y, psi, kit, learn, rng, path, counters):
     """
     counters[:] = 0
     st = new_state(x, y, psi, kit.prm)
+    st[S_MAX_LENGTH] = max_length
     path[0, 0] = x
     path[0, 1] = y
     outcome = advance(st, counters, kit, learn, rng, path, False)

@@ -3,7 +3,7 @@
     maps: [paper-fig3, paper-fig4, path/to/map.yaml]   # built-in names or paths (relative to the spec)
     seeds: 20                                           # a count (0..19) or a list
     base: fast                                          # optional: a preset the variants start from
-    criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
+    criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}  # over v2
     variants:                                           # name -> parameters over the base
       fast: {}
       no-dyna: {dyna: "off"}
@@ -46,6 +46,8 @@ COLUMNS = (
     "learning_steps",
     "success_rate",
     "path_ratio_median",
+    "path_ratio_p90",
+    "contacts_per_rollout",
     "min_clearance",
     "path_clearance",
     "train_seconds",
@@ -123,6 +125,8 @@ def _run_job(job: dict) -> dict:
         "learning_steps": r.learning_steps,
         "success_rate": ev["success_rate"],
         "path_ratio_median": ev["path_ratio_median"],
+        "path_ratio_p90": ev["path_ratio_p90"],
+        "contacts_per_rollout": ev["contacts_per_rollout"],
         "min_clearance": None if clearance is None else clearance - config.robot_radius,
         "path_clearance": min(away) - config.robot_radius if away else None,
         "train_seconds": r.seconds,
@@ -171,12 +175,21 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
                 "success_rate_median": finite_median([r["success_rate"] for r in rs]),
                 "success_rate_min": min(r["success_rate"] for r in rs),
                 "path_ratio_median": finite_median([r["path_ratio_median"] for r in rs]),
+                "path_ratio_p90": _median_inf([r.get("path_ratio_p90") for r in rs]),
+                "contacts_per_rollout": finite_median([r.get("contacts_per_rollout") for r in rs]),
+                "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
                 "min_clearance": min(clear) if clear else None,
                 "path_clearance": min(away) if away else None,
                 "seconds_median": finite_median([r["train_seconds"] for r in rs]),
             }
         )
     return out
+
+
+def _median_inf(values: list[float | None]) -> float | None:
+    """Median of values where None is +inf (a failed rollout's ratio); None when it is infinite."""
+    m = float(np.median([np.inf if v is None else v for v in values])) if values else np.inf
+    return m if np.isfinite(m) else None
 
 
 def _f(v: Any, digits: int = 2) -> str:
@@ -187,30 +200,45 @@ def _f(v: Any, digits: int = 2) -> str:
     return f"{v:.{digits}f}"
 
 
+def _inf(v: float | None) -> str:
+    return "inf" if v is None else f"{v:.3f}"
+
+
 def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> str:
     """The ablation table: one row per (map, variant)."""
+    crit = criterion
+    p90 = (
+        f", its 90th percentile <= {crit.path_ratio_p90}" if crit.path_ratio_p90 is not None else ""
+    )
     lines = [
-        f"Criterion: success rate >= {criterion.success_rate} and median path ratio <= "
-        f"{criterion.path_ratio_median} over {criterion.eval_starts} starts, evaluated every "
-        f"{criterion.eval_every} episodes, at most {criterion.max_episodes} episodes. "
-        "Success, path ratio and clearance: a full evaluation of the learner where it stopped "
-        "(medians over seeds). Clearance: the least body-to-obstacle distance over all runs and "
+        f"Criterion {crit.name}: success rate >= {crit.success_rate} and median path ratio <= "
+        f"{crit.path_ratio_median}{p90}"
+        + (" (failures as +inf)" if crit.failures_in_quantiles else " (over successes)")
+        + f" over {crit.eval_starts} seeded {crit.starts} starts (path ratios against the "
+        f"{crit.optimum}'s geodesic), evaluated every {crit.eval_every} episodes"
+        + (" and before training" if crit.untrained else "")
+        + f", at most {crit.max_episodes} episodes. "
+        "Success, path ratios, contacts and clearance: a full evaluation of the learner where it "
+        "stopped (medians over seeds; the path ratio median over successful rollouts, the p90 "
+        "with failures as inf; contacts: reflexes and bypasses per rollout). Clearance: the least body-to-obstacle distance over all runs and "
         f"rollouts, in metres, over whole paths and over the parts more than {AWAY_FROM_START} m "
         "from the start (a start may lie closer to an obstacle than the path then goes).",
         "",
         f"Command: `{command}`",
         "",
-        "| map | variant | reached | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | clearance (path / away from start) | seconds |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| map | variant | reached (met before learning) | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | p90 path ratio | contacts per rollout | clearance (path / away from start) | seconds |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cells:
         iqr = (
             f"{_f(c['episodes_median'], 0)} [{_f(c['episodes_q1'], 0)}, {_f(c['episodes_q3'], 0)}]"
         )
         lines.append(
-            f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} | {iqr} | "
+            f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} "
+            f"({c.get('met_before_learning', 0)}) | {iqr} | "
             f"{_f(c['learning_steps_median'], 0)} | {_f(c['success_rate_median'])} / "
             f"{_f(c['success_rate_min'])} | {_f(c['path_ratio_median'], 3)} | "
+            f"{_inf(c.get('path_ratio_p90'))} | {_f(c.get('contacts_per_rollout'))} | "
             f"{_f(c['min_clearance'], 3)} / {_f(c['path_clearance'], 3)} | "
             f"{_f(c['seconds_median'], 1)} |"
         )

@@ -42,7 +42,7 @@ from tqdm.auto import tqdm
 
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
-from ..evaluation import eval_starts, evaluate, geodesic
+from ..evaluation import Evaluation, Rollout, eval_starts, evaluate, geodesic
 from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
@@ -188,9 +188,11 @@ class EnvEvaluator:
         ]
         config = self.envs[0].unwrapped.config
         if starts is None:
-            starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
+            starts = eval_starts(
+                world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
+            )
         self.starts = starts
-        geo = geodesic(world)
+        geo = geodesic(world, config.robot_radius if criterion.optimum == "body" else 0.0)
         self.geodesics = [geo(*s) for s in self.starts]
 
     def rollouts(
@@ -201,6 +203,7 @@ class EnvEvaluator:
         n = len(self.starts)
         done: list[tuple[bool, float]] = []
         failures = slow = 0
+        slow_ratio, max_slow = c.early_stop
         for c0 in range(0, n, len(self.envs)):
             ks = list(range(c0, min(n, c0 + len(self.envs))))
             obs = np.stack(
@@ -230,8 +233,8 @@ class EnvEvaluator:
                 ratio = length / g if success and g > 0 else math.nan
                 done.append((success, ratio))
                 failures += not success
-                slow += bool(success and ratio > c.path_ratio_median)
-                hopeless = failures > c.max_failures or slow > c.max_slow
+                slow += bool(success and ratio > slow_ratio)
+                hopeless = failures > c.max_failures or slow > max_slow
                 if early_stop and hopeless and k + 1 < n:
                     return done, False
         return done, True
@@ -239,12 +242,15 @@ class EnvEvaluator:
     def __call__(
         self, policy: Policy, *, early_stop: bool = True
     ) -> tuple[bool, float, float | None, bool]:
-        """Evaluate ``policy``: (met, success rate, median path ratio, complete), as ``check`` gives."""
+        """Evaluate ``policy``: (met, success rate, median path ratio, complete), judged by the
+        criterion as ``check`` judges (the median as the criterion takes it; None when infinite)."""
         done, complete = self.rollouts(policy, early_stop=early_stop)
-        rate = float(np.mean([s for s, _ in done]))
-        ratios = [r for s, r in done if s]
-        ratio = float(np.median(ratios)) if ratios else None
-        return self.criterion.met(rate, ratio, complete), rate, ratio, complete
+        rollouts = [
+            Rollout(tuple(self.starts[k]), s, 0, math.nan, self.geodesics[k], r, math.nan)
+            for k, (s, r) in enumerate(done)
+        ]
+        check = self.criterion.judge(Evaluation(rollouts, [], complete))
+        return check.met, check.success_rate, check.path_ratio_median, complete
 
     def close(self) -> None:
         for env in self.envs:
@@ -393,7 +399,7 @@ class OurLearner:
         crit = settings.criterion
         config = self.full_config()
         learner = TDLearner(world, config, seed=seed)
-        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
+        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
         bar = _bar(
             settings,
@@ -505,7 +511,7 @@ class Untrained:
         crit = settings.criterion
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
-        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed)
+        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
         ev = evaluate(
             world,
             learner.prbf,
@@ -514,10 +520,9 @@ class Untrained:
             seed=crit.eval_seed,
             keep_paths=False,
             clearance=False,
+            optimum=crit.optimum,
         )
-        rate = ev.success_rate
-        ratio = ev.path_ratio_median if math.isfinite(ev.path_ratio_median) else None
-        met = crit.met(rate, ratio)
+        met, rate, ratio = crit.judge(ev)[:3]
         seconds = time.perf_counter() - t0
         return PeerRun(
             self.name,

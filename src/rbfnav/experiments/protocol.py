@@ -1,11 +1,17 @@
 """When has the robot "learned"? One exact criterion, and a run that measures when it is met.
 
-Every ``eval_every`` episodes, a greedy evaluation with learning off runs from
-``eval_starts`` seeded starts (the same starts every time, for every variant
-and seed). The episodes to criterion are the first count at which the
-success rate is at least ``success_rate`` and the median path ratio at most
-``path_ratio_median``. A run that never meets it within ``max_episodes``
-counts as not reached.
+Criterion v2, the project's criterion (the defaults of :class:`Criterion`): every
+``eval_every`` episodes, and once before training, a greedy evaluation with
+learning off runs from 100 seeded *blocked* starts, whose straight way to the
+target meets an obstacle (the same starts every time, for every variant and
+seed). A policy has learned when its success rate is at least 0.95, and its
+median path ratio at most 1.2 and its 90th percentile at most 1.5, a failed
+rollout counting as +inf, the path ratio measured against the geodesic of the
+robot's body. The episodes to criterion are the first count at which it is met;
+a run that meets it before training has "met before learning"; a run that
+never meets it within ``max_episodes`` counts as not reached. Criterion v1
+(uniform starts, the median over successful rollouts at most 1.25) stays in
+:data:`CRITERIA`, to make its tables again.
 """
 
 from __future__ import annotations
@@ -30,8 +36,8 @@ class Criterion:
 
     success_rate: float = 0.95
     """Least success rate of the greedy evaluation."""
-    path_ratio_median: float = 1.25
-    """Largest median path ratio (path length / geodesic optimum) over successful rollouts."""
+    path_ratio_median: float = 1.2
+    """Largest median path ratio (path length / geodesic optimum)."""
     eval_every: int = 10
     """Episodes between evaluations."""
     eval_starts: int = 100
@@ -40,18 +46,18 @@ class Criterion:
     """Episodes after which a run that has not met the criterion counts as not reached."""
     eval_seed: int = 0
     """Seed of the evaluation starts (the same for every variant and training seed)."""
-    name: str = "v1"
-    """Which criterion this is: 'v1' (uniform starts, median over successes) or 'v2'."""
-    starts: str = "uniform"
-    """The evaluation starts: 'uniform' free starts, or only 'blocked' ones (whose straight way
-    to the target meets an obstacle)."""
-    optimum: str = "point"
-    """The path ratio's geodesic: a 'point''s, or the robot's 'body' (obstacles grown by its radius)."""
-    path_ratio_p90: float | None = None
+    name: str = "v2"
+    """Which criterion this is: 'v2' (the project's) or 'v1' (uniform starts, median over successes)."""
+    starts: str = "blocked"
+    """The evaluation starts: only 'blocked' ones (whose straight way to the target meets an
+    obstacle), or 'uniform' free starts."""
+    optimum: str = "body"
+    """The path ratio's geodesic: the robot's 'body' (obstacles grown by its radius), or a 'point''s."""
+    path_ratio_p90: float | None = 1.5
     """Largest 90th-percentile path ratio (failures count as +inf); None: not judged."""
-    failures_in_quantiles: bool = False
+    failures_in_quantiles: bool = True
     """True: the median is over every rollout, a failure counting as +inf; False: over successes."""
-    untrained: bool = False
+    untrained: bool = True
     """Evaluate every run before training too; a run that meets the criterion then has "met
     before learning" (episodes to criterion 0), never "learned in N episodes"."""
 
@@ -98,6 +104,15 @@ class Criterion:
         return self.eval_starts // 2
 
     @property
+    def cut_ratio(self) -> float | None:
+        """A rollout longer than this times its geodesic cannot count towards the 90th
+        percentile, whether it would succeed or fail (failures count as +inf): the evaluation may
+        stop it there (:func:`rbfnav.evaluation.evaluate`). None without such a percentile."""
+        if self.path_ratio_p90 is not None and self.failures_in_quantiles:
+            return self.path_ratio_p90
+        return None
+
+    @property
     def early_stop(self) -> tuple[float, int]:
         """(ratio, n): an evaluation may stop at the n+1-th successful rollout above ratio.
 
@@ -113,14 +128,15 @@ def _finite(v: float) -> float | None:
     return float(v) if math.isfinite(v) else None
 
 
-#: The project's criteria by name: 'v1' (until criterion v2 landed; kept so that its tables can
-#: be made again) and 'v2' (blocked starts, the body's optimum, failures as +inf in the
-#: quantiles, median <= 1.2 and 90th percentile <= 1.5, an evaluation before training).
+#: The project's criteria by name: 'v2' (the defaults: blocked starts, the body's optimum,
+#: failures as +inf in the quantiles, median <= 1.2 and 90th percentile <= 1.5, an evaluation
+#: before training) and 'v1' (the criterion until v2 landed, kept so that its tables can be
+#: made again).
 CRITERIA = {
-    "v1": Criterion(),
-    "v2": Criterion(
-        name="v2", success_rate=0.95, path_ratio_median=1.2, starts="blocked", optimum="body",
-        path_ratio_p90=1.5, failures_in_quantiles=True, untrained=True,
+    "v2": Criterion(),
+    "v1": Criterion(
+        name="v1", path_ratio_median=1.25, starts="uniform", optimum="point",
+        path_ratio_p90=None, failures_in_quantiles=False, untrained=False,
     ),
 }  # fmt: skip
 
@@ -169,10 +185,10 @@ class RunResult:
 
 
 def criterion_from(data: dict | None) -> Criterion:
-    """A criterion from plain data: ``name`` ('v1' by default) picks one of :data:`CRITERIA`, the
+    """A criterion from plain data: ``name`` ('v2' by default) picks one of :data:`CRITERIA`, the
     other keys override its fields. Unknown keys raise TypeError, as the dataclass does."""
     data = dict(data or {})
-    name = data.pop("name", "v1")
+    name = data.pop("name", "v2")
     if name not in CRITERIA:
         raise ValueError(f"unknown criterion {name!r} (criteria: {', '.join(CRITERIA)})")
     return replace(CRITERIA[name], **data)
@@ -204,6 +220,7 @@ def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
         keep_paths=False,
         clearance=False,
         optimum=criterion.optimum,
+        cut_ratio=criterion.cut_ratio,
     )
     return criterion.judge(ev)
 
