@@ -33,7 +33,6 @@ from .protocol import (
     CRITERIA,
     Criterion,
     criterion_from,
-    finite_median,
     run_to_criterion,
     summarise,
 )
@@ -190,13 +189,22 @@ def _run_job(job: dict) -> dict:
     final = _final_of(ev)
     untrained = None
     if r.untrained is not None:
-        u = r.untrained
-        untrained = {
-            "success_rate": u.success_rate,
-            "path_ratio_median": u.path_ratio_median,
-            "path_ratio_p90": u.path_ratio_p90,
-            "met": u.met,
-        }
+        untrained = {"met": r.untrained.met}
+        if job["seed"] == 0:
+            # the untrained policy's figures from a full evaluation (the run's own check stops
+            # early); with init 'target' the initial weights do not depend on the seed
+            fresh = TDLearner(world, config, seed=0)
+            before = evaluate(
+                world,
+                fresh.prbf,
+                config,
+                starts=starts,
+                seed=crit.eval_seed,
+                keep_paths=False,
+                clearance=False,
+                optimum=crit.optimum,
+            )
+            untrained.update(_final_of(before))
     return {
         "reading": job["reading"],
         "figure": job["figure"],
@@ -384,15 +392,17 @@ def _final_medians(runs: list[dict]) -> dict | None:
 
 
 def _untrained(runs: list[dict]) -> dict | None:
-    """The evaluation before training, over the seeds: medians of its figures and whether every
-    seed met the criterion untrained (None when the criterion does not evaluate untrained)."""
+    """The evaluation before training: the figures of seed 0's full evaluation (success rate,
+    median and 90th-percentile path ratio with failures as +inf, None when infinite) and whether
+    every seed met the criterion untrained (None when the criterion does not evaluate untrained)."""
     us = [r["untrained"] for r in runs if r.get("untrained") is not None]
     if not us:
         return None
+    full = next((u for u in us if "success_rate" in u), {})
     return {
-        "success_rate": finite_median([u["success_rate"] for u in us]),
-        "path_ratio_median": finite_median([u["path_ratio_median"] for u in us]),
-        "path_ratio_p90": finite_median([u["path_ratio_p90"] for u in us]),
+        "success_rate": full.get("success_rate"),
+        "path_ratio_median": full.get("path_ratio_median"),
+        "path_ratio_p90": full.get("path_ratio_p90"),
         "met": all(u["met"] for u in us),
         "seeds": len(us),
     }
@@ -457,7 +467,8 @@ def summary_markdown(summary: dict, command: str) -> str:
     if before:
         lines += [
             "",
-            "Before training (the untrained learner, medians over seeds):",
+            "Before training (the untrained learner: a full evaluation of seed 0, whose initial "
+            "weights are every seed's under init 'target'; path ratios with failures as inf):",
             "",
             "| reading | figure | variant | success | median path ratio | p90 path ratio | meets "
             "the criterion | runs met before learning |",
@@ -509,7 +520,8 @@ def summary_markdown(summary: dict, command: str) -> str:
         "",
         "*last success* and *last path ratio*: medians over seeds of each run's last evaluation "
         "(at the criterion, or after the last episode). An evaluation that stopped early, once the "
-        "criterion could no longer be met, gives the success rate of the rollouts it ran.",
+        "criterion could no longer be met, gives the success rate of the rollouts it ran (under "
+        "v2, a rollout stopped once its path passed 1.5 times its geodesic counts as not reached).",
         "",
         "## Claims of the paper",
         "",
