@@ -27,11 +27,17 @@ import numpy as np
 
 from ..config import Config, from_mapping, load_preset
 from ..errors import ConfigError
-from ..evaluation import eval_starts, evaluate
 from ..io import atomic_write
 from ..world import World
 from .journal import run_journaled
-from .protocol import Criterion, criterion_from, finite_median, run_to_criterion, summarise
+from .protocol import (
+    Criterion,
+    criterion_from,
+    finite_median,
+    full_evaluation,
+    run_to_criterion,
+    summarise,
+)
 from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
@@ -94,17 +100,7 @@ def _run_job(job: dict) -> dict:
     config = from_mapping(job["config"])
     criterion = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], criterion)
-    starts = eval_starts(
-        world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
-    )
-    full = evaluate(
-        world,
-        r.learner.prbf,
-        config,
-        starts=starts,
-        seed=criterion.eval_seed,
-        optimum=criterion.optimum,
-    )
+    full = full_evaluation(world, r.learner.prbf, config, criterion, keep_paths=True)
     ev = full.summary()
     clearance = ev["min_clearance"]
     # the body's least clearance once the robot is AWAY_FROM_START metres from its start (a start

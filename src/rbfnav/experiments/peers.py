@@ -42,12 +42,12 @@ from tqdm.auto import tqdm
 
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
-from ..evaluation import Evaluation, Rollout, eval_starts, evaluate, geodesic
+from ..evaluation import Evaluation, Rollout, eval_starts, geodesic
 from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
 from ..world import World
-from .protocol import Criterion, check, finite_median, summarise
+from .protocol import Criterion, check, criterion_starts, finite_median, full_evaluation, summarise
 
 FORMAT = 1
 """Version of the result files' layout; a file of another version is recomputed."""
@@ -399,7 +399,7 @@ class OurLearner:
         crit = settings.criterion
         config = self.full_config()
         learner = TDLearner(world, config, seed=seed)
-        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
+        starts = criterion_starts(world, config, crit)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
         bar = _bar(
             settings,
@@ -511,17 +511,7 @@ class Untrained:
         crit = settings.criterion
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
-        starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
-        ev = evaluate(
-            world,
-            learner.prbf,
-            config,
-            starts=starts,
-            seed=crit.eval_seed,
-            keep_paths=False,
-            clearance=False,
-            optimum=crit.optimum,
-        )
+        ev = full_evaluation(world, learner.prbf, config, crit, clearance=False)
         met, rate, ratio = crit.judge(ev)[:3]
         seconds = time.perf_counter() - t0
         return PeerRun(

@@ -27,6 +27,7 @@ import numpy as np
 from ..config import Config
 from ..evaluation import Evaluation, eval_starts, evaluate
 from ..learner import TDLearner
+from ..prbf import PRBF
 from ..world import World
 
 
@@ -207,6 +208,34 @@ class Check(NamedTuple):
     """The 90th percentile, failures as +inf; None when infinite."""
 
 
+def criterion_starts(world: World, config: Config, criterion: Criterion) -> list:
+    """The criterion's evaluation starts on ``world`` (the same for every variant and seed)."""
+    return eval_starts(world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts)
+
+
+def full_evaluation(
+    world: World,
+    prbf: PRBF,
+    config: Config,
+    criterion: Criterion,
+    starts: list | None = None,
+    *,
+    keep_paths: bool = False,
+    clearance: bool = True,
+) -> Evaluation:
+    """A greedy evaluation from every one of the criterion's starts, with no early stop."""
+    return evaluate(
+        world,
+        prbf,
+        config,
+        starts=criterion_starts(world, config, criterion) if starts is None else starts,
+        seed=criterion.eval_seed,
+        keep_paths=keep_paths,
+        clearance=clearance,
+        optimum=criterion.optimum,
+    )
+
+
 def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
     """Evaluate the learner's greedy policy from ``starts`` against ``criterion``."""
     ev = evaluate(
@@ -237,9 +266,7 @@ def run_to_criterion(
     criterion = criterion or Criterion()
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
-    starts = eval_starts(
-        world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
-    )
+    starts = criterion_starts(world, config, criterion)
     result = RunResult(None, None, 0, 0)
     steps = 0
     if criterion.untrained:

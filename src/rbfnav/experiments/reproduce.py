@@ -20,7 +20,7 @@ import numpy as np
 from .. import baselines
 from ..config import Config
 from ..errors import ConfigError
-from ..evaluation import eval_starts, evaluate, evaluate_planner
+from ..evaluation import evaluate_planner
 from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import load_map
@@ -33,6 +33,8 @@ from .protocol import (
     CRITERIA,
     Criterion,
     criterion_from,
+    criterion_starts,
+    full_evaluation,
     run_to_criterion,
     summarise,
 )
@@ -176,34 +178,16 @@ def _run_job(job: dict) -> dict:
     config = variant_config(load_reading(job["reading"]), job["figure"], job["variant"])
     crit = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], crit)
-    starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
-    ev = evaluate(
-        world,
-        r.learner.prbf,
-        config,
-        starts=starts,
-        seed=crit.eval_seed,
-        keep_paths=False,
-        optimum=crit.optimum,
-    )
-    final = _final_of(ev)
+    starts = criterion_starts(world, config, crit)
+    final = _final_of(full_evaluation(world, r.learner.prbf, config, crit, starts))
     untrained = None
     if r.untrained is not None:
         untrained = {"met": r.untrained.met}
         if job["seed"] == 0:
             # the untrained policy's figures from a full evaluation (the run's own check stops
             # early); with init 'target' the initial weights do not depend on the seed
-            fresh = TDLearner(world, config, seed=0)
-            before = evaluate(
-                world,
-                fresh.prbf,
-                config,
-                starts=starts,
-                seed=crit.eval_seed,
-                keep_paths=False,
-                clearance=False,
-                optimum=crit.optimum,
-            )
+            fresh = TDLearner(world, config, seed=0).prbf
+            before = full_evaluation(world, fresh, config, crit, starts, clearance=False)
             untrained.update(_final_of(before))
     return {
         "reading": job["reading"],
@@ -238,7 +222,7 @@ def _planner_job(job: dict) -> dict:
     world = load_map(job["map"])
     config = load_reading(DEFAULT).config()
     crit = criterion_from(job["criterion"])
-    starts = eval_starts(world, config, crit.eval_starts, crit.eval_seed, crit.starts)
+    starts = criterion_starts(world, config, crit)
     out = {}
     for name in ("PotentialField", "GeodesicDescent"):
         heading = getattr(baselines, name)(world).heading
