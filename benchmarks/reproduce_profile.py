@@ -1,12 +1,13 @@
-"""Where the time of `rbfnav reproduce` goes: training against evaluation, per variant.
+"""Where the time of `rbfnav reproduce` goes: training, the criterion's checks, the final evaluation.
 
-    python benchmarks/reproduce_profile.py [--seeds 2] [--figures fig3 fig4 fig5 fig6]
+    python benchmarks/reproduce_profile.py [--seeds 2] [--figures fig3 ...] [--reading paper]
 
-Runs each (figure, variant, seed) exactly as `rbfnav reproduce` does (the same
-criterion, the same evaluations, the same early stops), in this one process,
-and times the training episodes and the criterion's evaluations separately,
-counting the simulation steps of each. Prints a markdown table; the
-last column scales the measured seconds to the 20 seeds of
+Runs each (figure, variant, seed) as `rbfnav reproduce` does under criterion v2 (the check before
+training, an early-stopped check every 10 episodes, a full evaluation where the run stopped), in
+this one process, and times the parts, counting their simulation steps. Every check runs twice,
+with the cut of rollouts past the 90th percentile's threshold (as reproduce) and without it (as
+before the cut), so that the two are compared in one run; the verdicts must agree. Prints a
+markdown table; the last columns scale the seconds (with the cut) to the 20 seeds of
 `rbfnav reproduce all --seeds 20`.
 """
 
@@ -14,82 +15,107 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 
-from rbfnav.config import Config
-from rbfnav.evaluation import eval_starts, evaluate
-from rbfnav.experiments.protocol import Criterion
-from rbfnav.experiments.reproduce import FIGURES
+from rbfnav.evaluation import evaluate
+from rbfnav.experiments.protocol import Criterion, criterion_starts, full_evaluation
+from rbfnav.experiments.readings import load_reading
+from rbfnav.experiments.reproduce import FIGURES, variant_config
 from rbfnav.learner import TDLearner
 from rbfnav.maps import load_map
 
 
-def profile_run(world, config: Config, seed: int, criterion: Criterion) -> dict:
-    """One run to the criterion, as `run_to_criterion`, with its two parts timed."""
+def _check(world, learner, config, crit: Criterion, starts, cut: bool):
+    t0 = time.perf_counter()
+    ev = evaluate(
+        world,
+        learner.prbf,
+        config,
+        starts=starts,
+        seed=crit.eval_seed,
+        max_failures=crit.max_failures,
+        max_slow=crit.early_stop,
+        keep_paths=False,
+        clearance=False,
+        optimum=crit.optimum,
+        cut_ratio=crit.cut_ratio if cut else None,
+    )
+    return crit.judge(ev).met, time.perf_counter() - t0, sum(r.steps for r in ev.rollouts)
+
+
+def profile_run(world, config, seed: int, crit: Criterion) -> dict:
+    """One run to the criterion, as `run_to_criterion` and reproduce's job, with its parts timed."""
     learner = TDLearner(world, config, seed=seed)
-    starts = eval_starts(world, config, criterion.eval_starts, criterion.eval_seed)
-    out = {"train_s": 0.0, "eval_s": 0.0, "train_steps": 0, "eval_steps": 0, "episodes": 0}
-    while out["episodes"] < criterion.max_episodes:
+    starts = criterion_starts(world, config, crit)
+    out = dict.fromkeys(("train_s", "check_s", "nocut_s", "final_s"), 0.0)
+    out.update(train_steps=0, check_steps=0, nocut_steps=0, episodes=0)
+
+    def check() -> bool:
+        met, s, steps = _check(world, learner, config, crit, starts, cut=True)
+        met0, s0, steps0 = _check(world, learner, config, crit, starts, cut=False)
+        assert met == met0, "the cut changed a verdict"
+        out["check_s"] += s
+        out["check_steps"] += steps
+        out["nocut_s"] += s0
+        out["nocut_steps"] += steps0
+        return met
+
+    met = check()
+    while not met and out["episodes"] < crit.max_episodes:
         t0 = time.perf_counter()
-        records = learner.learn(min(criterion.eval_every, criterion.max_episodes - out["episodes"]))
-        t1 = time.perf_counter()
-        ev = evaluate(
-            world,
-            learner.prbf,
-            config,
-            starts=starts,
-            seed=criterion.eval_seed,
-            max_failures=criterion.max_failures,
-            max_slow=(criterion.path_ratio_median, criterion.max_slow),
-            keep_paths=False,
-            clearance=False,
-        )
-        t2 = time.perf_counter()
-        out["train_s"] += t1 - t0
-        out["eval_s"] += t2 - t1
+        records = learner.learn(min(crit.eval_every, crit.max_episodes - out["episodes"]))
+        out["train_s"] += time.perf_counter() - t0
         out["train_steps"] += sum(r.steps for r in records)
-        out["eval_steps"] += sum(r.steps for r in ev.rollouts)
         out["episodes"] = learner.episodes_done
-        if criterion.met(ev.success_rate, ev.path_ratio_median, ev.complete):
-            break
+        met = check()
+    t0 = time.perf_counter()
+    full_evaluation(world, learner.prbf, config, crit, starts)
+    out["final_s"] = time.perf_counter() - t0
     return out
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, default=2)
-    p.add_argument("--figures", nargs="+", default=sorted(FIGURES))
+    p.add_argument("--figures", nargs="+", default=list(FIGURES))
+    p.add_argument("--reading", default="paper")
     args = p.parse_args()
-    criterion = Criterion()
+    crit = Criterion()
+    reading = load_reading(args.reading)
     warm = load_map("paper-fig3")
-    profile_run(warm, Config(max_steps=500), 0, Criterion(max_episodes=1, eval_starts=2))  # compile
-    print(
-        "| figure | variant | episodes | train s | train M steps | eval s | eval M steps | "
-        "eval share | s x 20 seeds |"
+    profile_run(  # compile
+        warm,
+        reading.config().replace(max_steps=500),
+        0,
+        replace(crit, max_episodes=1, eval_starts=2),
     )
-    print("|---|---|---|---|---|---|---|---|---|")
-    total = {"train_s": 0.0, "eval_s": 0.0}
+    print(
+        "| figure | variant | episodes | train s | train M steps | check s | check M steps | "
+        "check s without the cut | final s | s x 20 seeds |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    total = dict.fromkeys(("train_s", "check_s", "nocut_s", "final_s"), 0.0)
     for name in args.figures:
-        fig = FIGURES[name]
-        world = load_map(fig.map)
-        for variant, changes in fig.variants.items():
-            runs = [
-                profile_run(world, Config().replace(**changes), s, criterion)
-                for s in range(args.seeds)
-            ]
-            tr = sum(r["train_s"] for r in runs)
-            ev = sum(r["eval_s"] for r in runs)
-            total["train_s"] += tr
-            total["eval_s"] += ev
+        world = load_map(FIGURES[name].map)
+        for variant in FIGURES[name].variants:
+            config = variant_config(reading, name, variant)
+            runs = [profile_run(world, config, s, crit) for s in range(args.seeds)]
+            part = {k: sum(r[k] for r in runs) for k in total}
+            for k in total:
+                total[k] += part[k]
+            own = part["train_s"] + part["check_s"] + part["final_s"]
             print(
                 f"| {name} | {variant} | {sum(r['episodes'] for r in runs) / len(runs):.0f} | "
-                f"{tr:.1f} | {sum(r['train_steps'] for r in runs) / 1e6:.1f} | {ev:.1f} | "
-                f"{sum(r['eval_steps'] for r in runs) / 1e6:.1f} | {ev / (tr + ev):.0%} | "
-                f"{(tr + ev) * 20 / args.seeds:.0f} |"
+                f"{part['train_s']:.1f} | {sum(r['train_steps'] for r in runs) / 1e6:.1f} | "
+                f"{part['check_s']:.1f} | {sum(r['check_steps'] for r in runs) / 1e6:.1f} | "
+                f"{part['nocut_s']:.1f} | {part['final_s']:.1f} | {own * 20 / args.seeds:.0f} |"
             )
-    s = total["train_s"] + total["eval_s"]
+    s = total["train_s"] + total["check_s"] + total["final_s"]
     print(
-        f"\nAll: training {total['train_s']:.1f} s, evaluation {total['eval_s']:.1f} s "
-        f"({total['eval_s'] / s:.0%}); scaled to 20 seeds: {s * 20 / args.seeds:.0f} core-seconds"
+        f"\nAll: training {total['train_s']:.1f} s, checks {total['check_s']:.1f} s (without the "
+        f"cut {total['nocut_s']:.1f} s, {total['nocut_s'] / total['check_s']:.1f} times as long), "
+        f"final evaluations {total['final_s']:.1f} s; scaled to 20 seeds: "
+        f"{s * 20 / args.seeds:.0f} core-seconds"
     )
 
 

@@ -30,11 +30,13 @@ def run(*args, check=True):
 def test_maps_lists_the_builtins(capsys):
     assert main(["maps"]) == 0
     assert capsys.readouterr().out.split() == [
+        "depot",
         "paper-fig3",
         "paper-fig4",
         "paper-fig5",
         "paper-fig6",
         "paper-fig6-traps",
+        "tb3-world",
     ]
 
 

@@ -13,3 +13,17 @@ def test_builtin_maps_load_and_the_target_is_reachable(name):
     assert w.name == name
     learner = TDLearner(w, seed=0)  # builds the free space: fails if the target is cut off
     assert learner.free.mask.sum() > 1000
+
+
+def test_the_real_maps_ship_with_their_attribution():
+    """The built-ins drawn by other projects are ROS maps, each named in builtin/SOURCES.md with
+    its repository, path and licence."""
+    from rbfnav.maps import builtin_path
+
+    sources = (builtin_path("depot").parent / "SOURCES.md").read_text()
+    for name in builtin_names():
+        if name.startswith("paper-"):
+            continue
+        assert "image:" in builtin_path(name).read_text(), name
+        row = next(line for line in sources.splitlines() if line.startswith(f"| `{name}` |"))
+        assert "Apache-2.0" in row and "(" in row, name

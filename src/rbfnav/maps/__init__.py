@@ -36,7 +36,11 @@ def load_map(spec: str | Path, target: tuple[float, float] | None = None) -> Wor
     """
     spec = str(spec)
     if spec in builtin_names():
-        return load_yaml_map(builtin_path(spec), target=target)
+        path = builtin_path(spec)
+        data = parse_yaml_text(path)
+        if isinstance(data, dict) and "image" in data:  # a real ROS map (builtin/SOURCES.md)
+            return load_ros(path, target=target, data=data)
+        return load_yaml_map(path, target=target, data=data)
     path = Path(spec)
     if not path.exists():
         names = ", ".join(builtin_names())
