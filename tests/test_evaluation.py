@@ -212,3 +212,21 @@ def test_an_episode_stops_once_its_path_is_longer_than_max_length():
     assert run.steps == len(run.path) - 1
     again = sim.episode((1.0, 5.0), 0.0, np.random.default_rng(0), learn=False)
     np.testing.assert_array_equal(again.path[: run.steps + 1], run.path)
+
+
+def test_a_planner_is_judged_as_the_learner_is():
+    """evaluate_planner's early stop and cut: a heading into the wall fails, and the evaluation
+    stops once the criterion is out of reach, its cut rollouts marked."""
+    from rbfnav.evaluation import evaluate_planner
+
+    world = load_map("paper-fig3")
+    c = Config(max_steps=2000)
+    starts = eval_starts(world, c, 20, 0, "blocked")
+    tx, ty = world.target
+    straight = lambda x, y: math.atan2(ty - y, tx - x)  # noqa: E731
+    stopped = evaluate_planner(
+        world, c, straight, starts, max_failures=1, max_slow=(1.5, 2), cut_ratio=1.5
+    )
+    assert not stopped.complete and len(stopped.rollouts) < 20
+    assert any(r.cut for r in stopped.rollouts)
+    assert all(not r.success for r in stopped.rollouts if r.cut)

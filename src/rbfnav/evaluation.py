@@ -13,7 +13,7 @@ import math
 import weakref
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
-from typing import NamedTuple
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 import skfmm
@@ -313,12 +313,46 @@ def evaluate(
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
     sim = Simulation(world, config, prbf)
+
+    def run(k: int, max_length: float):
+        rng = np.random.default_rng([seed, k])
+        heading = 2.0 * math.pi * rng.random()
+        return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
+
+    return _judged(
+        world,
+        geo,
+        starts,
+        run,
+        max_failures,
+        max_slow,
+        cut_ratio,
+        keep_paths,
+        clearance,
+        progress_bar,
+    )
+
+
+def _judged(
+    world: World,
+    geo: Geodesic,
+    starts: list[tuple[float, float]],
+    run: Callable[[int, float], Any],
+    max_failures: int | None,
+    max_slow: tuple[float, int] | None,
+    cut_ratio: float | None,
+    keep_paths: bool,
+    clearance: bool,
+    progress_bar: bool = False,
+) -> Evaluation:
+    """The rollouts ``run(k, max_length)`` from ``starts``, in order, with :func:`evaluate`'s early
+    stop and cut; ``run`` gives ``steps``, ``path_length``, ``success``, ``reflexes``,
+    ``bypasses`` and ``path``."""
     n = len(starts)
     slots: list[tuple[Rollout, np.ndarray | None] | None] = [None] * n
     cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
-    failures = slow = 0
-
     cuts: dict[int, Rollout] = {}
+    failures = slow = 0
 
     def partial() -> Evaluation:
         """The rollouts that ran, in order, a cut one as unsuccessful (``cut``)."""
@@ -330,14 +364,12 @@ def evaluate(
     def run_one(k: int, max_length: float) -> bool:
         """Rollout k; False when it was cut (its path passed ``max_length``)."""
         nonlocal failures, slow
-        rng = np.random.default_rng([seed, k])
-        heading = 2.0 * math.pi * rng.random()
-        run = sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
-        rollout = _rollout(world, geo, starts[k], run, run.path, clearance)
-        if not run.success and run.path_length > max_length:
+        result = run(k, max_length)
+        rollout = _rollout(world, geo, starts[k], result, result.path, clearance)
+        if not result.success and result.path_length > max_length:
             cuts[k] = replace(rollout, cut=True)
             return False
-        slots[k] = (rollout, run.path.copy() if keep_paths else None)
+        slots[k] = (rollout, result.path.copy() if keep_paths else None)
         failures += not rollout.success
         slow += bool(max_slow is not None and rollout.success and rollout.path_ratio > max_slow[0])
         return True
@@ -390,33 +422,76 @@ class _Driven(NamedTuple):
     success: bool
     reflexes: int
     bypasses: int
+    path: np.ndarray
+
+
+class Planner(Protocol):
+    """A policy that steers the learner's robot one decision at a time (a map planner, a bug
+    algorithm, a replanner): ``begin`` at each rollout's start, then ``heading`` at every decision."""
+
+    def begin(self, x: float, y: float) -> None: ...
+
+    def heading(self, x: float, y: float) -> float: ...
+
+
+def drive_planner(
+    sim: Simulation,
+    planner: Planner,
+    start: tuple[float, float],
+    rng: np.random.Generator,
+    max_length: float = math.inf,
+) -> _Driven:
+    """One rollout of ``planner`` on ``sim``'s robot from ``start`` (the initial heading drawn
+    from ``rng`` as in :func:`evaluate`), until the target, the step cap or a path longer than
+    ``max_length``."""
+    sim.begin(start, 2.0 * math.pi * rng.random())
+    planner.begin(*start)
+    while True:
+        drive = sim.drive(planner.heading(*sim.position), rng)
+        if drive.reached or drive.capped or sim.path_length > max_length:
+            break
+    n = sim.counters
+    return _Driven(
+        sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]), sim.path[: sim.steps + 1]
+    )
+
+
+class _Stateless:
+    """A heading function as a :class:`Planner`."""
+
+    def __init__(self, heading: Callable[[float, float], float]):
+        self.heading = heading
+
+    def begin(self, x: float, y: float) -> None:
+        pass
 
 
 def evaluate_planner(
     world: World,
     config: Config,
-    heading: Callable[[float, float], float],
+    planner: Planner | Callable[[float, float], float],
     starts: list[tuple[float, float]],
     seed: int = 0,
     *,
     optimum: str = "body",
+    max_failures: int | None = None,
+    max_slow: tuple[float, int] | None = None,
+    cut_ratio: float | None = None,
+    keep_paths: bool = True,
+    clearance: bool = True,
 ) -> Evaluation:
-    """Rollouts of a planner's ``heading(x, y)`` (e.g. :mod:`rbfnav.baselines`) from ``starts``, with
-    the learner's robot, obstacle behaviour, decision interval, step cap and initial headings, so
-    that its paths, clearances and contacts compare with :func:`evaluate`'s."""
+    """Rollouts of a planner (or a heading function ``heading(x, y)``, e.g. of
+    :mod:`rbfnav.baselines`) from ``starts``, with the learner's robot, obstacle behaviour,
+    decision interval, step cap and initial headings, judged as :func:`evaluate` judges (the same
+    early stop and cut), so that its paths, clearances and contacts compare with the learner's."""
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
     sim = Simulation(world, config)
-    rollouts, paths = [], []
-    for k, start in enumerate(starts):
-        rng = np.random.default_rng([seed, k])
-        sim.begin(start, 2.0 * math.pi * rng.random())
-        while True:
-            drive = sim.drive(heading(*sim.position), rng)
-            if drive.reached or drive.capped:
-                break
-        path = sim.path[: sim.steps + 1]
-        n = sim.counters
-        run = _Driven(sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]))
-        rollouts.append(_rollout(world, geo, start, run, path, True))
-        paths.append(path.copy())
-    return Evaluation(rollouts, paths)
+    if not hasattr(planner, "begin"):
+        planner = _Stateless(planner)  # type: ignore[arg-type]
+
+    def run(k: int, max_length: float) -> _Driven:
+        return drive_planner(sim, planner, starts[k], np.random.default_rng([seed, k]), max_length)
+
+    return _judged(
+        world, geo, starts, run, max_failures, max_slow, cut_ratio, keep_paths, clearance
+    )

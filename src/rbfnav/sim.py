@@ -249,6 +249,25 @@ class Simulation:
             raise RuntimeError("no episode begun")
         return self._state
 
+    def ranges(
+        self, x: float, y: float, n: int, reach: float, radius: float, psi: float = 0.0
+    ) -> np.ndarray:
+        """A ring of ``n`` range readings at (x, y), sensor k at heading psi + 2 pi k / n: how far
+        a disc of ``radius`` can move that way, capped at ``reach`` (the sensors of the map-free
+        planners, :mod:`rbfnav.tangentbug` and :mod:`rbfnav.replanner`)."""
+        out = np.empty(n)
+        sensors.ranges(
+            float(x),
+            float(y),
+            float(psi),
+            float(reach),
+            float(radius),
+            self.geo,
+            self.kit.near,
+            out,
+        )
+        return out
+
     # --- the policy ---------------------------------------------------------------
     def heading_at(self, x: float, y: float, psi: float = 0.0) -> float:
         """The greedy policy's heading at (x, y), with the variant's sensors (nothing learns)."""

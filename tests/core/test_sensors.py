@@ -112,3 +112,23 @@ def test_ring_readings_mark_points_on_obstacle_surfaces_within_range(wall_world)
     assert len(px) >= 10  # the thin wall 0.7 m ahead fills much of the ring's view
     assert (wall_world.clearance(px, py) <= h * math.sqrt(0.5) + 1e-9).all()
     assert (np.hypot(px - x, py - y) <= 1.5 + h).all()
+
+
+def test_a_ring_of_ranges_reads_what_single_sweeps_read():
+    """Simulation.ranges (the map-free planners' sensors): sensor k at psi + 2 pi k / n reads the
+    exact swept-disc distance, capped at the reach."""
+    import math
+
+    from rbfnav import Config, load_map
+    from rbfnav.sim import Simulation, sweep
+
+    for name, (x, y) in (("paper-fig3", (4.0, 5.0)), ("paper-fig5", (2.0, 6.0))):
+        world = load_map(name)
+        sim = Simulation(world, Config())
+        got = sim.ranges(x, y, 36, 2.5, 0.2, psi=0.3)
+        want = [
+            min(2.5, sweep(world, x, y, math.cos(a), math.sin(a), 0.2))
+            for a in 0.3 + 2 * math.pi * np.arange(36) / 36
+        ]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
+        assert got.min() < 2.5 and got.max() == 2.5

@@ -229,3 +229,15 @@ def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
                 j = int(math.floor((y + r * uy - g[1]) / g[2]))
                 if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0]:
                     ev[j, i] = 1
+
+
+@jit
+def ranges(x, y, psi, reach, rho, geo, near, out):
+    """Range readings of a ring of ``len(out)`` sensors at (x, y), sensor k pointing at
+    psi + 2 pi k / n: how far a disc of radius ``rho`` can move that way, capped at ``reach``
+    (rho tiny: the ray's range to the nearest obstacle)."""
+    n = out.shape[0]
+    ns, nc = gather(x, y, reach + rho, geo, near)
+    for k in range(n):
+        a = psi + 2.0 * math.pi * k / n
+        out[k] = min(reach, cast_gathered(x, y, math.cos(a), math.sin(a), rho, geo, near, ns, nc))
