@@ -416,13 +416,18 @@ def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearanc
     )
 
 
-class _Driven(NamedTuple):
+class Driven(NamedTuple):
+    """One rollout of a :class:`Planner`."""
+
     steps: int
+    """Simulation steps."""
     path_length: float
     success: bool
     reflexes: int
     bypasses: int
     path: np.ndarray
+    decisions: int
+    """Headings the planner gave (the environment's steps)."""
 
 
 class Planner(Protocol):
@@ -440,20 +445,21 @@ def drive_planner(
     start: tuple[float, float],
     rng: np.random.Generator,
     max_length: float = math.inf,
-) -> _Driven:
+) -> Driven:
     """One rollout of ``planner`` on ``sim``'s robot from ``start`` (the initial heading drawn
     from ``rng`` as in :func:`evaluate`), until the target, the step cap or a path longer than
     ``max_length``."""
     sim.begin(start, 2.0 * math.pi * rng.random())
     planner.begin(*start)
+    decisions = 0
     while True:
         drive = sim.drive(planner.heading(*sim.position), rng)
+        decisions += 1
         if drive.reached or drive.capped or sim.path_length > max_length:
             break
     n = sim.counters
-    return _Driven(
-        sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]), sim.path[: sim.steps + 1]
-    )
+    path = sim.path[: sim.steps + 1]
+    return Driven(sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]), path, decisions)
 
 
 class _Stateless:
@@ -489,7 +495,7 @@ def evaluate_planner(
     if not hasattr(planner, "begin"):
         planner = _Stateless(planner)  # type: ignore[arg-type]
 
-    def run(k: int, max_length: float) -> _Driven:
+    def run(k: int, max_length: float) -> Driven:
         return drive_planner(sim, planner, starts[k], np.random.default_rng([seed, k]), max_length)
 
     return _judged(

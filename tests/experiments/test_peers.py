@@ -284,3 +284,16 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
         assert err.startswith("peers: error:") and words in err, (argv, err)
         assert err.count("\n") == 1 and "Traceback" not in err
         assert not out.exists()
+
+
+def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
+    crit = Criterion(eval_every=2, eval_starts=6)
+    settings = peers.PeerSettings(criterion=crit, progress_bar=False)
+    run = peers.MapFreePlanner("replanner", budget=400).run(fig3, 0, settings)
+    assert run.kind == "planner" and run.curve[0][0] == 0  # judged before any driving
+    assert run.episodes % 2 == 0 or run.steps >= 400
+    assert run.metres > 0 and run.sim_steps >= 9 * run.steps
+    if run.reached:
+        assert run.steps_to_criterion == run.curve[-1][0] and run.curve[-1][4]
+    again = peers.MapFreePlanner("replanner", budget=400).run(fig3, 0, settings)
+    assert again.curve == run.curve and again.metres == run.metres  # seeded

@@ -113,6 +113,9 @@ class PeerRun:
     sim_steps: int = 0
     """Simulation steps of the robot in training (ten per environment step, more when the reflex or
     the bypass ran inside one); 0 for the baselines."""
+    metres: float = 0.0
+    """Metres the robot drove in training until the criterion was met (or in all, if it was not);
+    0 where not recorded."""
     key: dict = field(default_factory=dict)
     """Everything the result depends on: a cached file is reused only if its key matches."""
 
@@ -412,6 +415,7 @@ class OurLearner:
         def count(record, _path) -> bool:
             run.steps += record.learning_steps
             run.sim_steps += record.steps
+            run.metres += record.path_length
             return run.steps < self.budget
 
         try:
@@ -532,6 +536,95 @@ class Untrained:
         )
 
 
+PPO_DQN_BUDGET = 300_000
+"""Environment steps for PPO, DQN and our learner."""
+SAC_BUDGET = 100_000
+"""Environment steps for SAC: one gradient step per environment step makes 300k impractical here."""
+
+
+@dataclass(frozen=True)
+class MapFreePlanner:
+    """A planner that, like our learner, knows only the target, the world's outer rectangle and
+    its own ring of range sensors (the ``fast`` preset's ring): :class:`rbfnav.replanner.Replanner`.
+
+    Training is driving: episodes from seeded uniform free starts, the planner's memory kept
+    across them; every ``criterion.eval_every`` episodes (and before the first) its policy is
+    judged from the criterion's starts as our learner's is (:func:`rbfnav.evaluation.
+    evaluate_planner`, on a copy of its memory).
+    """
+
+    name: str
+    """The contender's name in the results."""
+    planner: str = "Replanner"
+    """The class in :mod:`rbfnav.replanner`."""
+    budget: int = PPO_DQN_BUDGET
+    """Environment steps (decisions) after which a run that has not met the criterion stops."""
+
+    kind: ClassVar[str] = "planner"
+
+    def spec(self) -> dict[str, Any]:
+        """The contender as plain data (part of the cache key)."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "planner": self.planner,
+            "budget": self.budget,
+            "config": load_preset("fast").to_dict(),
+        }
+
+    def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
+        """Drive episodes until the criterion is met or the budget is spent."""
+        from .. import replanner
+        from ..evaluation import drive_planner, evaluate_planner
+        from ..sim import Simulation
+        from ..starts import FreeSpace
+
+        t0 = time.perf_counter()
+        crit = settings.criterion
+        config = load_preset("fast")
+        planner = getattr(replanner, self.planner)(world, config)
+        starts = criterion_starts(world, config, crit)
+        sim = Simulation(world, config)
+        free = FreeSpace(world, config.robot_radius)
+        rng = np.random.default_rng([seed, 0x91A7])
+        run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
+
+        def judge() -> bool:
+            te = time.perf_counter()
+            ev = evaluate_planner(
+                world,
+                config,
+                planner.frozen(),
+                starts,
+                crit.eval_seed,
+                optimum=crit.optimum,
+                max_failures=crit.max_failures,
+                max_slow=crit.early_stop,
+                cut_ratio=crit.cut_ratio,
+                keep_paths=False,
+                clearance=False,
+            )
+            run.eval_seconds += time.perf_counter() - te
+            c = crit.judge(ev)
+            run.curve.append([run.steps, c.success_rate, c.path_ratio_median, c.complete, c.met])
+            return c.met
+
+        met = judge()
+        while not met and run.steps < self.budget:
+            for _ in range(crit.eval_every):
+                driven = drive_planner(sim, planner, free.sample(rng), rng)
+                run.steps += driven.decisions
+                run.sim_steps += driven.steps
+                run.metres += driven.path_length
+                run.episodes += 1
+                if run.steps >= self.budget:
+                    break
+            met = judge()
+        if met:
+            run.steps_to_criterion = run.steps
+        return run.finish(t0)
+
+
 def planner_policy(world: World, planner: str) -> Policy:
     """The environment policy of a planner of :mod:`rbfnav.baselines` (its heading at the observed position)."""
     from .. import baselines
@@ -549,12 +642,7 @@ def planner_policy(world: World, planner: str) -> Policy:
     return policy
 
 
-Contender = SB3Peer | OurLearner | MapBaseline | Untrained
-
-PPO_DQN_BUDGET = 300_000
-"""Environment steps for PPO, DQN and our learner."""
-SAC_BUDGET = 100_000
-"""Environment steps for SAC: one gradient step per environment step makes 300k impractical here."""
+Contender = SB3Peer | OurLearner | MapBaseline | Untrained | MapFreePlanner
 
 
 def default_contenders() -> list[Contender]:
@@ -562,6 +650,7 @@ def default_contenders() -> list[Contender]:
     return [
         MapBaseline("geodesic", "GeodesicDescent"),
         MapBaseline("potential", "PotentialField"),
+        MapFreePlanner("replanner"),
         Untrained("untrained"),
         OurLearner("basic", {}),
         OurLearner("negative+stuck", {"negative_reward": 1e-4, "stuck_check": 500}),
