@@ -72,3 +72,27 @@ def test_rgb_array_render():
     assert frame.dtype == np.uint8 and frame.ndim == 3 and frame.shape[2] == 3
     assert gym.spec("rbfnav/Navigation-v0").entry_point == "rbfnav.envs:NavigationEnv"
     assert env.metadata["render_fps"] > 0
+
+
+def test_the_ring_observation_reads_the_learners_ring():
+    """observation='ring': the four position values, then the K ring readings scaled to [-1, 1];
+    a reading is the body's free way (grown by ring_margin) up to ring_range."""
+    import math
+
+    from rbfnav.sim import sweep
+
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig3", observation="ring", ring_range=2.5)
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=0, options={"start": [4.0, 5.0]})
+    c = env.unwrapped.config
+    assert obs.shape == (4 + c.n_candidates,) and env.observation_space.contains(obs)
+    world = env.unwrapped.world
+    for k in (0, 9, 18):  # east into the block's face, north, west
+        a = 2 * math.pi * k / c.n_candidates
+        want = min(2.5, sweep(world, 4.0, 5.0, math.cos(a), math.sin(a), 0.2))
+        assert obs[4 + k] == pytest.approx(2 * want / 2.5 - 1, abs=1e-6)
+    assert obs[4] < -0.5 and obs[4 + 18] == 1.0
+    plain = gym.make("rbfnav/Navigation-v0", map="paper-fig3")
+    assert plain.reset(seed=0, options={"start": [4.0, 5.0]})[0].shape == (4,)
+    with pytest.raises(ValueError, match="observation must be one of"):
+        gym.make("rbfnav/Navigation-v0", map="paper-fig3", observation="lidar")

@@ -31,6 +31,10 @@ def observed_position(world: World, obs: np.ndarray) -> tuple[np.ndarray, np.nda
     )
 
 
+#: The observations an environment can give (see :class:`NavigationEnv`).
+OBSERVATIONS = ("position", "ring")
+
+
 class NavigationEnv(gym.Env):
     """The mobile robot of Pluciński's paper, reaching a known target among unknown obstacles.
 
@@ -49,9 +53,14 @@ class NavigationEnv(gym.Env):
     ``2 pi k / K`` (``n_headings``, default 8).
 
     ## Observation Space
-    ``Box(-1, 1, (4,), float32)``: the robot's position scaled to [-1, 1]
-    over the world's extent, then the vector to the target divided by the
-    world's diagonal.
+    ``observation="position"`` (default): ``Box(-1, 1, (4,), float32)``, the
+    robot's position scaled to [-1, 1] over the world's extent, then the
+    vector to the target divided by the world's diagonal.
+    ``observation="ring"``: ``Box(-1, 1, (4 + K,), float32)``, those four and
+    the readings of the learner's ring of K = ``n_candidates`` range sensors,
+    sensor k pointing at heading 2 pi k / K: how far the body grown by
+    ``ring_margin`` can move that way, up to ``ring_range``, scaled from
+    [0, ring_range] to [-1, 1] (the same sensors as the ``fast`` preset's).
 
     ## Rewards
     The paper's: ``reward`` (r = 10) on reaching the target, and minus
@@ -63,7 +72,8 @@ class NavigationEnv(gym.Env):
     (``max_steps``, by default ten world diagonals of travel).
 
     ## Arguments
-    ``gymnasium.make(id, map="paper-fig3", render_mode=None, n_headings=8, **config)``
+    ``gymnasium.make(id, map="paper-fig3", render_mode=None, n_headings=8,
+    observation="position", **config)``
     where ``config`` are fields of :class:`rbfnav.Config` (``bypass="random"``,
     ``speed=...``). ``reset(options={"start": [x, y]})`` sets the start;
     ``options={"start_radius": R}`` draws it in a disc of radius R around the
@@ -79,6 +89,7 @@ class NavigationEnv(gym.Env):
         render_mode: str | None = None,
         discrete: bool = False,
         n_headings: int = 8,
+        observation: str = "position",
         **config: Any,
     ):
         self.world = map if isinstance(map, World) else load_map(map)
@@ -93,7 +104,13 @@ class NavigationEnv(gym.Env):
             if discrete
             else spaces.Box(-1.0, 1.0, (1,), np.float32)
         )
-        self.observation_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
+        if observation not in OBSERVATIONS:
+            raise ValueError(
+                f"observation must be one of {', '.join(OBSERVATIONS)}, got {observation!r}"
+            )
+        self.observation = observation
+        ring = self.config.n_candidates if observation == "ring" else 0
+        self.observation_space = spaces.Box(-1.0, 1.0, (4 + ring,), np.float32)
         self._free = FreeSpace(self.world, self.config.robot_radius)
         self._free.mask  # noqa: B018 - fail early if the target cannot be reached
         # The agent chooses every heading, so the simulation needs no value function.
@@ -113,6 +130,10 @@ class NavigationEnv(gym.Env):
             (tx - x) / diag,
             (ty - y) / diag,
         ]
+        if self.observation == "ring":
+            c = self.config
+            r = self._sim.ranges(x, y, c.n_candidates, c.ring_range, c.robot_radius + c.ring_margin)
+            obs.extend(2.0 * r / c.ring_range - 1.0)
         return np.clip(np.asarray(obs, dtype=np.float32), -1.0, 1.0)
 
     def _heading(self, action) -> float:
