@@ -660,7 +660,39 @@ def default_contenders() -> list[Contender]:
         SB3Peer("dqn", "DQN", "rbfnav/NavigationDiscrete-v0", PPO_DQN_BUDGET),
         SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", PPO_DQN_BUDGET),
         SB3Peer("sac", "SAC", "rbfnav/Navigation-v0", SAC_BUDGET),
+        SB3Peer("sac-ring", "SAC", "rbfnav/Navigation-v0", SAC_BUDGET, env_kwargs=ring_view()),
+        SB3Peer(
+            "sac-ring-zoo",
+            "SAC",
+            "rbfnav/Navigation-v0",
+            SAC_BUDGET,
+            hyperparameters=ZOO_SAC_MOUNTAINCAR,
+            env_kwargs=ring_view(),
+        ),
     ]
+
+
+#: RL Zoo's tuned SAC hyperparameters for MountainCarContinuous-v0 (its ``hyperparams/sac.yml``),
+#: the closest tuned sparse-reward continuous task.
+ZOO_SAC_MOUNTAINCAR: dict[str, Any] = {
+    "learning_rate": 3e-4,
+    "buffer_size": 50_000,
+    "batch_size": 512,
+    "ent_coef": 0.1,
+    "train_freq": 32,
+    "gradient_steps": 32,
+    "gamma": 0.9999,
+    "tau": 0.01,
+    "learning_starts": 0,
+    "use_sde": True,
+    "policy_kwargs": {"log_std_init": -3.67, "net_arch": [64, 64]},
+}
+
+
+def ring_view() -> dict[str, Any]:
+    """Environment arguments that show an agent the ``fast`` preset's ring of range sensors."""
+    fast = load_preset("fast")
+    return {"observation": "ring", "ring_range": fast.ring_range, "ring_margin": fast.ring_margin}
 
 
 def _preset_changes(name: str) -> dict[str, Any]:
