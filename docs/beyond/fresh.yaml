@@ -6,7 +6,8 @@
 maps: [maps/rooms-0.yaml, maps/u-trap-0.yaml, maps/clutter-0.yaml, maps/rooms-ros-0.yaml]
 seeds: 20
 base: fast
-criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
+# criterion v1 (uniform starts, median over successes): the table of docs/beyond.md was made under it
+criterion: {name: v1, success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
 variants:
   paper-basic: {candidate_filter: "off", ring_range: 1.0, update: td, eta: 0.1, spread: nearest,
                 dyna: "off", dyna_every: 0, grid_spacing: 0.5, sigma: 0.5, start_offers: 1}

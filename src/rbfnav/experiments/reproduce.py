@@ -199,11 +199,19 @@ def _run_job(job: dict) -> dict:
         "episodes": r.episodes,
         "steps": r.steps,
         "seconds": r.seconds,
-        "curve": [(c.episodes, c.success_rate, c.path_ratio_median, c.complete) for c in r.curve],
+        "curve": [
+            (c.episodes, round(c.success_rate, 4), _round(c.path_ratio_median), c.complete)
+            for c in r.curve
+        ],
         "untrained": untrained,
         "met_before_learning": r.met_before_learning,
         "final": final,
     }
+
+
+def _round(v: float | None) -> float | None:
+    """A curve's figure to 4 decimals (the curves are most of summary.json)."""
+    return None if v is None else round(v, 4)
 
 
 def _finite(v: float) -> float | None:
@@ -623,7 +631,9 @@ def reproduce(
                 curves.setdefault((run["figure"], run["variant"]), []).append(run["curve"])
         picture = plotting.learning_curves(curves, criterion)
         plotting.save_figure(picture, out / f"learning_curve{suffix[r.name]}.png")
-    atomic_write(out / "summary.json", lambda f: f.write(json.dumps(summary, indent=1).encode()))
+    # compact: a reproduction under every reading holds thousands of runs' curves
+    text = json.dumps(summary, separators=(",", ":"))
+    atomic_write(out / "summary.json", lambda f: f.write(text.encode()))
     atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
     return summary
 

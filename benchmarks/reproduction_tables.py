@@ -1,0 +1,61 @@
+"""The tables of docs/reproduction.md, from a reproduction's summary.json.
+
+    python benchmarks/reproduction_tables.py [docs/reproduction/summary.json]
+
+Prints three markdown tables, readings as columns: the claims' verdicts, the median episodes to
+criterion (and the reached fraction) of every experiment, and the full greedy evaluation where
+every run stopped (success / median / 90th-percentile path ratio, failures as inf; medians over
+seeds).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+
+def _f(v: float | None) -> str:
+    return "inf" if v is None else f"{v:.2f}"
+
+
+def main() -> None:
+    path = sys.argv[1] if len(sys.argv) > 1 else "docs/reproduction/summary.json"
+    with open(path) as fh:
+        d = json.load(fh)
+    readings = list(d["readings"])
+    by = {(e["reading"], e["figure"], e["variant"]): e for e in d["experiments"]}
+    exps = [(e["figure"], e["variant"]) for e in d["experiments"] if e["reading"] == readings[0]]
+    head = " | ".join(f"`{r}`" for r in readings)
+    print(f"| claim | {head} | verdict |")
+    print("|---|" + "---|" * len(readings) + "---|")
+    for c in d["claims"]:
+        cells = [
+            {True: "yes", False: "no", None: "n/a"}[c["readings"][r]["holds"]] for r in readings
+        ]
+        print(f"| {c['claim']} | " + " | ".join(cells) + f" | {c['verdict']} |")
+    print(f"\n| figure | variant | {head} |")
+    print("|---|---|" + "---|" * len(readings))
+    for fig, var in exps:
+        cells = []
+        for r in readings:
+            e = by[(r, fig, var)]
+            m, fr = e["median_episodes"], e["reached_fraction"]
+            cells.append(
+                "-" if fr == 0 else (f"{m:g}" if m is not None else "n.r.") + f" ({fr:.2f})"
+            )
+        print(f"| {fig} | {var} | " + " | ".join(cells) + " |")
+    print(f"\n| figure | variant | {head} |")
+    print("|---|---|" + "---|" * len(readings))
+    for fig, var in exps:
+        cells = []
+        for r in readings:
+            fi = by[(r, fig, var)]["final"]
+            cells.append(
+                f"{fi['success_rate']:.2f} / {_f(fi['path_ratio_median'])} / "
+                f"{_f(fi['path_ratio_p90'])}"
+            )
+        print(f"| {fig} | {var} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
