@@ -22,7 +22,8 @@ def by_name(claims, name):
 
 def test_verdicts_across_readings():
     assert verdict({"paper": True, "wide-rbf": True}) == "reproduced"
-    assert verdict({"paper": True, "wide-rbf": False}) == "reproduced under readings paper"
+    assert verdict({"paper": True, "wide-rbf": False}) == "reproduced under reading paper"
+    assert verdict({"paper": True, "a": True, "b": False}) == "reproduced under readings paper, a"
     assert verdict({"paper": False, "wide-rbf": False}) == "not reproduced under any reading"
     assert verdict({"paper": True}) == "reproduced under reading paper"
     assert verdict({"paper": None}) == "not judged"

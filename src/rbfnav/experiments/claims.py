@@ -211,7 +211,7 @@ def verdict(holds: dict[str, bool | None]) -> str:
     if len(yes) == len(counted):
         return "reproduced" if len(counted) > 1 else f"reproduced under reading {yes[0]}"
     if yes:
-        return "reproduced under readings " + ", ".join(yes)
+        return f"reproduced under reading{'s' if len(yes) > 1 else ''} " + ", ".join(yes)
     return "not reproduced under any reading" if len(counted) > 1 else "not reproduced"
 
 
