@@ -84,8 +84,11 @@ def test_our_learner_counts_learning_steps(name, budget):
     cumulative = np.cumsum([r.learning_steps for r in records])
     assert run.steps == cumulative[-1]
     assert run.sim_steps == sum(r.steps for r in records) > 5 * run.steps
-    expected = [int(cumulative[min(5 * (i + 1), run.episodes) - 1]) for i in range(len(run.curve))]
-    assert [p[0] for p in run.curve] == expected
+    # the check before training (criterion v2), then one every 5 episodes
+    assert run.curve[0][0] == 0
+    after = run.curve[1:]
+    expected = [int(cumulative[min(5 * (i + 1), run.episodes) - 1]) for i in range(len(after))]
+    assert [p[0] for p in after] == expected
     if not run.reached:  # training stopped at the episode that spent the budget
         assert cumulative[-2] < budget <= cumulative[-1]
 
@@ -297,3 +300,12 @@ def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
         assert run.steps_to_criterion == run.curve[-1][0] and run.curve[-1][4]
     again = peers.MapFreePlanner("replanner", budget=400).run(fig3, 0, settings)
     assert again.curve == run.curve and again.metres == run.metres  # seeded
+
+
+def test_eval_every_one_checks_after_every_episode(fig3):
+    run = peers.OurLearner("fast", peers._preset_changes("fast"), 3000, eval_every=1).run(
+        fig3, 0, TINY
+    )
+    assert run.reached and run.episodes == len(run.curve) - 1  # a check per episode, one before
+    assert "eval_every" in peers.OurLearner("x", {}, eval_every=1).spec()
+    assert "eval_every" not in peers.OurLearner("x", {}).spec()  # old cache keys still match

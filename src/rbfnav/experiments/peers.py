@@ -374,6 +374,9 @@ class OurLearner:
     """Fields of :class:`rbfnav.Config` that differ from the defaults."""
     budget: int = 300_000
     """Learning steps after which a run that has not met the criterion stops."""
+    eval_every: int | None = None
+    """Episodes between evaluations (None: the criterion's ``eval_every``); 1 for a learner whose
+    check is cheap, so that the protocol sets no floor on its episodes to criterion."""
 
     kind: ClassVar[str] = "ours"
 
@@ -382,12 +385,15 @@ class OurLearner:
 
     def spec(self) -> dict[str, Any]:
         """The contender as plain data (part of the cache key): the whole configuration."""
-        return {
+        spec = {
             "name": self.name,
             "kind": self.kind,
             "budget": self.budget,
             "config": self.full_config().to_dict(),
         }
+        if self.eval_every is not None:
+            spec["eval_every"] = self.eval_every
+        return spec
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """The reproduction's loop (``run_to_criterion``), with the budget and steps in learning steps.
@@ -418,19 +424,26 @@ class OurLearner:
             run.metres += record.path_length
             return run.steps < self.budget
 
+        every = self.eval_every or crit.eval_every
+
+        def judge() -> bool:
+            te = time.perf_counter()
+            met, rate, ratio, complete, _ = check(learner, crit, starts)
+            run.eval_seconds += time.perf_counter() - te
+            run.curve.append([run.steps, rate, ratio, complete, met])
+            bar.set_postfix(success=f"{rate:.2f}", refresh=False)
+            if met:
+                run.steps_to_criterion = run.steps
+            return met
+
         try:
+            if crit.untrained and judge():  # met before learning
+                return run.finish(t0)
             while True:
-                learner.learn(crit.eval_every, callback=count)
+                learner.learn(every, callback=count)
                 run.episodes = learner.episodes_done
                 bar.update(min(run.steps, self.budget) - bar.n)
-                te = time.perf_counter()
-                met, rate, ratio, complete, _ = check(learner, crit, starts)
-                run.eval_seconds += time.perf_counter() - te
-                run.curve.append([run.steps, rate, ratio, complete, met])
-                bar.set_postfix(success=f"{rate:.2f}", refresh=False)
-                if met:
-                    run.steps_to_criterion = run.steps
-                if met or run.steps >= self.budget:
+                if judge() or run.steps >= self.budget:
                     break
         finally:
             bar.close()
@@ -559,18 +572,23 @@ class MapFreePlanner:
     """The class in :mod:`rbfnav.replanner`."""
     budget: int = PPO_DQN_BUDGET
     """Environment steps (decisions) after which a run that has not met the criterion stops."""
+    eval_every: int | None = None
+    """Episodes between evaluations (None: the criterion's ``eval_every``)."""
 
     kind: ClassVar[str] = "planner"
 
     def spec(self) -> dict[str, Any]:
         """The contender as plain data (part of the cache key)."""
-        return {
+        spec = {
             "name": self.name,
             "kind": self.kind,
             "planner": self.planner,
             "budget": self.budget,
             "config": load_preset("fast").to_dict(),
         }
+        if self.eval_every is not None:
+            spec["eval_every"] = self.eval_every
+        return spec
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """Drive episodes until the criterion is met or the budget is spent."""
@@ -611,7 +629,7 @@ class MapFreePlanner:
 
         met = judge()
         while not met and run.steps < self.budget:
-            for _ in range(crit.eval_every):
+            for _ in range(self.eval_every or crit.eval_every):
                 driven = drive_planner(sim, planner, free.sample(rng), rng)
                 run.steps += driven.decisions
                 run.sim_steps += driven.steps
@@ -650,13 +668,13 @@ def default_contenders() -> list[Contender]:
     return [
         MapBaseline("geodesic", "GeodesicDescent"),
         MapBaseline("potential", "PotentialField"),
-        MapFreePlanner("replanner"),
+        MapFreePlanner("replanner", eval_every=1),
         Untrained("untrained"),
         OurLearner("basic", {}),
         OurLearner("negative+stuck", {"negative_reward": 1e-4, "stuck_check": 500}),
         OurLearner("bypass-random", {"bypass": "random"}),
         OurLearner("gradual", {"gradual_r0": 0.5}),
-        OurLearner("fast", _preset_changes("fast")),
+        OurLearner("fast", _preset_changes("fast"), eval_every=1),
         SB3Peer("dqn", "DQN", "rbfnav/NavigationDiscrete-v0", PPO_DQN_BUDGET),
         SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", PPO_DQN_BUDGET),
         SB3Peer("sac", "SAC", "rbfnav/Navigation-v0", SAC_BUDGET),
