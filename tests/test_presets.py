@@ -5,11 +5,11 @@ import pytest
 
 from rbfnav import load_map
 from rbfnav.config import load_preset
-from rbfnav.evaluation import eval_starts, evaluate
-from rbfnav.experiments.protocol import Criterion, run_to_criterion
+from rbfnav.experiments.protocol import Criterion, full_evaluation, run_to_criterion
 from tests import fresh_maps
 
-#: The targets of the fast preset (issue: learn faster than the paper).
+#: The targets of the fast preset (issue: learn faster than the paper): criterion v2 with stricter
+#: success and median thresholds, at most 30 episodes.
 TARGET = Criterion(success_rate=0.98, path_ratio_median=1.12, max_episodes=30)
 
 
@@ -21,12 +21,21 @@ def test_fast_preset_meets_the_targets_on_a_fresh_map(tmp_path, make, layout):
     run = run_to_criterion(world, config, seed=7, criterion=TARGET)
     assert run.reached and run.episodes_to_criterion <= 30, run.curve
     # a full evaluation of where it stopped, with the paths
-    ev = evaluate(
-        world, run.learner.prbf, config, starts=eval_starts(world, config, 100, TARGET.eval_seed)
-    )
-    assert ev.success_rate >= 0.98 and ev.path_ratio_median <= 1.12
+    ev = full_evaluation(world, run.learner.prbf, config, TARGET, keep_paths=True)
+    assert TARGET.judge(ev).met
     # clear paths: once 0.5 m from its start, the body keeps at least 5 cm from every obstacle
     for p in ev.paths:
         away = np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1]) > 0.5
         if away.any():
             assert world.clearance(p[away, 0], p[away, 1]).min() - config.robot_radius > 0.05
+
+
+@pytest.mark.parametrize("name", ["depot", "tb3-world"])
+def test_fast_preset_learns_the_real_maps_of_other_projects(name):
+    """The Nav2 depot and the TurtleBot3 world (builtin/SOURCES.md): criterion v2 met within 5
+    episodes, evaluated after every episode (the TurtleBot3 arena's pillars are met before
+    learning: its blocked starts are blocked by a pillar the ring sees at once)."""
+    world = load_map(name)
+    crit = Criterion(eval_every=1, max_episodes=5)
+    run = run_to_criterion(world, load_preset("fast"), seed=0, criterion=crit)
+    assert run.reached and run.episodes_to_criterion <= 5, run.curve
