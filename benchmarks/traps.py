@@ -4,9 +4,10 @@
 
 For each map (default: benchmarks/maps/narrow-door.yaml, depot, tb3-world) and seed: the episodes
 the `fast` preset needs to meet criterion v2, evaluated after every episode (at most --episodes),
-and a full evaluation where it stopped; then the replanner (`rbfnav.replanner`) after the same
-number of driving episodes from seeded uniform starts (memory kept). Prints a markdown table:
-success / median / 90th-percentile path ratio (failures as inf).
+and a full evaluation where it stopped, with Dyna's margin cut (the preset) and graded
+(`plan_margin: graded`); then the replanner (`rbfnav.replanner`) after as many driving episodes
+as the preset ran, from seeded uniform starts (memory kept). Prints a markdown table: episodes to
+criterion, and success / median / 90th-percentile path ratio (failures as inf).
 """
 
 from __future__ import annotations
@@ -37,6 +38,10 @@ def _fmt(ev) -> str:
     return f"{ev.success_rate:.2f} / {ev.path_ratio_quantile(0.5):.2f} / {ev.path_ratio_p90:.2f}"
 
 
+def _met(episodes: int | None) -> str:
+    return "not met" if episodes is None else str(episodes)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument(
@@ -47,24 +52,33 @@ def main() -> None:
     args = p.parse_args()
     crit = Criterion()
     config = load_preset("fast")
+    graded = config.replace(plan_margin="graded")
     print(
-        "| map | seed | fast: episodes to v2 | fast: where it stopped | replanner after as many episodes |"
+        "| map | seed | fast: episodes to v2 | fast: where it stopped | graded margin: episodes "
+        "| graded margin: where it stopped | replanner after as many episodes as fast |"
     )
-    print("|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     for spec in args.maps:
         world = load_map(spec)
         starts = criterion_starts(world, config, crit)
         for seed in range(args.seeds):
-            run = run_to_criterion(
-                world, config, seed, replace(crit, eval_every=1, max_episodes=args.episodes)
-            )
-            ev = full_evaluation(world, run.learner.prbf, config, crit, starts, clearance=False)
-            episodes = run.episodes_to_criterion
+            runs = [
+                run_to_criterion(
+                    world, c, seed, replace(crit, eval_every=1, max_episodes=args.episodes)
+                )
+                for c in (config, graded)
+            ]
+            evs = [
+                full_evaluation(
+                    world, r.learner.prbf, r.learner.config, crit, starts, clearance=False
+                )
+                for r in runs
+            ]
             planner = Replanner(world, config)
             sim = Simulation(world, config)
             free = FreeSpace(world, config.robot_radius)
             rng = np.random.default_rng([seed, 0x91A7])
-            for _ in range(run.episodes):
+            for _ in range(runs[0].episodes):
                 drive_planner(sim, planner, free.sample(rng), rng)
             rp = evaluate_planner(
                 world,
@@ -75,9 +89,13 @@ def main() -> None:
                 keep_paths=False,
                 clearance=False,
             )
-            met = "not met" if episodes is None else str(episodes)
+            cells = [
+                f"{_met(r.episodes_to_criterion)} | {_fmt(e)}"
+                for r, e in zip(runs, evs, strict=True)
+            ]
             print(
-                f"| {world.name} | {seed} | {met} | {_fmt(ev)} | {_fmt(rp)} ({run.episodes} episodes) |"
+                f"| {world.name} | {seed} | {cells[0]} | {cells[1]} | {_fmt(rp)} "
+                f"({runs[0].episodes} episodes) |"
             )
 
 

@@ -117,7 +117,7 @@ def test_unknown_preset_names_the_choices():
 
 
 #: For each rule of the variant table, a setting that makes it bite.
-ACTIVE = {"dyna": "sweep", "replay_sweeps": 2, "spread": "phi"}
+ACTIVE = {"dyna": "sweep", "replay_sweeps": 2, "spread": "phi", "plan_margin": "graded"}
 
 
 def test_every_rule_of_the_variant_table_is_covered():
@@ -137,7 +137,7 @@ def test_each_rule_refuses_its_combination_naming_both_options(rule):
     assert "\n" not in message
     # with an allowed value of the other option the setting is accepted (with what it needs)
     fine = {rule.option: ACTIVE[rule.option], rule.needs: rule.allowed[0]}
-    if rule.option == "dyna" or rule.needs == "candidate_filter":
+    if rule.option == "dyna" or rule.needs in ("candidate_filter", "dyna"):
         fine["candidate_filter"] = "ring"
     if rule.needs == "update":
         fine["eta"] = 1.0

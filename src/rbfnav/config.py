@@ -114,6 +114,8 @@ class Config:
     """Dyna planning: also plan every this many learning steps within a training episode; 0 = between episodes only."""
     memory_cell: float = 0.05
     """Dyna planning: cell size (metres) of the obstacle memory."""
+    plan_margin: str = "cut"
+    """Dyna planning: 'cut' (a neuron whose every way passes within robot_radius + ring_margin of a remembered point gets 0) or 'graded' (such a neuron gets its distance over ways that keep only the body, robot_radius, clear, after every neuron the margin leaves reachable: a passage narrower than the margins keeps its values instead of a dip)."""
     start_offers: int = 1
     """Exploring starts: free start points offered per training episode; the learner takes the one farthest from where it has been (1 = the paper's random start)."""
 

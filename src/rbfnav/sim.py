@@ -366,6 +366,7 @@ def _params(world: World, config: Config) -> Params:
         ring_margin=c.ring_margin,
         ring_range=c.ring_range,
         dyna_every=c.dyna_every,
+        plan_inner=c.robot_radius if c.plan_margin == "graded" else 0.0,
     )
 
 

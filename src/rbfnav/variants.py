@@ -36,6 +36,7 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "dyna": ("off", "sweep"),
     "discount": ("interval", "elapsed"),
     "nearest_tie": ("grid", "target"),
+    "plan_margin": ("cut", "graded"),
 }
 
 
@@ -101,6 +102,8 @@ RULES: tuple[Rule, ...] = (
          "it replays lookahead backups"),
     Rule("spread", lambda c: c.spread != "nearest", "update", ("lookahead",),
          "equation (6) moves one neuron, the one nearest to the previous state"),
+    Rule("plan_margin", lambda c: c.plan_margin != "cut", "dyna", ("sweep",),
+         "it grades the margin of Dyna planning"),
 )  # fmt: skip
 
 

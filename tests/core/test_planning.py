@@ -39,3 +39,42 @@ def test_plan_goes_around_a_remembered_wall_and_zeroes_what_it_cannot_reach(empt
         (np.abs(prbf.centers[:-1, 0] - 3.0) < rho - h) & (np.abs(prbf.centers[:-1, 1] - 2.0) < 1.0)
     )
     assert at_wall.size and (w[at_wall] == 0.0).all()
+
+
+def test_a_graded_margin_keeps_values_in_a_passage_narrower_than_the_margins():
+    """plan_margin 'graded': beside the one column of neurons a narrow door leaves reachable, the
+    neurons the margin cuts off get values instead of zeros, and every neuron the margin leaves
+    reachable keeps its value."""
+    from rbfnav import Config, load_map
+    from rbfnav.config import load_preset
+    from rbfnav.prbf import PRBF
+    from rbfnav.sim import Simulation
+
+    world = load_map("benchmarks/maps/narrow-door.yaml")
+    weights = {}
+    for margin in ("cut", "graded"):
+        config = load_preset("fast").replace(plan_margin=margin)
+        prbf = PRBF.for_world(world, config, np.random.default_rng(0))
+        sim = Simulation(world, config, prbf, remember=True)
+        ev = sim.kit.memory.evidence
+        g = sim.kit.memory.ev_geom
+        # remember the wall's faces round the door (x 9.0 to 9.5, y 4.9 to 5.1)
+        points = [
+            (x, y) for x in np.arange(8.0, 10.0, 0.02) if not 9.0 < x < 9.5 for y in (4.9, 5.1)
+        ]
+        points += [(x, y) for x in (9.0, 9.5) for y in np.arange(4.9, 5.1, 0.02)]
+        for x, y in points:
+            ev[int((y - g[1]) / g[2]), int((x - g[0]) / g[2])] = 1
+        sim.plan()
+        weights[margin] = prbf.weights.copy()
+        beside = prbf.nearest(9.2, 5.0)
+        middle = prbf.nearest(9.3, 5.0)
+        far = prbf.nearest(2.0, 8.0)
+        if margin == "cut":
+            assert weights[margin][beside] == 0.0 and weights[margin][middle] > 0.0
+        else:
+            assert weights[margin][beside] > 0.0 and weights[margin][middle] > 0.0
+        assert weights[margin][far] > 0.0
+    far = weights["cut"] > 0
+    np.testing.assert_array_equal(weights["cut"][far], weights["graded"][far])
+    assert Config().plan_margin == "cut"

@@ -80,7 +80,11 @@ def plan(weights, net, prm, memory):
     give each neuron the shortest distance d_p over the graph, and its weight
     becomes r gamma^(d_p / step length): the discounted return of the
     remembered world. Neurons the target cannot reach get 0. The model comes
-    from the robot's own sensor readings only.
+    from the robot's own sensor readings only. With ``prm.plan_inner`` > 0 (``plan_margin:
+    graded``), a second pass continues from every neuron the first reached, into the neurons it
+    did not, over edges that keep only ``plan_inner`` (the body) clear: a passage narrower than
+    the margins then keeps values falling towards its walls instead of zeros beside a ridge,
+    whose blend in V(x) is a dip that traps the greedy search at its mouth.
     """
     gnx = net.gnx
     n = gnx * net.gny
@@ -131,6 +135,42 @@ def plan(weights, net, prm, memory):
                 continue
             dist[q] = nd
             heapq.heappush(heap, (nd, q))
+    inner = prm.plan_inner
+    if inner > 0.0:
+        # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
+        # that keep only the body clear, continuing from the neurons the first pass reached
+        fixed = dist < INF
+        for p in range(n):
+            if fixed[p]:
+                heapq.heappush(heap, (dist[p], p))
+        while len(heap) > 0:
+            d, p = heapq.heappop(heap)
+            if d > dist[p]:
+                continue
+            i = p % gnx
+            j = p // gnx
+            x = net.centers[p, 0]
+            y = net.centers[p, 1]
+            for m in range(_MOVES.shape[0]):
+                ii = i + _MOVES[m, 0]
+                jj = j + _MOVES[m, 1]
+                if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                    continue
+                q = jj * gnx + ii
+                if fixed[q]:
+                    continue
+                dx = net.centers[q, 0] - x
+                dy = net.centers[q, 1] - y
+                length = math.hypot(dx, dy)
+                nd = d + length
+                if nd >= dist[q]:
+                    continue
+                if ev.shape[0] > 0 and evidence_blocked(
+                    x, y, dx / length, dy / length, length, inner, ev, g
+                ):
+                    continue
+                dist[q] = nd
+                heapq.heappush(heap, (nd, q))
     for p in range(n):
         weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
     return reached

@@ -44,6 +44,9 @@ class Params(NamedTuple):
     """Range (metres) of the ring sensors' readings that go into the obstacle memory."""
     dyna_every: int
     """Learning steps between Dyna plans within an episode (read by the 'dyna' within part only)."""
+    plan_inner: float
+    """Dyna planning's second pass: the clearance (metres) its ways keep, 0 = no second pass
+    (``plan_margin``: 'graded' gives robot_radius, 'cut' 0)."""
 
 
 class Variant(NamedTuple):
