@@ -17,29 +17,21 @@ import argparse
 import time
 from dataclasses import replace
 
-from rbfnav.evaluation import evaluate
-from rbfnav.experiments.protocol import Criterion, criterion_starts, full_evaluation
+from rbfnav.experiments.protocol import (
+    Criterion,
+    check_evaluation,
+    criterion_starts,
+    full_evaluation,
+)
 from rbfnav.experiments.readings import load_reading
 from rbfnav.experiments.reproduce import FIGURES, variant_config
 from rbfnav.learner import TDLearner
 from rbfnav.maps import load_map
 
 
-def _check(world, learner, config, crit: Criterion, starts, cut: bool):
+def _check(learner, crit: Criterion, starts, cut: bool):
     t0 = time.perf_counter()
-    ev = evaluate(
-        world,
-        learner.prbf,
-        config,
-        starts=starts,
-        seed=crit.eval_seed,
-        max_failures=crit.max_failures,
-        max_slow=crit.early_stop,
-        keep_paths=False,
-        clearance=False,
-        optimum=crit.optimum,
-        cut_ratio=crit.cut_ratio if cut else None,
-    )
+    ev = check_evaluation(learner, crit, starts, cut=cut)
     return crit.judge(ev).met, time.perf_counter() - t0, sum(r.steps for r in ev.rollouts)
 
 
@@ -51,8 +43,8 @@ def profile_run(world, config, seed: int, crit: Criterion) -> dict:
     out.update(train_steps=0, check_steps=0, nocut_steps=0, episodes=0)
 
     def check() -> bool:
-        met, s, steps = _check(world, learner, config, crit, starts, cut=True)
-        met0, s0, steps0 = _check(world, learner, config, crit, starts, cut=False)
+        met, s, steps = _check(learner, crit, starts, cut=True)
+        met0, s0, steps0 = _check(learner, crit, starts, cut=False)
         assert met == met0, "the cut changed a verdict"
         out["check_s"] += s
         out["check_steps"] += steps

@@ -69,6 +69,44 @@ _MOVES = np.array(
 
 
 @jit
+def _dijkstra(heap, dist, fixed, net, rho, ev, g):
+    """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``,
+    an edge cut where a remembered point lies within ``rho`` of it; returns the neurons settled."""
+    gnx = net.gnx
+    settled = 0
+    while len(heap) > 0:
+        d, p = heapq.heappop(heap)
+        if d > dist[p]:
+            continue
+        settled += 1
+        i = p % gnx
+        j = p // gnx
+        x = net.centers[p, 0]
+        y = net.centers[p, 1]
+        for m in range(_MOVES.shape[0]):
+            ii = i + _MOVES[m, 0]
+            jj = j + _MOVES[m, 1]
+            if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                continue
+            q = jj * gnx + ii
+            if fixed[q]:
+                continue
+            dx = net.centers[q, 0] - x
+            dy = net.centers[q, 1] - y
+            length = math.hypot(dx, dy)
+            nd = d + length
+            if nd >= dist[q]:
+                continue
+            if ev.shape[0] > 0 and evidence_blocked(
+                x, y, dx / length, dy / length, length, rho, ev, g
+            ):
+                continue
+            dist[q] = nd
+            heapq.heappush(heap, (nd, q))
+    return settled
+
+
+@jit
 def plan(weights, net, prm, memory):
     """Dyna planning by prioritized sweeping over the obstacle memory; returns the neurons reached.
 
@@ -107,70 +145,15 @@ def plan(weights, net, prm, memory):
             0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
         )
         heapq.heappush(heap, (dist[k], k))
-    reached = 0
-    while len(heap) > 0:
-        d, p = heapq.heappop(heap)
-        if d > dist[p]:
-            continue
-        reached += 1
-        i = p % gnx
-        j = p // gnx
-        x = net.centers[p, 0]
-        y = net.centers[p, 1]
-        for m in range(_MOVES.shape[0]):
-            ii = i + _MOVES[m, 0]
-            jj = j + _MOVES[m, 1]
-            if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
-                continue
-            q = jj * gnx + ii
-            dx = net.centers[q, 0] - x
-            dy = net.centers[q, 1] - y
-            length = math.hypot(dx, dy)
-            nd = d + length
-            if nd >= dist[q]:
-                continue
-            if ev.shape[0] > 0 and evidence_blocked(
-                x, y, dx / length, dy / length, length, rho, ev, g
-            ):
-                continue
-            dist[q] = nd
-            heapq.heappush(heap, (nd, q))
-    inner = prm.plan_inner
-    if inner > 0.0:
+    reached = _dijkstra(heap, dist, np.zeros(n, dtype=np.bool_), net, rho, ev, g)
+    if prm.plan_inner > 0.0:
         # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
         # that keep only the body clear, continuing from the neurons the first pass reached
         fixed = dist < INF
         for p in range(n):
             if fixed[p]:
                 heapq.heappush(heap, (dist[p], p))
-        while len(heap) > 0:
-            d, p = heapq.heappop(heap)
-            if d > dist[p]:
-                continue
-            i = p % gnx
-            j = p // gnx
-            x = net.centers[p, 0]
-            y = net.centers[p, 1]
-            for m in range(_MOVES.shape[0]):
-                ii = i + _MOVES[m, 0]
-                jj = j + _MOVES[m, 1]
-                if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
-                    continue
-                q = jj * gnx + ii
-                if fixed[q]:
-                    continue
-                dx = net.centers[q, 0] - x
-                dy = net.centers[q, 1] - y
-                length = math.hypot(dx, dy)
-                nd = d + length
-                if nd >= dist[q]:
-                    continue
-                if ev.shape[0] > 0 and evidence_blocked(
-                    x, y, dx / length, dy / length, length, inner, ev, g
-                ):
-                    continue
-                dist[q] = nd
-                heapq.heappush(heap, (nd, q))
+        _dijkstra(heap, dist, fixed, net, prm.plan_inner, ev, g)
     for p in range(n):
         weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
     return reached

@@ -35,6 +35,7 @@ from .protocol import (
     criterion_from,
     finite_median,
     full_evaluation,
+    median_none_as_inf,
     run_to_criterion,
     summarise,
 )
@@ -171,7 +172,7 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
                 "success_rate_median": finite_median([r["success_rate"] for r in rs]),
                 "success_rate_min": min(r["success_rate"] for r in rs),
                 "path_ratio_median": finite_median([r["path_ratio_median"] for r in rs]),
-                "path_ratio_p90": _median_inf([r.get("path_ratio_p90") for r in rs]),
+                "path_ratio_p90": median_none_as_inf([r.get("path_ratio_p90") for r in rs]),
                 "contacts_per_rollout": finite_median([r.get("contacts_per_rollout") for r in rs]),
                 "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
                 "min_clearance": min(clear) if clear else None,
@@ -180,12 +181,6 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
             }
         )
     return out
-
-
-def _median_inf(values: list[float | None]) -> float | None:
-    """Median of values where None is +inf (a failed rollout's ratio); None when it is infinite."""
-    m = float(np.median([np.inf if v is None else v for v in values])) if values else np.inf
-    return m if np.isfinite(m) else None
 
 
 def _f(v: Any, digits: int = 2) -> str:

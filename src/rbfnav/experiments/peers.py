@@ -40,12 +40,21 @@ from typing import Any, ClassVar
 import numpy as np
 from tqdm.auto import tqdm
 
+from .. import replanner
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
-from ..evaluation import Evaluation, Rollout, eval_starts, geodesic
+from ..evaluation import (
+    Evaluation,
+    Rollout,
+    drive_planner,
+    evaluate_planner,
+    geodesic,
+)
 from ..io import atomic_write
 from ..learner import TDLearner
 from ..maps import builtin_names, builtin_path, load_map
+from ..sim import Simulation
+from ..starts import FreeSpace
 from ..world import World
 from .protocol import Criterion, check, criterion_starts, finite_median, full_evaluation, summarise
 
@@ -135,6 +144,36 @@ class PeerRun:
             contender, kind, map_label, seed, budget, None, 0, 0, 0.0, 0.0, None, None, False
         )
 
+    @classmethod
+    def evaluated(
+        cls,
+        contender: str,
+        kind: str,
+        map_label: str,
+        seed: int,
+        judged: tuple[bool, float, float | None, bool],
+        seconds: float,
+    ) -> PeerRun:
+        """A contender that does not learn: one evaluation, ``judged`` = (met, success rate,
+        median path ratio, complete), that took ``seconds``."""
+        met, rate, ratio, complete = judged
+        return cls(
+            contender,
+            kind,
+            map_label,
+            seed,
+            0,
+            0 if met else None,
+            0,
+            0,
+            seconds,
+            seconds,
+            rate,
+            ratio,
+            complete,
+            [[0, rate, ratio, complete, met]],
+        )
+
     def finish(self, t0: float) -> PeerRun:
         """Take the last evaluation's figures and the wall time since ``t0``; returns the run."""
         last = self.curve[-1]
@@ -191,9 +230,7 @@ class EnvEvaluator:
         ]
         config = self.envs[0].unwrapped.config
         if starts is None:
-            starts = eval_starts(
-                world, config, criterion.eval_starts, criterion.eval_seed, criterion.starts
-            )
+            starts = criterion_starts(world, config, criterion)
         self.starts = starts
         geo = geodesic(world, config.robot_radius if criterion.optimum == "body" else 0.0)
         self.geodesics = [geo(*s) for s in self.starts]
@@ -474,26 +511,11 @@ class MapBaseline:
             world, "rbfnav/Navigation-v0", settings.criterion, chunk=settings.eval_chunk
         )
         try:
-            met, rate, ratio, complete = evaluator(policy, early_stop=False)
+            judged = evaluator(policy, early_stop=False)
         finally:
             evaluator.close()
         seconds = time.perf_counter() - t0
-        return PeerRun(
-            self.name,
-            self.kind,
-            world.name,
-            seed,
-            0,
-            0 if met else None,
-            0,
-            0,
-            seconds,
-            seconds,
-            rate,
-            ratio,
-            complete,
-            [[0, rate, ratio, complete, met]],
-        )
+        return PeerRun.evaluated(self.name, self.kind, world.name, seed, judged, seconds)
 
 
 @dataclass(frozen=True)
@@ -531,21 +553,8 @@ class Untrained:
         ev = full_evaluation(world, learner.prbf, config, crit, clearance=False)
         met, rate, ratio = crit.judge(ev)[:3]
         seconds = time.perf_counter() - t0
-        return PeerRun(
-            self.name,
-            self.kind,
-            world.name,
-            seed,
-            0,
-            0 if met else None,
-            0,
-            0,
-            seconds,
-            seconds,
-            rate,
-            ratio,
-            True,
-            [[0, rate, ratio, True, met]],
+        return PeerRun.evaluated(
+            self.name, self.kind, world.name, seed, (met, rate, ratio, True), seconds
         )
 
 
@@ -592,11 +601,6 @@ class MapFreePlanner:
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """Drive episodes until the criterion is met or the budget is spent."""
-        from .. import replanner
-        from ..evaluation import drive_planner, evaluate_planner
-        from ..sim import Simulation
-        from ..starts import FreeSpace
-
         t0 = time.perf_counter()
         crit = settings.criterion
         config = load_preset("fast")

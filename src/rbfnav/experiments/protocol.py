@@ -75,7 +75,7 @@ class Criterion:
         met = self.met(ev.success_rate, median, ev.complete) and (
             self.path_ratio_p90 is None or p90 <= self.path_ratio_p90
         )
-        return Check(met, ev.success_rate, _finite(median), ev.complete, _finite(p90))
+        return Check(met, ev.success_rate, finite_or_none(median), ev.complete, finite_or_none(p90))
 
     def met(
         self, success_rate: float, path_ratio_median: float | None, complete: bool = True
@@ -125,8 +125,16 @@ class Criterion:
         return self.path_ratio_median, self.max_slow
 
 
-def _finite(v: float) -> float | None:
+def finite_or_none(v: float) -> float | None:
+    """``v`` as a float, or None when it is infinite or NaN (JSON has no inf)."""
     return float(v) if math.isfinite(v) else None
+
+
+def median_none_as_inf(values: Sequence[float | None]) -> float | None:
+    """Median of values where None stands for +inf (a failure's path ratio, or a figure stored as
+    None because it was infinite); None when the median itself is infinite or there are none."""
+    vals = [math.inf if v is None else float(v) for v in values]
+    return finite_or_none(float(np.median(vals))) if vals else None
 
 
 #: The project's criteria by name: 'v2' (the defaults: blocked starts, the body's optimum,
@@ -236,9 +244,12 @@ def full_evaluation(
     )
 
 
-def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
-    """Evaluate the learner's greedy policy from ``starts`` against ``criterion``."""
-    ev = evaluate(
+def check_evaluation(
+    learner: TDLearner, criterion: Criterion, starts, *, cut: bool = True
+) -> Evaluation:
+    """The evaluation :func:`check` judges: greedy rollouts from ``starts`` that stop once the
+    criterion is out of reach (and, with ``cut``, cut past the 90th percentile's threshold)."""
+    return evaluate(
         learner.world,
         learner.prbf,
         learner.config,
@@ -249,9 +260,13 @@ def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
         keep_paths=False,
         clearance=False,
         optimum=criterion.optimum,
-        cut_ratio=criterion.cut_ratio,
+        cut_ratio=criterion.cut_ratio if cut else None,
     )
-    return criterion.judge(ev)
+
+
+def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
+    """Evaluate the learner's greedy policy from ``starts`` against ``criterion``."""
+    return criterion.judge(check_evaluation(learner, criterion, starts))
 
 
 def run_to_criterion(

@@ -34,7 +34,9 @@ from .protocol import (
     Criterion,
     criterion_from,
     criterion_starts,
+    finite_or_none,
     full_evaluation,
+    median_none_as_inf,
     run_to_criterion,
     summarise,
 )
@@ -84,6 +86,13 @@ class Figure:
 
 NEGATIVE = {"negative_reward": 1e-4}  # section 4.1: 0.0001, with r = 10 only at the end
 ROOMS = (0.0, 2.5, 6.5, 8.0)  # the bounded rooms of paper-fig4
+# section 4.3, judged on two complicated environments (paper-fig6 and paper-fig6-traps)
+GRADUAL = {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}}
+GRADUAL_CLAIM = (
+    "gradual learning learns a complicated environment in about 500 episodes; "
+    "without it learning fails completely"
+)
+GRADUAL_PAPER = {"basic": "fails", "gradual": "~500"}
 FIGURES: dict[str, Figure] = {
     "fig3": Figure(
         "paper-fig3",
@@ -120,11 +129,7 @@ FIGURES: dict[str, Figure] = {
         ), (11, 5.4)),
     ),
     "fig6": Figure(
-        "paper-fig6",
-        {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}},
-        "gradual learning learns a complicated environment in about 500 episodes; "
-        "without it learning fails completely",
-        {"basic": "fails", "gradual": "~500"},
+        "paper-fig6", GRADUAL, GRADUAL_CLAIM, GRADUAL_PAPER,
         Scene("gradual", "Fig. 6: after gradual learning", (
             Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
                   starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
@@ -132,11 +137,8 @@ FIGURES: dict[str, Figure] = {
         ), (12, 5.6)),
     ),
     "fig6-traps": Figure(
-        "paper-fig6-traps",
-        {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}},
-        "(a second complicated environment, of traps) gradual learning learns a complicated "
-        "environment in about 500 episodes; without it learning fails completely",
-        {"basic": "fails", "gradual": "~500"},
+        "paper-fig6-traps", GRADUAL, "(a second complicated environment, of traps) " + GRADUAL_CLAIM,
+        GRADUAL_PAPER,
         Scene("gradual", "Fig. 6, second environment: after gradual learning", (
             Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
                   starts=((5.0, 9.3), (9.3, 5.0), (5.0, 0.7), (0.8, 0.8), (9.2, 9.2))),
@@ -214,14 +216,10 @@ def _round(v: float | None) -> float | None:
     return None if v is None else round(v, 4)
 
 
-def _finite(v: float) -> float | None:
-    return float(v) if np.isfinite(v) else None
-
-
 def _final_of(ev) -> dict:
     """An evaluation's :data:`FINAL_KEYS` (the median with failures as +inf, None when infinite)."""
-    final = {k: _finite(getattr(ev, k)) for k in FINAL_KEYS if k != "path_ratio_median"}
-    final["path_ratio_median"] = _finite(ev.path_ratio_quantile(0.5))
+    final = {k: finite_or_none(getattr(ev, k)) for k in FINAL_KEYS if k != "path_ratio_median"}
+    final["path_ratio_median"] = finite_or_none(ev.path_ratio_quantile(0.5))
     return final
 
 
@@ -375,12 +373,7 @@ def _final_medians(runs: list[dict]) -> dict | None:
     finals = [r["final"] for r in runs if r.get("final")]
     if not finals:
         return None
-    out: dict[str, float | None] = {}
-    for key in FINAL_KEYS:
-        vals = [np.inf if f[key] is None else f[key] for f in finals]
-        m = float(np.median(vals))
-        out[key] = m if np.isfinite(m) else None
-    return out
+    return {key: median_none_as_inf([f[key] for f in finals]) for key in FINAL_KEYS}
 
 
 def _untrained(runs: list[dict]) -> dict | None:
