@@ -5,12 +5,16 @@
 Trains the basic learner of the reading `paper` and of `paper` with one choice changed (the width
 of `wide-rbf`, the scale of `optimistic-init`, the old target-neuron tie), and prints the full
 greedy evaluation (criterion v2's 100 blocked starts, failures as inf) every quarter of the
-episodes: success rate / median path ratio / 90th percentile.
+episodes: success rate / median path ratio / 90th percentile. Then, for `paper` after the last
+quarter, where its failed rollouts end and the weights of the neurons at and around the target.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
+
+import numpy as np
 
 from rbfnav import TDLearner, load_map
 from rbfnav.experiments.protocol import Criterion, criterion_starts, full_evaluation
@@ -50,6 +54,37 @@ def main() -> None:
                 f"{ev.path_ratio_p90:.2f}"
             )
         print(f"| {name} | " + " | ".join(cells) + " |")
+        if not change:
+            paper_learner, paper_starts = learner, starts
+    _where_paper_fails(world, paper, crit, paper_learner, paper_starts)
+
+
+def _where_paper_fails(world, config, crit, learner, starts) -> None:
+    """Where the failed rollouts of ``learner`` end, and the weights at and around the target."""
+    ev = full_evaluation(world, learner.prbf, config, crit, starts, keep_paths=True)
+    tx, ty = world.target
+    fails = [p for r, p in zip(ev.rollouts, ev.paths, strict=True) if not r.success]
+    if not fails:
+        print("\npaper: no rollout failed")
+        return
+    ends = [math.hypot(p[-1, 0] - tx, p[-1, 1] - ty) for p in fails]
+    spans = [float(np.ptp(p[-2000:], axis=0).max()) for p in fails]
+    prbf = learner.prbf
+    w = prbf.weights
+    grid = prbf.centers[:-1]
+    d = np.hypot(grid[:, 0] - tx, grid[:, 1] - ty)
+    at = w[:-1][d < 1e-9]
+    ring = w[:-1][np.abs(d - config.grid_spacing) < 1e-9]
+    print(
+        f"\npaper after {learner.episodes_done} episodes: {len(fails)} failed rollouts end a median "
+        f"{np.median(ends):.2f} m from the target's centre (target radius {world.target_radius}), "
+        f"within a median {np.median(spans):.2f} m over their last 2000 steps; weights: target "
+        f"neuron {w[-1]:.3g}, grid neuron at the target "
+        + (f"{at[0]:.3g}" if len(at) else "none")
+        + f", the {len(ring)} grid neurons {config.grid_spacing} m from it median {np.median(ring):.3g}"
+        f"; V at the target {float(prbf(tx, ty)):.3g}, at the failed rollouts' end points median "
+        f"{float(np.median([prbf(p[-1, 0], p[-1, 1]) for p in fails])):.3g}"
+    )
 
 
 if __name__ == "__main__":
