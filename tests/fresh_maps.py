@@ -148,7 +148,81 @@ def rooms_ros(folder: Path, seed: int = 0) -> Path:
     return _write(folder / f"rooms-ros-{seed}.yaml", data)
 
 
-MAKERS = (rooms_yaml, u_trap_yaml, clutter_yaml, rooms_ros)
+#: The robot's diameter (Config's robot_radius 0.1 m), the unit of the passages below.
+DIAMETER = 0.2
+
+
+def narrow_passage_yaml(folder: Path, seed: int = 0) -> Path:
+    """A wall across a 10 x 10 m world whose one way through is a passage 2 to 3 robot diameters
+    wide and 1 m long (two walls' thickness), at a random place; the target behind it."""
+    rng = np.random.default_rng([seed, 5])
+    width = rng.uniform(2.0, 3.0) * DIAMETER
+    at = rng.uniform(1.5, 8.5 - width)
+    data = {
+        "name": f"narrow-passage-{seed}",
+        "size": [10.0, 10.0],
+        "target": [_r(rng.uniform(2.0, 8.0)), 8.5],
+        "target_radius": 0.3,
+        "obstacles": [_rect(0.0, 4.5, at, 5.5), _rect(at + width, 4.5, 10.0, 5.5)],
+    }
+    return _write(folder / f"narrow-passage-{seed}.yaml", data)
+
+
+def dead_end_yaml(folder: Path, seed: int = 0) -> Path:
+    """A corridor 1 m wide that points at the target from the start side and ends in a wall just
+    short of it, in front of a wall across the world open at one end (a dead end on the straight
+    way; the way round is along the wall)."""
+    rng = np.random.default_rng([seed, 6])
+    t = 0.15
+    cx = rng.uniform(3.5, 6.5)
+    gap_left = bool(rng.integers(0, 2))
+    wall = _rect(1.5, 6.0, 10.0, 6.0 + t) if gap_left else _rect(0.0, 6.0, 8.5, 6.0 + t)
+    data = {
+        "name": f"dead-end-{seed}",
+        "size": [10.0, 10.0],
+        "target": [_r(cx), 8.5],
+        "target_radius": 0.3,
+        "obstacles": [
+            wall,  # the corridor's end is this wall
+            _rect(cx - 0.5 - t, 2.5, cx - 0.5, 6.0),  # the corridor's sides, open at the bottom
+            _rect(cx + 0.5, 2.5, cx + 0.5 + t, 6.0),
+        ],
+    }
+    return _write(folder / f"dead-end-{seed}.yaml", data)
+
+
+def door_trap_yaml(folder: Path, seed: int = 0) -> Path:
+    """A wall across the world with a slit narrower than the body on the straight way to the
+    target, and 2 to 3 m to one side a door 2 to 3 robot diameters wide: the trap of the issue on
+    real maps (benchmarks/maps/narrow-door.yaml is one such map, drawn by hand)."""
+    rng = np.random.default_rng([seed, 7])
+    t = 0.2
+    tx = rng.uniform(4.0, 6.0)
+    slit = rng.uniform(0.5, 0.9) * DIAMETER
+    door = rng.uniform(2.0, 3.0) * DIAMETER
+    side = 1.0 if rng.integers(0, 2) else -1.0
+    dx = tx + side * rng.uniform(2.0, 3.0)  # the door's centre
+    cuts = sorted([(tx - slit / 2, tx + slit / 2), (dx - door / 2, dx + door / 2)])
+    edges = [0.0, cuts[0][0], cuts[0][1], cuts[1][0], cuts[1][1], 10.0]
+    data = {
+        "name": f"door-trap-{seed}",
+        "size": [10.0, 10.0],
+        "target": [_r(tx), 8.5],
+        "target_radius": 0.3,
+        "obstacles": [_rect(edges[i], 4.9, edges[i + 1], 4.9 + t) for i in (0, 2, 4)],
+    }
+    return _write(folder / f"door-trap-{seed}.yaml", data)
+
+
+MAKERS = (
+    rooms_yaml,
+    u_trap_yaml,
+    clutter_yaml,
+    rooms_ros,
+    narrow_passage_yaml,
+    dead_end_yaml,
+    door_trap_yaml,
+)
 
 
 def write_all(folder: Path, seed: int = 0) -> list[Path]:

@@ -117,7 +117,13 @@ def test_unknown_preset_names_the_choices():
 
 
 #: For each rule of the variant table, a setting that makes it bite.
-ACTIVE = {"dyna": "sweep", "replay_sweeps": 2, "spread": "phi", "plan_margin": "graded"}
+ACTIVE = {
+    "dyna": "sweep",
+    "replay_sweeps": 2,
+    "spread": "phi",
+    "plan_margin": "graded",
+    "stall_window": 6,
+}
 
 
 def test_every_rule_of_the_variant_table_is_covered():

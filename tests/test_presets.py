@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rbfnav import load_map
+from rbfnav import TDLearner, load_map
 from rbfnav.config import load_preset
 from rbfnav.experiments.protocol import Criterion, full_evaluation, run_to_criterion
 from tests import fresh_maps
@@ -23,11 +23,35 @@ def test_fast_preset_meets_the_targets_on_a_fresh_map(tmp_path, make, layout):
     # a full evaluation of where it stopped, with the paths
     ev = full_evaluation(world, run.learner.prbf, config, TARGET, keep_paths=True)
     assert TARGET.judge(ev).met
-    # clear paths: once 0.5 m from its start, the body keeps at least 5 cm from every obstacle
+    # clear paths: once 0.5 m from its start, the body never touches an obstacle, and keeps at
+    # least 5 cm from every obstacle on 95% of the paths (the stall rule drops the ring's 10 cm
+    # margin where the robot cannot get on with it, e.g. in a passage 2 diameters wide)
+    gaps = []
     for p in ev.paths:
         away = np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1]) > 0.5
         if away.any():
-            assert world.clearance(p[away, 0], p[away, 1]).min() - config.robot_radius > 0.05
+            gaps.append(world.clearance(p[away, 0], p[away, 1]).min() - config.robot_radius)
+    assert min(gaps) > 0.0 and np.mean(np.array(gaps) > 0.05) >= 0.95, sorted(gaps)[:5]
+
+
+@pytest.mark.parametrize("layout", [0, 1])
+def test_no_trap_at_a_too_narrow_slit_in_front_of_a_wider_door(tmp_path, layout):
+    """The trap of the issue on real maps, generated: a slit narrower than the body on the straight
+    way, a door 2 to 3 diameters wide beside it. After 10 training episodes the greedy policy
+    reaches the target from at least 99 of the 100 blocked starts."""
+    world = load_map(fresh_maps.door_trap_yaml(tmp_path, seed=layout))
+    config = load_preset("fast")
+    learner = TDLearner(world, config, seed=0)
+    learner.learn(10)
+    ev = full_evaluation(world, learner.prbf, config, Criterion(), clearance=False)
+    assert ev.success_rate >= 0.99
+    # without the graded margin and the stall rule the same robot is trapped (the issue's finding)
+    old = config.replace(plan_margin="cut", stall_window=0)
+    learner = TDLearner(world, old, seed=0)
+    learner.learn(10)
+    assert (
+        full_evaluation(world, learner.prbf, old, Criterion(), clearance=False).success_rate < 0.5
+    )
 
 
 @pytest.mark.parametrize("name", ["depot", "tb3-world"])

@@ -116,6 +116,8 @@ class Config:
     """Dyna planning: cell size (metres) of the obstacle memory."""
     plan_margin: str = "cut"
     """Dyna planning: 'cut' (a neuron whose every way passes within robot_radius + ring_margin of a remembered point gets 0) or 'graded' (such a neuron gets its distance over ways that keep only the body, robot_radius, clear, after every neuron the margin leaves reachable: a passage narrower than the margins keeps its values instead of a dip)."""
+    stall_window: int = 0
+    """Ring sensors: learning steps over which the robot must move at least one step length; when it has not (it oscillates, say at the mouth of a passage narrower than the body grown by ring_margin), the ring checks the body alone, without the margin, for as many learning steps again (0 = never)."""
     start_offers: int = 1
     """Exploring starts: free start points offered per training episode; the learner takes the one farthest from where it has been (1 = the paper's random start)."""
 
@@ -231,6 +233,7 @@ def validate(config: Config, source: str = "config") -> Config:
     _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
     _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
     _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
+    _check(c.stall_window >= 0, "stall_window", f"must be >= 0, got {c.stall_window}", source)
     _check(
         c.bypass_max_steps >= c.bypass_min_steps,
         "bypass_max_steps",

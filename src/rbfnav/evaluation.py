@@ -46,6 +46,9 @@ class Rollout:
     cut: bool = False
     """Stopped, unsuccessful, once its path passed ``cut_ratio`` times its geodesic (only in an
     evaluation that stopped early, see :func:`evaluate`)."""
+    decisions: int = 0
+    """Headings chosen on the way (the learner's learning steps, a planner's decisions, the
+    environment's steps)."""
 
 
 #: The sets of evaluation starts (see :func:`eval_starts`).
@@ -347,7 +350,7 @@ def _judged(
 ) -> Evaluation:
     """The rollouts ``run(k, max_length)`` from ``starts``, in order, with :func:`evaluate`'s early
     stop and cut; ``run`` gives ``steps``, ``path_length``, ``success``, ``reflexes``,
-    ``bypasses`` and ``path``."""
+    ``bypasses``, ``decisions`` and ``path``."""
     n = len(starts)
     slots: list[tuple[Rollout, np.ndarray | None] | None] = [None] * n
     cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
@@ -399,8 +402,8 @@ def _judged(
 
 
 def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearance: bool) -> Rollout:
-    """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes`` and
-    ``bypasses``."""
+    """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes``,
+    ``bypasses`` and ``decisions``."""
     g = geo(*start)
     ratio = run.path_length / g if run.success and g > 0 else math.nan
     clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
@@ -413,6 +416,7 @@ def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearanc
         ratio,
         clear,
         int(run.reflexes + run.bypasses),
+        decisions=int(run.decisions),
     )
 
 

@@ -77,6 +77,11 @@ class EpisodeResult(NamedTuple):
     path: np.ndarray
     """Position after every simulation step, the start first (a view of the simulation's buffer)."""
 
+    @property
+    def decisions(self) -> int:
+        """Headings chosen (the learning steps), as :class:`rbfnav.evaluation.Driven` counts them."""
+        return self.learning_steps
+
 
 class Drive(NamedTuple):
     """What one decision interval of :meth:`Simulation.drive` did."""
@@ -141,6 +146,7 @@ class Simulation:
             np.empty((3, 2 * net.window + 1)),
             sensors.gather_buffer(self.geo),
             np.ones(c.n_candidates, dtype=np.uint8),
+            np.array([c.ring_margin]),
         )
         self.path = np.empty((self.prm.max_steps + 1, 2))
         self.counters = np.zeros(4, dtype=np.int64)
@@ -367,6 +373,7 @@ def _params(world: World, config: Config) -> Params:
         ring_range=c.ring_range,
         dyna_every=c.dyna_every,
         plan_inner=c.robot_radius if c.plan_margin == "graded" else 0.0,
+        stall_window=c.stall_window,
     )
 
 

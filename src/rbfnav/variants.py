@@ -104,6 +104,8 @@ RULES: tuple[Rule, ...] = (
          "equation (6) moves one neuron, the one nearest to the previous state"),
     Rule("plan_margin", lambda c: c.plan_margin != "cut", "dyna", ("sweep",),
          "it grades the margin of Dyna planning"),
+    Rule("stall_window", lambda c: c.stall_window > 0, "candidate_filter", ("ring",),
+         "it drops the ring sensors' margin"),
 )  # fmt: skip
 
 

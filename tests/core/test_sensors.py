@@ -88,7 +88,7 @@ def test_ring_scan_frees_exactly_the_ways_the_grown_body_can_take(wall_world):
     rho = c.robot_radius + c.ring_margin
     blocked_seen = 0
     for x, y, psi in [(4.65, 5.0, 0.3), (4.75, 2.1, 2.0), (2.5, 6.75, -1.0), (1.5, 1.6, 0.0)]:
-        sensors.ring_scan(x, y, psi, geo, prm, near, out, memory, False)
+        sensors.ring_scan(x, y, psi, geo, prm, near, out, memory, False, c.ring_margin)
         for k in range(c.n_candidates):
             a = psi + 2 * math.pi * k / c.n_candidates
             t = sensors.cast_disc(
@@ -105,7 +105,7 @@ def test_ring_readings_mark_points_on_obstacle_surfaces_within_range(wall_world)
     prm, memory, geo, near = sim.prm, sim.memory, sim.geo, sim.kit.near
     out = np.zeros(c.n_candidates, dtype=np.uint8)
     x, y = 4.2, 5.0
-    sensors.ring_scan(x, y, 0.0, geo, prm, near, out, memory, True)
+    sensors.ring_scan(x, y, 0.0, geo, prm, near, out, memory, True, prm.ring_margin)
     j, i = np.nonzero(memory.evidence)
     x0, y0, h = memory.ev_geom
     px, py = x0 + (i + 0.5) * h, y0 + (j + 0.5) * h

@@ -14,7 +14,7 @@ base: fast
 criterion: {max_episodes: 4, eval_every: 2, eval_starts: 5}
 variants:
   fast: {}
-  no-dyna: {dyna: "off", max_steps: 1500}
+  no-dyna: {dyna: "off", plan_margin: cut, max_steps: 1500}
 """
 
 
@@ -28,7 +28,9 @@ def write_spec(tmp_path, text=SPEC):
 def test_spec_variants_start_from_the_base_preset(tmp_path):
     spec = load_ablation(write_spec(tmp_path))
     assert spec.variants["fast"] == load_preset("fast")
-    assert spec.variants["no-dyna"] == load_preset("fast").replace(dyna="off", max_steps=1500)
+    assert spec.variants["no-dyna"] == load_preset("fast").replace(
+        dyna="off", plan_margin="cut", max_steps=1500
+    )
     assert spec.criterion.max_episodes == 4 and spec.seeds == [0, 1]
     assert [(j["variant"], j["seed"]) for j in jobs_of(spec)] == [
         ("fast", 0),

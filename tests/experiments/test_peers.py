@@ -14,12 +14,15 @@ import rbfnav
 from rbfnav import Config, TDLearner, load_map
 from rbfnav.experiments import peers
 from rbfnav.experiments.peers_plot import plot_success
-from rbfnav.experiments.protocol import Criterion, criterion_from
+from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
 
 matplotlib.use("Agg")
 
 TINY = peers.PeerSettings(
-    criterion=Criterion(eval_every=5, eval_starts=6), sb3_eval_every=256, progress_bar=False
+    criterion=Criterion(eval_every=5, eval_starts=6),
+    sb3_eval_every=256,
+    progress_bar=False,
+    checkpoints=(1, 3),
 )
 
 
@@ -36,24 +39,34 @@ def script():
     return module
 
 
-def assert_well_formed(run: peers.PeerRun, every: int):
+def assert_well_formed(run: peers.PeerRun, every: int, settings=TINY):
     assert run.curve, "at least one evaluation"
     steps = [p[0] for p in run.curve]
-    assert steps == sorted(steps) and steps[-1] == run.steps
+    assert steps == sorted(steps) and steps[-1] <= run.steps
     for point in run.curve[:-1]:
         assert point[0] % every == 0 and not point[4]
     for _, rate, ratio, complete, met in run.curve:
         assert 0.0 <= rate <= 1.0 and (ratio is None or ratio > 0.5)
-        assert not met or (complete and rate >= 0.95 and ratio <= 1.25)
+        assert not met or (complete and rate >= 0.95 and ratio <= 1.2)
     last = run.curve[-1]
     assert (run.success_rate, run.path_ratio_median, run.complete) == tuple(last[1:4])
-    if run.reached:
-        assert last[4] and run.steps_to_criterion == run.steps
+    if run.reached:  # judged no more once met, trained on to the last checkpoint
+        assert last[4] and run.steps_to_criterion == last[0] <= run.steps
+        assert run.episodes >= max(settings.checkpoints) or run.steps >= run.budget
+        assert run.episodes_to_criterion <= run.episodes
     else:  # SB3 stops at the budget exactly, our learner at the end of the episode that spends it
-        assert not last[4] and run.steps >= run.budget
+        assert not last[4] and run.steps >= run.budget and run.episodes_to_criterion is None
         assert run.kind != "sb3" or run.steps == run.budget
     assert run.seconds >= run.eval_seconds > 0 and run.episodes >= 1
-    assert run.sim_steps > run.steps  # ten simulation steps per environment step, or more
+    # ten simulation steps per environment step, or more (counted until the criterion)
+    assert run.sim_steps >= 9 * (run.steps_to_criterion if run.reached else run.steps)
+    # a full evaluation after each checkpoint's episodes that training got to
+    episodes = [p[0] for p in run.checkpoints]
+    assert episodes == [e for e in settings.checkpoints if e <= run.episodes][: len(episodes)]
+    assert all(0.0 <= p[2] <= 1.0 for p in run.checkpoints)
+    _, metres, geo = run.first_trip
+    assert geo > 0 and metres > 0
+    assert run.decision_seconds > 0
 
 
 def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
@@ -64,6 +77,7 @@ def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
     assert_well_formed(a, 256)
     assert [p[0] for p in a.curve][:2] == [256, 512]
     assert a.curve == b.curve and a.steps == b.steps and a.episodes == b.episodes
+    assert a.checkpoints == b.checkpoints and a.first_trip == b.first_trip
 
 
 @pytest.mark.parametrize(
@@ -79,8 +93,16 @@ def test_our_learner_counts_learning_steps(name, budget):
     world = load_map(name)
     run = peers.OurLearner("basic", {}, budget=budget).run(world, 3, TINY)
     assert_well_formed(run, 1)
-    # the same learner, seed and episodes, without the evaluations in between
-    records = TDLearner(world, Config(), seed=3).learn(run.episodes)
+    # the same learner, seed and episodes, without the evaluations in between: the first episode
+    # from the criterion's start number 3 (the seed), as for every contender
+    learner = TDLearner(world, Config(), seed=3)
+    first = criterion_starts(world, Config(), TINY.criterion)[3]
+    records = [learner.episode(first)[0], *learner.learn(run.episodes - 1)]
+    assert run.first_trip == [
+        records[0].success,
+        records[0].path_length,
+        pytest.approx(run.first_trip[2]),
+    ]
     cumulative = np.cumsum([r.learning_steps for r in records])
     assert run.steps == cumulative[-1]
     assert run.sim_steps == sum(r.steps for r in records) > 5 * run.steps
@@ -89,8 +111,10 @@ def test_our_learner_counts_learning_steps(name, budget):
     after = run.curve[1:]
     expected = [int(cumulative[min(5 * (i + 1), run.episodes) - 1]) for i in range(len(after))]
     assert [p[0] for p in after] == expected
+    reached = [e for e in (1, 3) if e <= run.episodes]
+    assert [p[:2] for p in run.checkpoints] == [[e, int(cumulative[e - 1])] for e in reached]
     if not run.reached:  # training stopped at the episode that spent the budget
-        assert cumulative[-2] < budget <= cumulative[-1]
+        assert (cumulative[:-1] < budget).all() and budget <= cumulative[-1]
 
 
 def test_untrained_is_the_initial_policy_on_every_start(fig3):
@@ -118,13 +142,17 @@ def test_evaluator_early_stop_does_not_depend_on_the_chunk(fig3):
     crit = criterion_from({"name": "v1", "eval_starts": 12, "path_ratio_median": 1.0})
     policy = peers.planner_policy(fig3, "GeodesicDescent")
     results = []
+
+    def outcomes(e):
+        return [(r.success, r.path_length, r.decisions) for r in e.rollouts], e.complete
+
     for chunk in (1, 5, 12):
         ev = peers.EnvEvaluator(fig3, "rbfnav/Navigation-v0", crit, chunk=chunk)
-        results.append(ev.rollouts(policy))
+        results.append(outcomes(ev.evaluation(policy)))
     assert results[0] == results[1] == results[2]
     done, complete = results[0]
-    assert not complete and len(done) == crit.max_slow + 1 and all(s for s, _ in done)
-    full, complete = ev.rollouts(policy, early_stop=False)
+    assert not complete and len(done) == crit.max_slow + 1 and all(s for s, _, _ in done)
+    full, complete = outcomes(ev.evaluation(policy, early_stop=False))
     assert complete and len(full) == 12 and full[: len(done)] == done
 
 
@@ -147,6 +175,11 @@ def hand_made(contender, kind, seed, steps, budget, map_="m", success=1.0, secon
         True,
         [[last // 2, 0.5, 1.3, True, False], [last, success, 1.1, True, reached]],
         sim_steps=10 * last,
+        metres=last / 2,
+        episodes_to_criterion=None if steps is None else 3,
+        first_trip=[seed != 1, 12.0, 4.0],
+        checkpoints=[[1, 10, 0.25, None, None, 2.0], [3, 30, success, 1.1, 1.4, 1.1]],
+        decision_seconds=seconds / max(last, 1),
     )
 
 
@@ -198,10 +231,18 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert vs_basic["m"]["dqn"]["at_least"] == pytest.approx(150.0)
     assert vs_basic["n"]["ppo"] == {"ours": "basic", "ratio": None, "at_least": None}
     assert rows["n", "basic"]["final_success"] == 0.5 and ("m", "geodesic") in rows
+    # metres to criterion: 5,000 / 10,000 / 15,000 for ppo; first trips 3, inf, 3 -> 3
+    assert rows["m", "ppo"]["median_metres"] == 10_000 and rows["m", "ppo"]["first_trip"] == 3.0
+    assert rows["m", "ppo"]["median_episodes"] == 3 and rows["m", "sac"]["median_episodes"] is None
+    assert rows["m", "ppo"]["checkpoints"]["1"] == {"runs": 3, "success": 0.25, "path_ratio": None}
+    assert rows["m", "ppo"]["checkpoints"]["3"]["path_ratio"] == 1.1
+    s["checkpoints"] = [1, 3]
     md = peers.summary_markdown(s)
-    assert "| ppo | 3 / 3 | 20,000 | 200,000 | 19 / 20 | 1.00 | 1.10 | 33.3 | 10.0 |" in md
-    assert "| sac | 0 / 3 | not reached in 100,000 |" in md and "| > 167 | > 50.0 |" in md
-    assert "| geodesic | met | 0 (no learning) |" in md
+    assert "| ppo | 3 / 3 | 3 | 20,000 | 10,000 | 3.00 | 1.5 | 19 / 20 | 1.00 | 33.3 | 10.0 |" in md
+    assert "| sac | 0 / 3 | not reached | not reached in 100,000 |" in md
+    assert "| > 167 | > 50.0 |" in md
+    assert "| geodesic | met | 0 | 0 (no learning) | 0 | 3.00 | 2,000 | 2.0 |" in md
+    assert "| ppo | 0.25 | 1.00 | inf | 1.10 |" in md
     assert (
         "*ours* = bypass-random" in md
         and "n/a (ours did not reach) | n/a (basic did not reach) |" in md
@@ -221,6 +262,7 @@ def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):
         "paper-fig3__basic__seed0.json",
         "paper-fig3__basic__seed1.json",
         "paper-fig3__geodesic__seed0.json",
+        "paper-fig3__geodesic__seed1.json",  # the same evaluation, the first trip from start 1
     ]
     geo_file = out / "runs" / "paper-fig3__geodesic__seed0.json"
     stamp = geo_file.stat().st_mtime_ns, geo_file.read_text()
@@ -291,13 +333,11 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
 
 def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
     crit = Criterion(eval_every=2, eval_starts=6)
-    settings = peers.PeerSettings(criterion=crit, progress_bar=False)
+    settings = peers.PeerSettings(criterion=crit, progress_bar=False, checkpoints=(1, 3))
     run = peers.MapFreePlanner("replanner", budget=400).run(fig3, 0, settings)
     assert run.kind == "planner" and run.curve[0][0] == 0  # judged before any driving
-    assert run.episodes % 2 == 0 or run.steps >= 400
-    assert run.metres > 0 and run.sim_steps >= 9 * run.steps
-    if run.reached:
-        assert run.steps_to_criterion == run.curve[-1][0] and run.curve[-1][4]
+    assert_well_formed(run, 1, settings)
+    assert run.reached or run.episodes % 2 == 0 or run.steps >= 400
     again = peers.MapFreePlanner("replanner", budget=400).run(fig3, 0, settings)
     assert again.curve == run.curve and again.metres == run.metres  # seeded
 
@@ -306,6 +346,7 @@ def test_eval_every_one_checks_after_every_episode(fig3):
     run = peers.OurLearner("fast", peers._preset_changes("fast"), 3000, eval_every=1).run(
         fig3, 0, TINY
     )
-    assert run.reached and run.episodes == len(run.curve) - 1  # a check per episode, one before
+    # a check per episode until met, one before
+    assert run.reached and run.episodes_to_criterion == len(run.curve) - 1
     assert "eval_every" in peers.OurLearner("x", {}, eval_every=1).spec()
     assert "eval_every" not in peers.OurLearner("x", {}).spec()  # old cache keys still match

@@ -28,7 +28,8 @@ CONTACT_GAP = 1e-9
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
 S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED, S_MAX_LENGTH = 8, 9, 10, 11, 12, 13, 14
-STATE_SIZE = 15
+S_STALL_X, S_STALL_Y, S_STALL_N, S_RELAXED = 15, 16, 17, 18
+STATE_SIZE = 19
 # What stopped :func:`advance`.
 DUE, REACHED, CAPPED = 0, 1, 2
 
@@ -47,7 +48,38 @@ def new_state(x, y, psi, prm):
     st[S_REF_X] = x
     st[S_REF_Y] = y
     st[S_MAX_LENGTH] = np.inf
+    st[S_STALL_X] = x
+    st[S_STALL_Y] = y
     return st
+
+
+@jit
+def stall_rule(x, y, st, kit):
+    """Before a learning step at (x, y): the ring's margin for it (``kit.ring_now``).
+
+    Every ``stall_window`` learning steps the robot's displacement since the
+    last such check is measured; below one step length the robot is stalled
+    (it oscillates, or cannot get on), and the ring checks the body alone
+    for the next ``stall_window`` learning steps, so that a passage the
+    margin closes but the body can pass is tried. Off (the margin always)
+    when ``stall_window`` is 0.
+    """
+    prm = kit.prm
+    window = prm.stall_window
+    if window <= 0:
+        return
+    st[S_STALL_N] += 1.0
+    if st[S_STALL_N] >= window:
+        if math.hypot(x - st[S_STALL_X], y - st[S_STALL_Y]) < prm.speed * prm.learning_interval:
+            st[S_RELAXED] = window
+        st[S_STALL_X] = x
+        st[S_STALL_Y] = y
+        st[S_STALL_N] = 0.0
+    if st[S_RELAXED] > 0.0:
+        st[S_RELAXED] -= 1.0
+        kit.ring_now[0] = 0.0
+    else:
+        kit.ring_now[0] = prm.ring_margin
 
 
 @jit
@@ -90,6 +122,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
             gamma_t = discount(elapsed, kit)
+            stall_rule(x, y, st, kit)
             psi, prev_k = learning_step(x, y, psi, learn, prev_k, r, gamma_t, kit)
             elapsed = 0
             penalised = False

@@ -193,22 +193,23 @@ def sense(x, y, psi, kit, out, record):
     reading it was made with. ``SENSE_RING``: :func:`ring_scan`.
     """
     if kit.variant.sense == SENSE_RING:
-        ring_scan(x, y, psi, kit.geo, kit.prm, kit.near, out, kit.memory, record)
+        ring_scan(x, y, psi, kit.geo, kit.prm, kit.near, out, kit.memory, record, kit.ring_now[0])
 
 
 @jit
-def ring_scan(x, y, psi, geo, prm, near, out, memory, record):
+def ring_scan(x, y, psi, geo, prm, near, out, memory, record, margin):
     """The ring of range sensors: ``out[k]`` = 1 when candidate k's way is free, else 0.
 
     Sensor k points at candidate k (heading psi + 2 pi k / K) and reports two
-    readings: how far the body, grown by ``ring_margin``, can move that way
+    readings: how far the body, grown by ``margin`` (``ring_margin``, or 0
+    while the stall rule has dropped it), can move that way
     (the way is free when that is at least one step length), and the range
     along its ray to the nearest obstacle. With ``record`` and an obstacle
     memory, a ray range below ``ring_range`` marks the cell of the point it
     hit.
     """
     step = prm.speed * prm.learning_interval
-    rho = prm.robot_radius + prm.ring_margin
+    rho = prm.robot_radius + margin
     ev = memory.evidence
     record = record and ev.shape[0] > 0
     reach = rho + step

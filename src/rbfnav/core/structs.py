@@ -47,6 +47,8 @@ class Params(NamedTuple):
     plan_inner: float
     """Dyna planning's second pass: the clearance (metres) its ways keep, 0 = no second pass
     (``plan_margin``: 'graded' gives robot_radius, 'cut' 0)."""
+    stall_window: int
+    """Learning steps of the stall rule (``Config.stall_window``; 0 = off)."""
 
 
 class Variant(NamedTuple):
@@ -149,6 +151,9 @@ class Kit(NamedTuple):
     """Work array of :func:`rbfnav.core.sensors.gather`."""
     open_ring: np.ndarray
     """(K,) ones: every candidate free, the paper's greedy search."""
+    ring_now: np.ndarray
+    """(1,) the margin the ring sensors grow the body by at this learning step: ``ring_margin``,
+    or 0 while the stall rule has dropped it (see :func:`rbfnav.core.loop.advance`)."""
 
 
 def new_memory(

@@ -35,7 +35,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -45,6 +45,7 @@ from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
 from ..evaluation import (
     Evaluation,
+    Geodesic,
     Rollout,
     drive_planner,
     evaluate_planner,
@@ -56,9 +57,19 @@ from ..maps import builtin_names, builtin_path, load_map
 from ..sim import Simulation
 from ..starts import FreeSpace
 from ..world import World
-from .protocol import Criterion, check, criterion_starts, finite_median, full_evaluation, summarise
+from .protocol import (
+    Check,
+    Criterion,
+    check,
+    criterion_starts,
+    finite_median,
+    finite_or_none,
+    full_evaluation,
+    median_none_as_inf,
+    summarise,
+)
 
-FORMAT = 1
+FORMAT = 2
 """Version of the result files' layout; a file of another version is recomputed."""
 
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
@@ -81,10 +92,25 @@ class PeerSettings:
     """Threads torch may use (the machine is shared: one core per run)."""
     progress_bar: bool = True
     """Show progress bars (on stderr)."""
+    checkpoints: tuple[int, ...] = (1, 3, 10, 30)
+    """Training episodes after which the greedy policy is evaluated in full (every start, no
+    early stop, no cut) for the learning curve; a run goes on to the last of them even once the
+    criterion is met."""
 
     def key(self) -> dict[str, Any]:
         """The settings that can change a result (cache key)."""
-        return {"criterion": self.criterion.to_dict(), "sb3_eval_every": self.sb3_eval_every}
+        return {
+            "criterion": self.criterion.to_dict(),
+            "sb3_eval_every": self.sb3_eval_every,
+            "checkpoints": list(self.checkpoints),
+            "first_trip": FIRST_TRIP,
+        }
+
+
+FIRST_TRIP = "criterion start number seed"
+"""Where a run's first training episode begins (part of the cache key): the criterion's
+evaluation start whose index is the run's seed, so that every contender's first trip with a
+given seed is from the same blocked start."""
 
 
 @dataclass
@@ -123,8 +149,19 @@ class PeerRun:
     """Simulation steps of the robot in training (ten per environment step, more when the reflex or
     the bypass ran inside one); 0 for the baselines."""
     metres: float = 0.0
-    """Metres the robot drove in training until the criterion was met (or in all, if it was not);
-    0 where not recorded."""
+    """Metres the robot drove in training until the criterion was met (or in all, if it was not)."""
+    episodes_to_criterion: int | None = None
+    """Training episodes begun until the criterion was first met; None = not reached."""
+    first_trip: list | None = None
+    """The first training episode (for a contender that does not learn, its rollout from the same
+    start): [reached the target, metres driven, the start's geodesic]."""
+    checkpoints: list[list] = field(default_factory=list)
+    """Full evaluations after ``PeerSettings.checkpoints`` training episodes (one, at 0, for a
+    contender that does not learn): [episodes, steps, success rate, median path ratio, 90th
+    percentile (both failures as +inf, None when infinite), median over the successful rollouts]."""
+    decision_seconds: float | None = None
+    """Wall time per decision (environment step): of training, evaluations excluded; for a
+    contender that does not learn, of its evaluation."""
     key: dict = field(default_factory=dict)
     """Everything the result depends on: a cached file is reused only if its key matches."""
 
@@ -151,34 +188,54 @@ class PeerRun:
         kind: str,
         map_label: str,
         seed: int,
-        judged: tuple[bool, float, float | None, bool],
+        ev: Evaluation,
+        criterion: Criterion,
         seconds: float,
     ) -> PeerRun:
-        """A contender that does not learn: one evaluation, ``judged`` = (met, success rate,
-        median path ratio, complete), that took ``seconds``."""
-        met, rate, ratio, complete = judged
+        """A contender that does not learn: one full evaluation ``ev`` that took ``seconds``; its
+        first trip is the rollout from start number ``seed`` (see :data:`FIRST_TRIP`)."""
+        c = criterion.judge(ev)
+        first = ev.rollouts[seed % ev.n_starts]
+        decisions = sum(r.decisions for r in ev.rollouts)
         return cls(
             contender,
             kind,
             map_label,
             seed,
             0,
-            0 if met else None,
+            0 if c.met else None,
             0,
             0,
             seconds,
             seconds,
-            rate,
-            ratio,
-            complete,
-            [[0, rate, ratio, complete, met]],
+            c.success_rate,
+            c.path_ratio_median,
+            c.complete,
+            [[0, c.success_rate, c.path_ratio_median, c.complete, c.met]],
+            episodes_to_criterion=0 if c.met else None,
+            first_trip=[first.success, first.path_length, first.geodesic],
+            checkpoints=[checkpoint(0, 0, ev, criterion)],
+            decision_seconds=seconds / decisions if decisions else None,
         )
 
+    def met(self, steps: int) -> None:
+        """Record that the criterion was first met after ``steps`` (and the episodes so far)."""
+        self.steps_to_criterion = steps
+        self.episodes_to_criterion = self.episodes
+
+    def trip(self, success: bool, metres: float, start, geo: Geodesic) -> None:
+        """Record the first training episode (from ``start``) if it is the first."""
+        if self.first_trip is None:
+            self.first_trip = [bool(success), float(metres), float(geo(*start))]
+
     def finish(self, t0: float) -> PeerRun:
-        """Take the last evaluation's figures and the wall time since ``t0``; returns the run."""
+        """Take the last evaluation's figures, the wall time since ``t0`` and the time per
+        decision; returns the run."""
         last = self.curve[-1]
         self.success_rate, self.path_ratio_median, self.complete = last[1], last[2], last[3]
         self.seconds = time.perf_counter() - t0
+        if self.steps:
+            self.decision_seconds = self.train_seconds / self.steps
         return self
 
     def to_dict(self) -> dict[str, Any]:
@@ -187,6 +244,19 @@ class PeerRun:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PeerRun:
         return cls(**data)
+
+
+def checkpoint(episodes: int, steps: int, ev: Evaluation, criterion: Criterion) -> list:
+    """One point of the learning curve (see :attr:`PeerRun.checkpoints`) from a full evaluation."""
+    c = criterion.judge(ev)
+    return [
+        episodes,
+        steps,
+        c.success_rate,
+        c.path_ratio_median,
+        c.path_ratio_p90,
+        finite_or_none(ev.path_ratio_median),
+    ]
 
 
 # --- evaluating a policy that acts through the environment ---------------------------------------
@@ -199,6 +269,27 @@ Policy = Callable[[np.ndarray], Sequence[Any]]
 def _reset_seed(eval_seed: int, k: int) -> int:
     """The environment seed of evaluation rollout ``k`` (the reflex's random turns)."""
     return int(np.random.SeedSequence([eval_seed, k, 0xE7A1]).generate_state(1)[0])
+
+
+def body_geodesic(world: World, config: Config, criterion: Criterion) -> Geodesic:
+    """The geodesic distance the criterion measures path ratios by (the body's or a point's)."""
+    return geodesic(world, config.robot_radius if criterion.optimum == "body" else 0.0)
+
+
+def _first_start(env, start: tuple[float, float]):
+    """``env`` wrapped so that its next reset starts the robot at ``start`` (Gymnasium's
+    ``options={"start": ...}``); the resets after it are the environment's own."""
+    import gymnasium as gym
+
+    pending = [start]
+
+    class FirstStart(gym.Wrapper):
+        def reset(self, *, seed=None, options=None):
+            if pending:
+                options = {**(options or {}), "start": list(pending.pop())}
+            return self.env.reset(seed=seed, options=options)
+
+    return FirstStart(env)
 
 
 class EnvEvaluator:
@@ -232,16 +323,17 @@ class EnvEvaluator:
         if starts is None:
             starts = criterion_starts(world, config, criterion)
         self.starts = starts
-        geo = geodesic(world, config.robot_radius if criterion.optimum == "body" else 0.0)
+        self.geodesic = body_geodesic(world, config, criterion)
+        """The geodesic distance the criterion measures path ratios by."""
+        geo = self.geodesic
         self.geodesics = [geo(*s) for s in self.starts]
 
-    def rollouts(
-        self, policy: Policy, *, early_stop: bool = True
-    ) -> tuple[list[tuple[bool, float]], bool]:
-        """(success, path ratio) per rollout that ran, and whether all of them ran."""
+    def evaluation(self, policy: Policy, *, early_stop: bool = True) -> Evaluation:
+        """The rollouts that ran, in order (``complete`` False when the criterion put an end to
+        them); a rollout's ``steps`` and ``decisions`` are both environment steps."""
         c = self.criterion
         n = len(self.starts)
-        done: list[tuple[bool, float]] = []
+        done: list[Rollout] = []
         failures = slow = 0
         slow_ratio, max_slow = c.early_stop
         for c0 in range(0, n, len(self.envs)):
@@ -255,12 +347,14 @@ class EnvEvaluator:
                 ]
             )
             ends: list[tuple[bool, float] | None] = [None] * len(ks)
+            taken = [0] * len(ks)
             live = list(range(len(ks)))
             while live:
                 actions = policy(obs[live])
                 still = []
                 for j, action in zip(live, actions, strict=True):
                     o, _, terminated, truncated, info = self.envs[j].step(action)
+                    taken[j] += 1
                     if terminated or truncated:
                         ends[j] = (bool(terminated), float(info["path_length"]))
                     else:
@@ -271,26 +365,26 @@ class EnvEvaluator:
                 success, length = ends[j]  # type: ignore[misc]
                 g = self.geodesics[k]
                 ratio = length / g if success and g > 0 else math.nan
-                done.append((success, ratio))
+                start = (float(self.starts[k][0]), float(self.starts[k][1]))
+                done.append(
+                    Rollout(
+                        start, success, taken[j], length, g, ratio, math.nan, 0, False, taken[j]
+                    )
+                )
                 failures += not success
                 slow += bool(success and ratio > slow_ratio)
                 hopeless = failures > c.max_failures or slow > max_slow
                 if early_stop and hopeless and k + 1 < n:
-                    return done, False
-        return done, True
+                    return Evaluation(done, [], False)
+        return Evaluation(done, [], True)
 
     def __call__(
         self, policy: Policy, *, early_stop: bool = True
     ) -> tuple[bool, float, float | None, bool]:
         """Evaluate ``policy``: (met, success rate, median path ratio, complete), judged by the
         criterion as ``check`` judges (the median as the criterion takes it; None when infinite)."""
-        done, complete = self.rollouts(policy, early_stop=early_stop)
-        rollouts = [
-            Rollout(tuple(self.starts[k]), s, 0, math.nan, self.geodesics[k], r, math.nan)
-            for k, (s, r) in enumerate(done)
-        ]
-        check = self.criterion.judge(Evaluation(rollouts, [], complete))
-        return check.met, check.success_rate, check.path_ratio_median, complete
+        check = self.criterion.judge(self.evaluation(policy, early_stop=early_stop))
+        return check.met, check.success_rate, check.path_ratio_median, check.complete
 
     def close(self) -> None:
         for env in self.envs:
@@ -350,8 +444,11 @@ class SB3Peer:
         evaluator = EnvEvaluator(
             world, self.env_id, settings.criterion, self.env_kwargs, settings.eval_chunk
         )
+        first = evaluator.starts[seed % len(evaluator.starts)]
+        geo = evaluator.geodesic
         env = gym.make(self.env_id, map=world, **self.env_kwargs)
         env.reset(seed=seed)
+        env = _first_start(env, first)
         algo = getattr(stable_baselines3, self.algo)
         model = algo("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **self.hyperparameters)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
@@ -367,29 +464,47 @@ class SB3Peer:
             return model.predict(obs, deterministic=True)[0]
 
         budget = self.budget
-        ended = [True]  # whether the last step ended an episode
+        crit = settings.criterion
+        last_checkpoint = max(settings.checkpoints, default=0)
+        state = {"ended": True, "finished": 0, "metres": 0.0, "partial": 0.0}
+
+        def evaluate(early_stop: bool) -> Evaluation:
+            te = time.perf_counter()
+            ev = evaluator.evaluation(policy, early_stop=early_stop)
+            run.eval_seconds += time.perf_counter() - te
+            return ev
 
         class Stopper(BaseCallback):
             def _on_step(self) -> bool:
                 steps = self.num_timesteps
-                dones = np.asarray(self.locals.get("dones", [False]))
-                run.sim_steps += sum(
-                    int(i.get("sim_steps", 0)) for i in self.locals.get("infos", [])
-                )
-                run.episodes += int(ended[0])  # this step began an episode
-                ended[0] = bool(dones.any())
+                done = bool(np.asarray(self.locals.get("dones", [False])).any())
+                info = self.locals.get("infos", [{}])[0]
+                run.episodes += int(state["ended"])  # this step began an episode
+                state["ended"] = done
+                state["partial"] = 0.0 if done else float(info.get("path_length", 0.0))
+                if not run.reached:
+                    run.sim_steps += int(info.get("sim_steps", 0))
+                    run.metres = state["metres"] + float(info.get("path_length", 0.0))
+                if done:
+                    state["finished"] += 1
+                    state["metres"] = run.metres
+                    reached = not info.get("TimeLimit.truncated", False)
+                    run.trip(reached, float(info.get("path_length", 0.0)), first, geo)
+                    if state["finished"] in settings.checkpoints:
+                        ev = evaluate(early_stop=False)
+                        run.checkpoints.append(checkpoint(state["finished"], steps, ev, crit))
                 if steps % 1000 == 0:
                     bar.update(steps - bar.n)
-                if steps % every and steps < budget:
-                    return True
-                te = time.perf_counter()
-                met, rate, ratio, complete = evaluator(policy)
-                run.eval_seconds += time.perf_counter() - te
-                run.curve.append([steps, rate, ratio, complete, met])
-                bar.set_postfix(success=f"{rate:.2f}", refresh=False)
-                if met:
-                    run.steps_to_criterion = steps
-                return not met and steps < budget
+                if not run.reached and (steps % every == 0 or steps >= budget):
+                    c = crit.judge(evaluate(early_stop=True))
+                    run.curve.append(
+                        [steps, c.success_rate, c.path_ratio_median, c.complete, c.met]
+                    )
+                    bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
+                    if c.met:
+                        run.met(steps)
+                over = run.reached and state["finished"] >= last_checkpoint
+                return not over and steps < budget
 
         try:
             model.learn(total_timesteps=self.budget, callback=Stopper())
@@ -398,6 +513,7 @@ class SB3Peer:
             evaluator.close()
             env.close()
         run.steps = int(model.num_timesteps)
+        run.trip(False, state["partial"], first, geo)  # the first episode did not end in the run
         return run.finish(t0)
 
 
@@ -435,11 +551,10 @@ class OurLearner:
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """The reproduction's loop (``run_to_criterion``), with the budget and steps in learning steps.
 
-        Every ``criterion.eval_every`` episodes the greedy policy is evaluated
-        by :func:`rbfnav.experiments.protocol.check`; the run stops at the
-        first evaluation that meets the criterion, or at the evaluation right
-        after the budget of learning steps is spent (training stops at the
-        episode that spends it).
+        The greedy policy is checked before training (when the criterion asks)
+        and every ``eval_every`` episodes by :func:`rbfnav.experiments.protocol.check`
+        until it meets the criterion; training goes on to the last checkpoint
+        (:func:`_episodes`), and stops at the episode that spends the budget.
         """
         t0 = time.perf_counter()
         crit = settings.criterion
@@ -447,44 +562,92 @@ class OurLearner:
         learner = TDLearner(world, config, seed=seed)
         starts = criterion_starts(world, config, crit)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
-        bar = _bar(
-            settings,
-            total=self.budget,
-            desc=f"{self.name} {world.name} seed {seed}",
-            unit="step",
-            leave=False,
-        )
 
-        def count(record, _path) -> bool:
-            run.steps += record.learning_steps
-            run.sim_steps += record.steps
-            run.metres += record.path_length
-            return run.steps < self.budget
+        def drive(start) -> Trip:
+            record, _ = learner.episode(start)
+            return Trip(record.learning_steps, record.steps, record.path_length, record.success)
 
+        def judge() -> Check:
+            return check(learner, crit, starts)
+
+        def full() -> Evaluation:
+            return full_evaluation(world, learner.prbf, config, crit, starts, clearance=False)
+
+        first = starts[seed % len(starts)]
         every = self.eval_every or crit.eval_every
+        geo = body_geodesic(world, config, crit)
+        return _episodes(run, settings, every, first, geo, drive, judge, full, t0, crit.untrained)
 
-        def judge() -> bool:
-            te = time.perf_counter()
-            met, rate, ratio, complete, _ = check(learner, crit, starts)
-            run.eval_seconds += time.perf_counter() - te
-            run.curve.append([run.steps, rate, ratio, complete, met])
-            bar.set_postfix(success=f"{rate:.2f}", refresh=False)
-            if met:
-                run.steps_to_criterion = run.steps
-            return met
 
-        try:
-            if crit.untrained and judge():  # met before learning
-                return run.finish(t0)
-            while True:
-                learner.learn(every, callback=count)
-                run.episodes = learner.episodes_done
-                bar.update(min(run.steps, self.budget) - bar.n)
-                if judge() or run.steps >= self.budget:
-                    break
-        finally:
-            bar.close()
-        return run.finish(t0)
+class Trip(NamedTuple):
+    """One training episode of a contender that drives episodes."""
+
+    decisions: int
+    sim_steps: int
+    metres: float
+    success: bool
+
+
+def _episodes(
+    run: PeerRun,
+    settings: PeerSettings,
+    every: int,
+    first: tuple[float, float],
+    geo: Geodesic,
+    drive: Callable[[tuple[float, float] | None], Trip],
+    judge: Callable[[], Check],
+    full: Callable[[], Evaluation],
+    t0: float,
+    untrained: bool,
+) -> PeerRun:
+    """Drive training episodes (the first from ``first``, the others from the contender's own
+    starts) and judge the policy: before any episode when ``untrained``, then every ``every``
+    episodes until the criterion is met; ``full`` evaluations after the checkpoints' episode
+    counts. Stops once the criterion is met and the last checkpoint is passed, or at the episode
+    that spends the budget (judged then if the criterion is not met)."""
+    crit = settings.criterion
+    bar = _bar(
+        settings,
+        total=run.budget,
+        desc=f"{run.contender} {run.map} seed {run.seed}",
+        unit="step",
+        leave=False,
+    )
+    last_checkpoint = max(settings.checkpoints, default=0)
+
+    def timed(evaluate: Callable[[], Any]) -> Any:
+        te = time.perf_counter()
+        out = evaluate()
+        run.eval_seconds += time.perf_counter() - te
+        return out
+
+    def judged() -> None:
+        c = timed(judge)
+        run.curve.append([run.steps, c.success_rate, c.path_ratio_median, c.complete, c.met])
+        bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
+        if c.met:
+            run.met(run.steps)
+
+    try:
+        if untrained:
+            judged()
+        while not (run.reached and run.episodes >= last_checkpoint) and run.steps < run.budget:
+            trip = drive(first if run.episodes == 0 else None)
+            run.trip(trip.success, trip.metres, first, geo)
+            run.episodes += 1
+            run.steps += trip.decisions
+            if not run.reached:
+                run.sim_steps += trip.sim_steps
+                run.metres += trip.metres
+                if run.episodes % every == 0 or run.steps >= run.budget:
+                    judged()
+            if run.episodes in settings.checkpoints:
+                ev = timed(full)
+                run.checkpoints.append(checkpoint(run.episodes, run.steps, ev, crit))
+            bar.update(min(run.steps, run.budget) - bar.n)
+    finally:
+        bar.close()
+    return run.finish(t0)
 
 
 @dataclass(frozen=True)
@@ -511,11 +674,12 @@ class MapBaseline:
             world, "rbfnav/Navigation-v0", settings.criterion, chunk=settings.eval_chunk
         )
         try:
-            judged = evaluator(policy, early_stop=False)
+            ev = evaluator.evaluation(policy, early_stop=False)
         finally:
             evaluator.close()
         seconds = time.perf_counter() - t0
-        return PeerRun.evaluated(self.name, self.kind, world.name, seed, judged, seconds)
+        crit = settings.criterion
+        return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
 
 
 @dataclass(frozen=True)
@@ -551,11 +715,8 @@ class Untrained:
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
         ev = full_evaluation(world, learner.prbf, config, crit, clearance=False)
-        met, rate, ratio = crit.judge(ev)[:3]
         seconds = time.perf_counter() - t0
-        return PeerRun.evaluated(
-            self.name, self.kind, world.name, seed, (met, rate, ratio, True), seconds
-        )
+        return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
 
 
 PPO_DQN_BUDGET = 300_000
@@ -600,7 +761,7 @@ class MapFreePlanner:
         return spec
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
-        """Drive episodes until the criterion is met or the budget is spent."""
+        """Drive episodes as our learner trains (:func:`_episodes`), judged before the first."""
         t0 = time.perf_counter()
         crit = settings.criterion
         config = load_preset("fast")
@@ -611,40 +772,83 @@ class MapFreePlanner:
         rng = np.random.default_rng([seed, 0x91A7])
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
 
-        def judge() -> bool:
-            te = time.perf_counter()
-            ev = evaluate_planner(
+        def drive(start) -> Trip:
+            driven = drive_planner(sim, planner, free.sample(rng) if start is None else start, rng)
+            return Trip(driven.decisions, driven.steps, driven.path_length, driven.success)
+
+        def evaluation(early_stop: bool) -> Evaluation:
+            return evaluate_planner(
                 world,
                 config,
                 planner.frozen(),
                 starts,
                 crit.eval_seed,
                 optimum=crit.optimum,
-                max_failures=crit.max_failures,
-                max_slow=crit.early_stop,
-                cut_ratio=crit.cut_ratio,
+                max_failures=crit.max_failures if early_stop else None,
+                max_slow=crit.early_stop if early_stop else None,
+                cut_ratio=crit.cut_ratio if early_stop else None,
                 keep_paths=False,
                 clearance=False,
             )
-            run.eval_seconds += time.perf_counter() - te
-            c = crit.judge(ev)
-            run.curve.append([run.steps, c.success_rate, c.path_ratio_median, c.complete, c.met])
-            return c.met
 
-        met = judge()
-        while not met and run.steps < self.budget:
-            for _ in range(self.eval_every or crit.eval_every):
-                driven = drive_planner(sim, planner, free.sample(rng), rng)
-                run.steps += driven.decisions
-                run.sim_steps += driven.steps
-                run.metres += driven.path_length
-                run.episodes += 1
-                if run.steps >= self.budget:
-                    break
-            met = judge()
-        if met:
-            run.steps_to_criterion = run.steps
-        return run.finish(t0)
+        first = starts[seed % len(starts)]
+        every = self.eval_every or crit.eval_every
+        geo = body_geodesic(world, config, crit)
+
+        def judge() -> Check:
+            return crit.judge(evaluation(True))
+
+        def full() -> Evaluation:
+            return evaluation(False)
+
+        return _episodes(run, settings, every, first, geo, drive, judge, full, t0, True)
+
+
+@dataclass(frozen=True)
+class MemorylessPlanner:
+    """A planner with the ``fast`` preset's ring and no memory across episodes (TangentBug,
+    :class:`rbfnav.tangentbug.TangentBug`): nothing to learn, one full evaluation from the
+    criterion's starts, its first trip the rollout from the run's start."""
+
+    name: str
+    """The contender's name in the results."""
+    planner: str = "TangentBug"
+    """The class in :mod:`rbfnav.tangentbug`."""
+
+    kind: ClassVar[str] = "planner"
+    budget: ClassVar[int] = 0
+
+    def spec(self) -> dict[str, Any]:
+        """The contender as plain data (part of the cache key)."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "planner": self.planner,
+            "memory": False,
+            "config": load_preset("fast").to_dict(),
+        }
+
+    def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
+        """All the evaluation starts (no early stop), with the learner's robot."""
+        from .. import tangentbug
+
+        t0 = time.perf_counter()
+        crit = settings.criterion
+        config = load_preset("fast")
+        planner = getattr(tangentbug, self.planner)(world, config)
+        starts = criterion_starts(world, config, crit)
+        ev = evaluate_planner(
+            world,
+            config,
+            planner,
+            starts,
+            crit.eval_seed,
+            optimum=crit.optimum,
+            keep_paths=False,
+            clearance=False,
+        )
+        seconds = time.perf_counter() - t0
+        return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
 
 
 def planner_policy(world: World, planner: str) -> Policy:
@@ -664,7 +868,7 @@ def planner_policy(world: World, planner: str) -> Policy:
     return policy
 
 
-Contender = SB3Peer | OurLearner | MapBaseline | Untrained | MapFreePlanner
+Contender = SB3Peer | OurLearner | MapBaseline | Untrained | MapFreePlanner | MemorylessPlanner
 
 
 def default_contenders() -> list[Contender]:
@@ -848,7 +1052,7 @@ def run_peers(
     jobs = []  # (contender, map entry, seed, path, key, cached result)
     for c in contenders:
         for entry in entries:
-            for seed in range(1 if c.kind == "baseline" else seeds):
+            for seed in range(seeds):
                 key = _key(c, entry, seed, settings)
                 path = run_path(out, entry.label, c.name, seed)
                 cached = None if force and c.name in selected else _cached(path, key)
@@ -898,6 +1102,33 @@ def _map_info(m: MapEntry | str) -> dict[str, str]:
     if isinstance(m, MapEntry):
         return {"label": m.label, "spec": m.spec, "sha256": m.sha256}
     return {"label": str(m)}
+
+
+def _trip_ratio(run: PeerRun) -> float | None:
+    """A run's first trip: metres over the start's geodesic, None when it did not reach."""
+    if run.first_trip is None or not run.first_trip[0] or run.first_trip[2] <= 0:
+        return None
+    return run.first_trip[1] / run.first_trip[2]
+
+
+def _curve_points(runs: Sequence[PeerRun], episodes: Sequence[int]) -> dict[str, dict]:
+    """Per checkpoint (episodes as a string, for JSON): the medians over the runs of the success
+    rate and of the median path ratio (failures as +inf, None when the median is infinite), and
+    how many runs got there. A contender that does not learn has one point, at 0 episodes, which
+    stands for every checkpoint."""
+    out = {}
+    for e in episodes:
+        points = []
+        for r in runs:
+            at = [p for p in r.checkpoints if p[0] == e or (p[0] == 0 and len(r.checkpoints) == 1)]
+            if at:
+                points.append(at[0])
+        out[str(e)] = {
+            "runs": len(points),
+            "success": finite_median([p[2] for p in points]),
+            "path_ratio": median_none_as_inf([p[3] for p in points]) if points else None,
+        }
+    return out
 
 
 def _ratio(peer: dict, ours: dict | None) -> dict[str, Any]:
@@ -965,6 +1196,19 @@ def summarise_peers(
                     "final_success": finite_median([r.success_rate for r in mine]),
                     "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
                     "final_complete": all(r.complete for r in mine),
+                    "median_episodes": summarise([r.episodes_to_criterion for r in mine])["median"],
+                    "median_metres": summarise([r.metres if r.reached else None for r in mine])[
+                        "median"
+                    ],
+                    "first_trips": [_trip_ratio(r) for r in mine],
+                    "first_trip": median_none_as_inf([_trip_ratio(r) for r in mine]),
+                    "median_decision_ms": finite_median(
+                        [
+                            None if r.decision_seconds is None else 1e3 * r.decision_seconds
+                            for r in mine
+                        ]
+                    ),
+                    "checkpoints": _curve_points(mine, settings.checkpoints),
                 }
             )
         ours = [
@@ -991,6 +1235,8 @@ def summarise_peers(
     return {
         "criterion": settings.criterion.to_dict(),
         "sb3_eval_every": settings.sb3_eval_every,
+        "checkpoints": list(settings.checkpoints),
+        "first_trip": FIRST_TRIP,
         "maps": [_map_info(m) for m in maps],
         "seeds": seeds,
         "contenders": [c.spec() for c in contenders],
@@ -1026,18 +1272,33 @@ def _ratio_text(vs: dict | None) -> str:
     return "n/a (ours did not reach)" if vs["ours"] is None else f"n/a ({vs['ours']} did not reach)"
 
 
+def _ms(v: float | None) -> str:
+    return "" if v is None else format(v, ".3g" if v < 100 else ",.0f")
+
+
+def _cell_ratio(v: float | None, runs: int = 1) -> str:
+    return "" if not runs else ("inf" if v is None else f"{v:.2f}")
+
+
 def summary_markdown(summary: dict) -> str:
-    """The summary as a markdown table per map, with the SB3-over-ours ratios."""
+    """The summary as two markdown tables per map: to the criterion, and the learning curve."""
     c = summary["criterion"]
+    episodes = summary.get("checkpoints", [])
+    p90 = c.get("path_ratio_p90")
     lines = [
         "# Peers benchmark",
         "",
-        f"Criterion: success rate >= {c['success_rate']} and median path ratio <= "
-        f"{c['path_ratio_median']} over {c['eval_starts']} seeded starts (seed {c['eval_seed']}); "
-        f"our learner evaluated every {c['eval_every']} episodes, the SB3 agents every "
+        f"Criterion {c.get('name', '')}: success rate >= {c['success_rate']}, median path ratio <= "
+        f"{c['path_ratio_median']}"
+        + ("" if p90 is None else f" and 90th percentile <= {p90}")
+        + f" over {c['eval_starts']} seeded {c.get('starts', 'uniform')} starts (seed "
+        f"{c['eval_seed']}), failures counting as infinitely long; our learner judged every "
+        f"{c['eval_every']} episodes unless its contender says otherwise, the SB3 agents every "
         f"{summary['sb3_eval_every']:,} environment steps. Steps are environment steps "
-        "(= learning steps of our learner). Medians over seeds; a run that did not reach the "
-        "criterion counts as slower than any that did.",
+        "(= learning steps of our learner, decisions of a planner). Medians over seeds; a run "
+        "that did not reach the criterion counts as slower than any that did. *First trip*: "
+        "metres driven in the first training episode (from the same blocked start per seed for "
+        "every contender) over its geodesic, a failure as inf.",
     ]
     for m in summary["maps"]:
         label = m["label"]
@@ -1048,27 +1309,51 @@ def summary_markdown(summary: dict) -> str:
             "",
             f"## {label}",
             "",
-            "| contender | reached / seeds | median steps to criterion | median simulation steps to criterion "
-            "| median wall s (learning / all) | last success | last path ratio | steps vs ours "
-            f"| steps vs {summary['reference']} |",
-            "|---|---|---|---|---|---|---|---|---|",
+            "| contender | reached / seeds | episodes to criterion | steps to criterion "
+            "| metres to criterion | first trip | ms per decision | median wall s (learning / all) | last success "
+            f"| steps vs ours | steps vs {summary['reference']} |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for r in rows:
-            if r["kind"] == "baseline":
+            learns = r["budget"] > 0
+            if not learns:
                 reached = "met" if r["reached"] else "not met"
-                steps, wall = "0 (no learning)", _secs(r["median_seconds"])
-                sim = ""
+                to_crit = "0" if r["reached"] else "never (no learning)"
+                steps, metres = "0 (no learning)", "0"
+                wall = _secs(r["median_seconds"])
             else:
                 reached = f"{r['reached']} / {r['seeds']}"
                 steps = _steps(r["median_steps"], r["budget"])
-                sim = _num(r["median_sim_steps"], ",.0f")
+                to_crit = (
+                    "not reached" if r["median_episodes"] is None else f"{r['median_episodes']:g}"
+                )
+                metres = (
+                    "not reached" if r["median_metres"] is None else f"{r['median_metres']:,.0f}"
+                )
                 wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
             vs, vs_ref = _ratio_text(r.get("vs_ours")), _ratio_text(r.get("vs_reference"))
+            ms = r.get("median_decision_ms")
             lines.append(
-                f"| {r['contender']} | {reached} | {steps} | {sim} | {wall} | "
-                f"{_num(r['final_success'], '.2f')} | {_num(r['final_path_ratio'], '.2f')} "
-                f"| {vs} | {vs_ref} |"
+                f"| {r['contender']} | {reached} | {to_crit} | {steps} | {metres} "
+                f"| {_cell_ratio(r.get('first_trip'))} | {_ms(ms)} | {wall} "
+                f"| {_num(r['final_success'], '.2f')} | {vs} | {vs_ref} |"
             )
+        if episodes:
+            head = " | ".join(f"success after {e}" for e in episodes)
+            head2 = " | ".join(f"path ratio after {e}" for e in episodes)
+            lines += [
+                "",
+                f"Greedy policy after 1 to {episodes[-1]} training episodes (full evaluations; a "
+                "contender that does not learn is the same after any number):",
+                "",
+                f"| contender | {head} | {head2} |",
+                "|---|" + "---|" * (2 * len(episodes)),
+            ]
+            for r in rows:
+                pts = [r["checkpoints"].get(str(e), {"runs": 0}) for e in episodes]
+                succ = " | ".join(_num(p.get("success"), ".2f") for p in pts)
+                ratio = " | ".join(_cell_ratio(p.get("path_ratio"), p["runs"]) for p in pts)
+                lines.append(f"| {r['contender']} | {succ} | {ratio} |")
         best = summary["best_ours"].get(label)
         lines += [
             "",

@@ -44,7 +44,12 @@ def _band(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _baseline_label(spec: dict) -> str:
-    note = "no learning" if spec.get("untrained") else "knows the map"
+    if spec.get("untrained"):
+        note = "no learning"
+    elif spec.get("memory") is False:
+        note = "no memory"
+    else:
+        note = "knows the map"
     return f"{spec['name']} ({note})"
 
 
@@ -76,7 +81,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     for col, label in enumerate(maps):
         top, bottom = axes[0][col], axes[1][col]
         here = [r for r in runs if r["map"] == label]
-        learned = [p[0] for r in here if r["kind"] != "baseline" for p in r["curve"] if p[0] > 0]
+        learned = [p[0] for r in here if r["budget"] > 0 for p in r["curve"] if p[0] > 0]
         lo, hi = (min(learned), max(learned)) if learned else (1.0, 10.0)
         grid = np.geomspace(lo, max(hi, lo * 1.01), 400)
         for name, spec in specs.items():
@@ -84,7 +89,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
             if not mine:
                 continue
             colour = colours[name]
-            if spec["kind"] == "baseline":
+            if not spec.get("budget"):  # does not learn
                 kw = {"color": colour, "ls": (0, (5, 3)), "lw": 1.0}
                 top.axhline(mine[0]["success_rate"], label=_baseline_label(spec), **kw)
                 if mine[0]["path_ratio_median"] is not None:
@@ -116,7 +121,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
         for ax in (top, bottom):
             ax.grid(alpha=0.3, which="both")
     axes[0][0].set_ylabel("success rate of the greedy evaluation")
-    axes[1][0].set_ylabel("median path ratio (successful rollouts)")
+    axes[1][0].set_ylabel("median path ratio (failures as inf)")
     axes[0][-1].legend(fontsize=7, loc="center left")
     fig.tight_layout()
     fig.savefig(path, dpi=110)

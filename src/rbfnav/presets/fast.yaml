@@ -17,6 +17,14 @@ spread: phi
 # every 25 learning steps within one.
 dyna: sweep
 dyna_every: 25
+# Neurons that every way within robot_radius + ring_margin of a remembered point cuts off get their
+# distance over ways that keep only the body clear, instead of 0, so that a passage narrower than
+# the margins does not leave a dip of V at its mouth (the narrow-door trap of docs/beyond.md).
+plan_margin: graded
+# The stall rule: when the robot has moved less than one learning step's length in 6 learning
+# steps, the ring checks the body alone (no margin) for the next 6, so that a passage only the
+# margin closes is tried instead of oscillating at its mouth.
+stall_window: 6
 # Exploring starts: of 4 free start points offered per training episode, take the one farthest
 # from where the robot has been.
 start_offers: 4
