@@ -350,3 +350,17 @@ def test_eval_every_one_checks_after_every_episode(fig3):
     assert run.reached and run.episodes_to_criterion == len(run.curve) - 1
     assert "eval_every" in peers.OurLearner("x", {}, eval_every=1).spec()
     assert "eval_every" not in peers.OurLearner("x", {}).spec()  # old cache keys still match
+
+
+def test_tangentbug_is_one_full_evaluation_and_its_first_trip_is_the_seeds_start(fig3):
+    settings = peers.PeerSettings(criterion=Criterion(eval_starts=6), progress_bar=False)
+    runs = [peers.MemorylessPlanner("tangentbug").run(fig3, seed, settings) for seed in (0, 1)]
+    for run in runs:
+        assert run.kind == "planner" and run.budget == 0 and run.steps == 0
+        assert run.complete and len(run.checkpoints) == 1 and run.checkpoints[0][:2] == [0, 0]
+        assert run.decision_seconds > 0 and run.first_trip[0]
+        assert run.reached == (run.steps_to_criterion == 0)
+    # the same evaluation for every seed, the first trip from start number seed
+    assert runs[0].checkpoints == runs[1].checkpoints
+    assert runs[0].first_trip != runs[1].first_trip
+    assert "tangentbug" in [c.name for c in peers.default_contenders()]

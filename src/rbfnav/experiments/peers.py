@@ -877,6 +877,7 @@ def default_contenders() -> list[Contender]:
         MapBaseline("geodesic", "GeodesicDescent"),
         MapBaseline("potential", "PotentialField"),
         MapFreePlanner("replanner", eval_every=1),
+        MemorylessPlanner("tangentbug"),
         Untrained("untrained"),
         OurLearner("basic", {}),
         OurLearner("negative+stuck", {"negative_reward": 1e-4, "stuck_check": 500}),
