@@ -1,13 +1,15 @@
-"""Traps for the map-free learners: the fast preset and the freespace replanner, side by side.
+"""Traps for the map-free learners: the fast preset, before and with its two fixes, and the
+freespace replanner, side by side.
 
     python benchmarks/traps.py [MAP ...] [--seeds 3] [--episodes 30]
 
 For each map (default: benchmarks/maps/narrow-door.yaml, depot, tb3-world) and seed: the episodes
 the `fast` preset needs to meet criterion v2, evaluated after every episode (at most --episodes),
-and a full evaluation where it stopped, with Dyna's margin cut (the preset) and graded
-(`plan_margin: graded`); then the replanner (`rbfnav.replanner`) after as many driving episodes
-as the preset ran, from seeded uniform starts (memory kept). Prints a markdown table: episodes to
-criterion, and success / median / 90th-percentile path ratio (failures as inf).
+and a full evaluation where it stopped, without its two fixes for narrow passages (Dyna's margin
+cut, no stall rule: the preset until they joined it) and with them (the preset: `plan_margin:
+graded`, `stall_window: 6`); then the replanner (`rbfnav.replanner`) after as many driving
+episodes as the preset ran, from seeded uniform starts (memory kept). Prints a markdown table:
+episodes to criterion, and success / median / 90th-percentile path ratio (failures as inf).
 """
 
 from __future__ import annotations
@@ -52,10 +54,11 @@ def main() -> None:
     args = p.parse_args()
     crit = Criterion()
     config = load_preset("fast")
-    graded = config.replace(plan_margin="graded")
+    before = config.replace(plan_margin="cut", stall_window=0)
     print(
-        "| map | seed | fast: episodes to v2 | fast: where it stopped | graded margin: episodes "
-        "| graded margin: where it stopped | replanner after as many episodes as fast |"
+        "| map | seed | before the fixes: episodes to v2 | before: where it stopped "
+        "| fast: episodes to v2 | fast: where it stopped | replanner after as many episodes "
+        "as fast |"
     )
     print("|---|---|---|---|---|---|---|")
     for spec in args.maps:
@@ -66,7 +69,7 @@ def main() -> None:
                 run_to_criterion(
                     world, c, seed, replace(crit, eval_every=1, max_episodes=args.episodes)
                 )
-                for c in (config, graded)
+                for c in (before, config)
             ]
             evs = [
                 full_evaluation(
@@ -78,7 +81,7 @@ def main() -> None:
             sim = Simulation(world, config)
             free = FreeSpace(world, config.robot_radius)
             rng = np.random.default_rng([seed, 0x91A7])
-            for _ in range(runs[0].episodes):
+            for _ in range(runs[1].episodes):
                 drive_planner(sim, planner, free.sample(rng), rng)
             rp = evaluate_planner(
                 world,
@@ -95,7 +98,7 @@ def main() -> None:
             ]
             print(
                 f"| {world.name} | {seed} | {cells[0]} | {cells[1]} | {_fmt(rp)} "
-                f"({runs[0].episodes} episodes) |"
+                f"({runs[1].episodes} episodes) |"
             )
 
 

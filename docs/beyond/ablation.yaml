@@ -15,7 +15,10 @@ variants:
   +dyna: &dyna {<<: *phi, dyna: sweep, ring_range: 2.5}
   +fine-grid: &fine {<<: *dyna, grid_spacing: 0.1, sigma: 0.05}
   +plan-in-episode: &inep {<<: *fine, dyna_every: 25}
-  fast: &fast {<<: *inep, start_offers: 4}
+  +exploring-starts: &explore {<<: *inep, start_offers: 4}
+  +graded-margin: &graded {<<: *explore, plan_margin: graded}
+  fast: &fast {<<: *graded, stall_window: 6}
+  fast-cut-margin: {<<: *fast, plan_margin: cut}
   fast-coarse-grid: {<<: *fast, grid_spacing: 0.5, sigma: 0.5}
   fast-short-ring: {<<: *fast, ring_range: 1.0}
   fast-nearest: {<<: *fast, spread: nearest}

@@ -115,3 +115,14 @@ def test_a_spec_can_name_criterion_v2(tmp_path):
     assert spec.criterion.max_episodes == 4 and spec.criterion.path_ratio_p90 == 1.5
     with pytest.raises(RbfnavError, match="unknown criterion 'v9'"):
         load_ablation(write_spec(tmp_path, SPEC.replace("criterion: {", "criterion: {name: v9, ")))
+
+
+def test_the_ablation_of_the_docs_builds_the_preset_it_measures():
+    """docs/beyond/ablation.yaml spells the fast preset out idea by idea: it must stay the preset."""
+    from pathlib import Path
+
+    spec = load_ablation(Path(__file__).resolve().parents[2] / "docs/beyond/ablation.yaml")
+    assert spec.variants["fast"] == load_preset("fast")
+    assert spec.variants["+exploring-starts"] == load_preset("fast").replace(
+        plan_margin="cut", stall_window=0
+    )
