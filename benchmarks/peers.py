@@ -4,7 +4,7 @@
                                [--only NAME ...] [--ours NAME=CONFIG.yaml ...] [--force]
 
 Writes DIR/runs/*.json (one per map, contender and seed; reused when their
-settings match), DIR/summary.json, DIR/summary.md and DIR/success.png. See
+settings match), DIR/summary.json, DIR/summary.md, DIR/success.png and DIR/checkpoints.png. See
 docs/peers.md. Exit status 2 for bad input (one line on stderr), 130 on Ctrl-C.
 """
 
@@ -57,7 +57,11 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from rbfnav.experiments.peers_plot import plot_success
+    from rbfnav.experiments.peers_plot import plot_checkpoints, plot_success
+
+    def pictures(summary: dict, runs: list[dict]) -> None:
+        plot_success(summary, runs, out / "success.png")
+        plot_checkpoints(summary, out / "checkpoints.png")
 
     out = Path(args.out)
     t0 = time.perf_counter()
@@ -72,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
             only=args.only,
             settings=settings,
             force=args.force,
-            on_update=lambda s, runs: plot_success(s, runs, out / "success.png"),
+            on_update=pictures,
         )
     except RbfnavError as exc:
         print(f"peers: error: {exc}", file=sys.stderr)

@@ -13,7 +13,7 @@ import pytest
 import rbfnav
 from rbfnav import Config, TDLearner, load_map
 from rbfnav.experiments import peers
-from rbfnav.experiments.peers_plot import plot_success
+from rbfnav.experiments.peers_plot import plot_checkpoints, plot_success
 from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
 
 matplotlib.use("Agg")
@@ -250,6 +250,8 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert all("curve" not in r for r in s["runs"]) and len(s["runs"]) == len(runs)
     plot_success(s, [r.to_dict() for r in runs], tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 10_000
+    plot_checkpoints(s, tmp_path / "c.png")
+    assert (tmp_path / "c.png").stat().st_size > 10_000
 
 
 def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):

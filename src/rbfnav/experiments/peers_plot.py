@@ -126,3 +126,58 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_checkpoints(summary: dict, path: str | Path) -> None:
+    """Write ``path``: per map (columns), the greedy success rate (top) and median path ratio
+    (bottom, failures as inf, drawn at the top edge when infinite) after each checkpoint's
+    training episodes, medians over seeds, one line per contender; a contender that does not
+    learn is a dashed level line."""
+    import matplotlib.pyplot as plt
+
+    maps = [m["label"] for m in summary["maps"]]
+    episodes = summary.get("checkpoints") or []
+    specs = {c["name"]: c for c in summary["contenders"]}
+    colours = {n: plt.get_cmap("tab20")(i % 20) for i, n in enumerate(specs)}
+    fig, axes = plt.subplots(
+        2,
+        len(maps),
+        figsize=(5.5 * len(maps), 7.5),
+        squeeze=False,
+        sharex=True,
+        sharey="row",
+        height_ratios=[3, 2],
+    )
+    for col, label in enumerate(maps):
+        top, bottom = axes[0][col], axes[1][col]
+        for row in (r for r in summary["rows"] if r["map"] == label):
+            points = [row["checkpoints"].get(str(e), {"runs": 0}) for e in episodes]
+            if not any(p["runs"] for p in points):
+                continue
+            learns = bool(specs.get(row["contender"], {}).get("budget"))
+            kw = {"color": colours[row["contender"]], "lw": 1.8 if learns else 1.0}
+            kw["ls"] = "-" if learns else (0, (5, 3))
+            xs = [e for e, p in zip(episodes, points, strict=True) if p["runs"]]
+            succ = [p["success"] for p in points if p["runs"]]
+            ratio = [
+                _RATIO_TOP if p["path_ratio"] is None else min(p["path_ratio"], _RATIO_TOP)
+                for p in points
+                if p["runs"]
+            ]
+            marker = "o" if learns else None
+            top.plot(xs, succ, marker=marker, ms=3, label=row["contender"], **kw)
+            bottom.plot(xs, ratio, marker=marker, ms=3, **kw)
+        top.set_title(label)
+        top.set_ylim(-0.02, 1.02)
+        bottom.set_ylim(0.95, _RATIO_TOP + 0.05)
+        bottom.set_xscale("log")
+        bottom.set_xticks(episodes, [str(e) for e in episodes])
+        bottom.set_xlabel("training episodes")
+        for ax in (top, bottom):
+            ax.grid(alpha=0.3, which="both")
+    axes[0][0].set_ylabel("greedy success rate (full evaluation)")
+    axes[1][0].set_ylabel(f"median path ratio (failures as inf, drawn at {_RATIO_TOP:g})")
+    axes[0][-1].legend(fontsize=7, loc="lower right", ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,38 @@
+"""The episode loop's stall rule: no progress over a window drops the ring's margin for as long."""
+
+from rbfnav import Config, load_map
+from rbfnav.core import loop
+from rbfnav.sim import Simulation
+
+
+def test_the_stall_rule_drops_the_margin_after_a_window_without_progress():
+    world = load_map("paper-fig3")
+    config = Config(candidate_filter="ring", stall_window=3)
+    sim = Simulation(world, config)
+    kit = sim.kit
+    st = loop.new_state(1.0, 1.0, 0.0, kit.prm)
+    margins = []
+    for _ in range(9):  # stays put: stalled at the third learning step
+        loop.stall_rule(1.0, 1.0, st, kit)
+        margins.append(kit.ring_now[0])
+    m = config.ring_margin
+    # the window is checked every 3 learning steps; each check that finds no progress drops the
+    # margin for the next 3 learning steps, its own included
+    assert margins == [m, m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    step = config.speed * config.learning_interval
+    st = loop.new_state(1.0, 1.0, 0.0, kit.prm)
+    margins = []
+    for i in range(9):  # moves one step length per learning step: never stalled
+        loop.stall_rule(1.0 + step * i, 1.0, st, kit)
+        margins.append(kit.ring_now[0])
+    assert margins == [m] * 9
+
+
+def test_the_stall_rule_is_off_at_zero_and_the_margin_stays():
+    world = load_map("paper-fig3")
+    config = Config(candidate_filter="ring")
+    sim = Simulation(world, config)
+    st = loop.new_state(1.0, 1.0, 0.0, sim.kit.prm)
+    for _ in range(20):
+        loop.stall_rule(1.0, 1.0, st, sim.kit)
+    assert sim.kit.ring_now[0] == config.ring_margin and config.stall_window == 0
