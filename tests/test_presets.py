@@ -63,3 +63,19 @@ def test_fast_preset_learns_the_real_maps_of_other_projects(name):
     crit = Criterion(eval_every=1, max_episodes=5)
     run = run_to_criterion(world, load_preset("fast"), seed=0, criterion=crit)
     assert run.reached and run.episodes_to_criterion <= 5, run.curve
+
+
+@pytest.mark.parametrize("name", ["depot", "tb3-world"])
+def test_rbfnav_train_with_the_preset_meets_criterion_v2_on_the_real_maps(tmp_path, name):
+    """The command a user types: `rbfnav train MAP --preset fast` on the real maps of other
+    projects (builtin/SOURCES.md), 5 episodes; its model.npz meets criterion v2."""
+    from rbfnav import load_model
+    from rbfnav.cli import main
+
+    out = tmp_path / "run"
+    argv = ["train", name, "--preset", "fast", "--episodes", "5", "--seed", "1", "--out", str(out)]
+    assert main([*argv, "--quiet"]) == 0
+    model = load_model(out / "model.npz")
+    crit = Criterion()
+    ev = full_evaluation(model.world, model.prbf, model.config, crit, clearance=False)
+    assert crit.judge(ev).met, (ev.success_rate, ev.path_ratio_median, ev.path_ratio_p90)

@@ -88,6 +88,15 @@ def test_dqn_and_sac_tiny_runs(fig3, algo, env_id):
     assert_well_formed(run, 256)
 
 
+def test_sac_ring_tiny_run_sees_the_ring_and_is_named_in_the_contenders(fig3):
+    ring = peers.ring_view()
+    run = peers.SB3Peer("sac-ring", "SAC", "rbfnav/Navigation-v0", 300, {}, ring).run(fig3, 0, TINY)
+    assert_well_formed(run, 256)
+    names = {c.name: c for c in peers.default_contenders()}
+    assert names["sac-ring"].env_kwargs["observation"] == "ring"
+    assert names["sac-ring-zoo"].hyperparameters == peers.ZOO_SAC_MOUNTAINCAR
+
+
 @pytest.mark.parametrize(("name", "budget"), [("paper-fig3", 1500), ("paper-fig5", 300)])
 def test_our_learner_counts_learning_steps(name, budget):
     world = load_map(name)

@@ -1,21 +1,27 @@
-"""The peers benchmark: deep-RL agents, the paper's learner and map-knowing planners on one criterion.
+"""The peers benchmark: deep-RL agents, planners and our learner, on one criterion and one robot.
 
-Every contender is judged by the reproduction's criterion
-(:class:`rbfnav.experiments.protocol.Criterion`: success rate >= 0.95 and
-median path ratio <= 1.25 over the same 100 seeded evaluation starts),
-evaluated periodically while it learns, and the benchmark reports the
-environment steps spent until the criterion was first met:
+Every contender is judged by the project's criterion
+(:class:`rbfnav.experiments.protocol.Criterion`, v2: the same 100 seeded
+blocked starts, the body's geodesic, failures as +inf, success rate >= 0.95,
+median path ratio <= 1.2 and 90th percentile <= 1.5), checked while it learns
+until it meets it, and the benchmark reports what it spent until then
+(episodes, environment steps, metres driven), its first trip (the first
+training episode, from the same blocked start per seed for every
+contender), full evaluations after 1, 3, 10 and 30 training episodes, and
+its wall time per decision:
 
-* Stable-Baselines3's PPO and SAC on ``rbfnav/Navigation-v0`` and DQN on
-  ``rbfnav/NavigationDiscrete-v0`` (:class:`SB3Peer`), with the library's
-  defaults, evaluated every ``sb3_eval_every`` environment steps by a
-  deterministic greedy rollout from each start;
-* the paper's learner and its improvements (:class:`OurLearner`), evaluated
-  every ``criterion.eval_every`` episodes exactly as the reproduction does,
-  its steps counted as *learning steps* (one learning step is one step of
-  the environment, so both are in the same unit);
+* Stable-Baselines3's PPO, SAC and DQN on ``rbfnav/Navigation-v0`` and
+  ``rbfnav/NavigationDiscrete-v0`` (:class:`SB3Peer`), SAC also with the
+  ring's readings in its observation, at SB3's defaults and with RL Zoo's
+  tuned hyperparameters, checked every ``sb3_eval_every`` environment steps;
+* the paper's learner, its improvements and the ``fast`` preset
+  (:class:`OurLearner`), checked every ``eval_every`` episodes, its steps
+  counted as learning steps (one learning step is one environment step);
+* the freespace replanner (:class:`MapFreePlanner`, D* Lite's behaviour,
+  memory kept across episodes) and TangentBug (:class:`MemorylessPlanner`),
+  with the same robot and ring as the preset;
 * geodesic descent and the potential field (:class:`MapBaseline`), which know
-  the map and do not learn: one evaluation, 0 steps.
+  the map, and the untrained learner (:class:`Untrained`): one evaluation.
 
 ``run_peers`` writes one JSON file per (map, contender, seed) into
 ``OUT/runs/`` and reuses a file whose settings match, then ``summary.json``
@@ -120,11 +126,11 @@ class PeerRun:
     contender: str
     """The contender's name."""
     kind: str
-    """``sb3``, ``ours`` or ``baseline``."""
+    """``sb3``, ``ours``, ``planner`` (map-free) or ``baseline`` (knows the map, or the untrained learner)."""
     map: str
     """The map's label."""
     seed: int
-    """Training seed (0 for the baselines, which do not learn)."""
+    """Training seed (for a contender that does not learn, it picks only the first trip's start)."""
     budget: int
     """Environment (learning) steps after which the run stops if it has not met the criterion."""
     steps_to_criterion: int | None
@@ -140,14 +146,16 @@ class PeerRun:
     success_rate: float | None
     """Success rate of the last evaluation (over the rollouts that ran)."""
     path_ratio_median: float | None
-    """Median path ratio of the last evaluation's successful rollouts."""
+    """Median path ratio of the last evaluation, as the criterion takes it (failures as +inf
+    under v2; None when infinite)."""
     complete: bool
     """False when the last evaluation stopped early, the criterion being out of reach."""
     curve: list[list] = field(default_factory=list)
     """Every evaluation: [steps, success rate, median path ratio, complete, met]."""
     sim_steps: int = 0
-    """Simulation steps of the robot in training (ten per environment step, more when the reflex or
-    the bypass ran inside one); 0 for the baselines."""
+    """Simulation steps of the robot in training until the criterion was met (or in all, if it was
+    not): ten per environment step, more when the reflex or the bypass ran inside one; 0 for the
+    contenders that do not learn."""
     metres: float = 0.0
     """Metres the robot drove in training until the criterion was met (or in all, if it was not)."""
     episodes_to_criterion: int | None = None
