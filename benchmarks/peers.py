@@ -2,6 +2,7 @@
 
     python benchmarks/peers.py --maps paper-fig3 paper-fig5 [MAP.yaml ...] --seeds 3 --out DIR
                                [--only NAME ...] [--ours NAME=CONFIG.yaml ...] [--force]
+                               [--report]
 
 Writes DIR/runs/*.json (one per map, contender and seed; reused when their
 settings match), DIR/summary.json, DIR/summary.md, DIR/success.png and DIR/checkpoints.png. See
@@ -44,6 +45,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="more contenders of our learner: a YAML file of rbfnav.Config fields",
     )
     p.add_argument(
+        "--report",
+        action="store_true",
+        help="run nothing: rewrite the summary and pictures from the results in DIR",
+    )
+    p.add_argument(
         "--force",
         action="store_true",
         help="rerun the selected contenders even if DIR holds their results",
@@ -73,7 +79,7 @@ def main(argv: list[str] | None = None) -> int:
             args.seeds,
             out,
             contenders,
-            only=args.only,
+            only=[] if args.report else args.only,
             settings=settings,
             force=args.force,
             on_update=pictures,

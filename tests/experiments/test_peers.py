@@ -375,3 +375,22 @@ def test_tangentbug_is_one_full_evaluation_and_its_first_trip_is_the_seeds_start
     assert runs[0].checkpoints == runs[1].checkpoints
     assert runs[0].first_trip != runs[1].first_trip
     assert "tangentbug" in [c.name for c in peers.default_contenders()]
+
+
+def test_report_runs_nothing_and_rewrites_the_summary(tmp_path):
+    out = tmp_path / "o"
+    geo = peers.MapBaseline("geodesic", "GeodesicDescent")
+    peers.run_peers(["paper-fig3"], 1, out, [geo], settings=peers.PeerSettings(progress_bar=False))
+    run_file = out / "runs" / "paper-fig3__geodesic__seed0.json"
+    stamp = run_file.stat().st_mtime_ns
+    (out / "summary.md").unlink()
+    argv = ["--maps", "paper-fig3", "--seeds", "1", "--out", str(out), "--report", "--no-progress"]
+    assert script().main(argv) == 0
+    assert run_file.stat().st_mtime_ns == stamp  # nothing ran
+    md = (out / "summary.md").read_text()
+    assert "| geodesic | met |" in md and "| basic |" not in md  # only what DIR holds
+    assert (out / "checkpoints.png").stat().st_size > 10_000
+    summary = json.loads((out / "summary.json").read_text())
+    assert {"replanner", "tangentbug", "sac-ring", "sac-ring-zoo"} <= {
+        c["name"] for c in summary["contenders"]
+    }
