@@ -1,5 +1,7 @@
 """Stable-Baselines3 trains on the environment unmodified: a few hundred PPO steps, then a round trip."""
 
+import copy
+
 import gymnasium as gym
 import numpy as np
 import torch
@@ -35,7 +37,7 @@ def test_sac_with_the_zoo_hyperparameters_trains_on_the_ring_observation():
     torch.set_num_threads(1)
     kwargs = {**peers.ring_view(), "max_steps": 1000}
     env = gym.make("rbfnav/Navigation-v0", map="paper-fig3", **kwargs)
-    hp = {**peers.ZOO_SAC_MOUNTAINCAR, "buffer_size": 2_000}
+    hp = {**copy.deepcopy(peers.ZOO_SAC_MOUNTAINCAR), "buffer_size": 2_000}
     model = SAC("MlpPolicy", env, seed=0, device="cpu", **hp)
     model.learn(total_timesteps=96)
     assert model.use_sde and model.policy.net_arch == [64, 64]

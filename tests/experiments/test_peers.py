@@ -90,8 +90,18 @@ def test_dqn_and_sac_tiny_runs(fig3, algo, env_id):
 
 def test_sac_ring_tiny_run_sees_the_ring_and_is_named_in_the_contenders(fig3):
     ring = peers.ring_view()
-    run = peers.SB3Peer("sac-ring", "SAC", "rbfnav/Navigation-v0", 300, {}, ring).run(fig3, 0, TINY)
+    zoo = {**peers.ZOO_SAC_MOUNTAINCAR, "buffer_size": 2_000}  # its policy_kwargs shared
+    contender = peers.SB3Peer("sac-ring-zoo", "SAC", "rbfnav/Navigation-v0", 300, zoo, ring)
+    spec = json.dumps(contender.spec())
+    run = contender.run(fig3, 0, TINY)
     assert_well_formed(run, 256)
+    # SB3 writes use_sde into the policy_kwargs it is given: the run must pass a copy, or the
+    # contender's spec (the cache key) would change after its first run
+    assert json.dumps(contender.spec()) == spec
+    assert peers.ZOO_SAC_MOUNTAINCAR["policy_kwargs"] == {
+        "log_std_init": -3.67,
+        "net_arch": [64, 64],
+    }
     names = {c.name: c for c in peers.default_contenders()}
     assert names["sac-ring"].env_kwargs["observation"] == "ring"
     assert names["sac-ring-zoo"].hyperparameters == peers.ZOO_SAC_MOUNTAINCAR

@@ -31,6 +31,7 @@ and ``summary.md``. Adding a contender is one entry in :func:`default_contenders
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import importlib.util
 import json
@@ -458,7 +459,10 @@ class SB3Peer:
         env.reset(seed=seed)
         env = _first_start(env, first)
         algo = getattr(stable_baselines3, self.algo)
-        model = algo("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **self.hyperparameters)
+        # a copy: SB3 writes into the dicts it is given (SAC adds use_sde to policy_kwargs), which
+        # would change this contender's spec, and so the cache keys of the runs after this one
+        hyperparameters = copy.deepcopy(self.hyperparameters)
+        model = algo("MlpPolicy", env, seed=seed, device="cpu", verbose=0, **hyperparameters)
         run = PeerRun.begin(self.name, self.kind, world.name, seed, self.budget)
         bar = _bar(
             settings,

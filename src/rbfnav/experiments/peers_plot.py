@@ -53,6 +53,17 @@ def _baseline_label(spec: dict) -> str:
     return f"{spec['name']} ({note})"
 
 
+def _legend_right(fig, axes, width: float = 2.2) -> None:
+    """One legend entry per label of ``axes`` (from whichever axes has it), right of the plots,
+    in a margin of ``width`` inches; lays the figure out."""
+    seen: dict[str, object] = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(label, handle)
+    fig.tight_layout(rect=(0, 0, 1.0 - width / fig.get_figwidth(), 1))
+    fig.legend(list(seen.values()), list(seen.keys()), fontsize=8, loc="center right")
+
+
 def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     """Write ``path`` from a :func:`peers.summarise_peers` summary and the runs (``PeerRun.to_dict()``,
     with their curves): one column per map; top, each
@@ -71,7 +82,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     fig, axes = plt.subplots(
         2,
         len(maps),
-        figsize=(6.5 * len(maps), 8.0),
+        figsize=(6.5 * len(maps) + 2.2, 8.0),
         squeeze=False,
         sharex="col",
         sharey="row",
@@ -108,7 +119,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
                     color=colour,
                     ls=ls,
                     lw=lw,
-                    label=f"{name} ({len(mine)} seeds)" if column == 1 else None,
+                    label=name if column == 1 else None,
                 )
                 ax.fill_between(grid, low, high, color=colour, alpha=0.15, lw=0)
         top.axhline(crit["success_rate"], color="0.3", ls=":", lw=1)
@@ -122,8 +133,7 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
             ax.grid(alpha=0.3, which="both")
     axes[0][0].set_ylabel("success rate of the greedy evaluation")
     axes[1][0].set_ylabel("median path ratio (failures as inf)")
-    axes[0][-1].legend(fontsize=7, loc="center left")
-    fig.tight_layout()
+    _legend_right(fig, axes[0])
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -138,11 +148,11 @@ def plot_checkpoints(summary: dict, path: str | Path) -> None:
     maps = [m["label"] for m in summary["maps"]]
     episodes = summary.get("checkpoints") or []
     specs = {c["name"]: c for c in summary["contenders"]}
-    colours = {n: plt.get_cmap("tab20")(i % 20) for i, n in enumerate(specs)}
+    colours = {n: plt.get_cmap("tab20")((2 * i) % 20 + (i // 10)) for i, n in enumerate(specs)}
     fig, axes = plt.subplots(
         2,
         len(maps),
-        figsize=(5.5 * len(maps), 7.5),
+        figsize=(5.5 * len(maps) + 2.2, 7.5),
         squeeze=False,
         sharex=True,
         sharey="row",
@@ -155,7 +165,8 @@ def plot_checkpoints(summary: dict, path: str | Path) -> None:
             if not any(p["runs"] for p in points):
                 continue
             learns = bool(specs.get(row["contender"], {}).get("budget"))
-            kw = {"color": colours[row["contender"]], "lw": 1.8 if learns else 1.0}
+            ours = specs.get(row["contender"], {}).get("kind") == "ours"
+            kw = {"color": colours[row["contender"]], "lw": 2.4 if ours else 1.5}
             kw["ls"] = "-" if learns else (0, (5, 3))
             xs = [e for e, p in zip(episodes, points, strict=True) if p["runs"]]
             succ = [p["success"] for p in points if p["runs"]]
@@ -177,7 +188,6 @@ def plot_checkpoints(summary: dict, path: str | Path) -> None:
             ax.grid(alpha=0.3, which="both")
     axes[0][0].set_ylabel("greedy success rate (full evaluation)")
     axes[1][0].set_ylabel(f"median path ratio (failures as inf, drawn at {_RATIO_TOP:g})")
-    axes[0][-1].legend(fontsize=7, loc="lower right", ncol=2)
-    fig.tight_layout()
+    _legend_right(fig, axes[0])
     fig.savefig(path, dpi=110)
     plt.close(fig)
