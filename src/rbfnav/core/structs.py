@@ -153,7 +153,7 @@ class Kit(NamedTuple):
     """(K,) ones: every candidate free, the paper's greedy search."""
     ring_now: np.ndarray
     """(1,) the margin the ring sensors grow the body by at this learning step: ``ring_margin``,
-    or 0 while the stall rule has dropped it (see :func:`rbfnav.core.loop.advance`)."""
+    or 0 while the stall rule has dropped it (see :func:`rbfnav.core.loop.stall_rule`)."""
 
 
 def new_memory(

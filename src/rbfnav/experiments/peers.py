@@ -1151,6 +1151,8 @@ def _ratio(peer: dict, ours: dict | None) -> dict[str, Any]:
         return entry
     entry["ours"] = ours["contender"]
     if ours["median_steps"] is None or ours["median_steps"] <= 0:
+        if ours["median_steps"] == 0:
+            entry["before_learning"] = True  # no ratio to a contender that needed no steps
         return entry
     if peer["median_steps"] is not None:
         entry["ratio"] = peer["median_steps"] / ours["median_steps"]
@@ -1282,6 +1284,8 @@ def _ratio_text(vs: dict | None) -> str:
         return format(vs["ratio"], ".1f" if vs["ratio"] < 100 else ",.0f")
     if vs["at_least"] is not None:
         return "> " + format(vs["at_least"], ".1f" if vs["at_least"] < 100 else ",.0f")
+    if vs.get("before_learning"):
+        return f"n/a ({vs['ours']} met it before learning)"
     return "n/a (ours did not reach)" if vs["ours"] is None else f"n/a ({vs['ours']} did not reach)"
 
 
