@@ -220,7 +220,7 @@ class PeerRun:
             c.success_rate,
             c.path_ratio_median,
             c.complete,
-            [[0, c.success_rate, c.path_ratio_median, c.complete, c.met]],
+            [curve_entry(0, c)],
             episodes_to_criterion=0 if c.met else None,
             first_trip=[first.success, first.path_length, first.geodesic],
             checkpoints=[checkpoint(0, 0, ev, criterion)],
@@ -253,6 +253,11 @@ class PeerRun:
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PeerRun:
         return cls(**data)
+
+
+def curve_entry(steps: int, c: Check) -> list:
+    """One check of :attr:`PeerRun.curve`: [steps, success rate, median path ratio, complete, met]."""
+    return [steps, c.success_rate, c.path_ratio_median, c.complete, c.met]
 
 
 def checkpoint(episodes: int, steps: int, ev: Evaluation, criterion: Criterion) -> list:
@@ -387,14 +392,6 @@ class EnvEvaluator:
                     return Evaluation(done, [], False)
         return Evaluation(done, [], True)
 
-    def __call__(
-        self, policy: Policy, *, early_stop: bool = True
-    ) -> tuple[bool, float, float | None, bool]:
-        """Evaluate ``policy``: (met, success rate, median path ratio, complete), judged by the
-        criterion as ``check`` judges (the median as the criterion takes it; None when infinite)."""
-        check = self.criterion.judge(self.evaluation(policy, early_stop=early_stop))
-        return check.met, check.success_rate, check.path_ratio_median, check.complete
-
     def close(self) -> None:
         for env in self.envs:
             env.close()
@@ -509,9 +506,7 @@ class SB3Peer:
                     bar.update(steps - bar.n)
                 if not run.reached and (steps % every == 0 or steps >= budget):
                     c = crit.judge(evaluate(early_stop=True))
-                    run.curve.append(
-                        [steps, c.success_rate, c.path_ratio_median, c.complete, c.met]
-                    )
+                    run.curve.append(curve_entry(steps, c))
                     bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
                     if c.met:
                         run.met(steps)
@@ -635,7 +630,7 @@ def _episodes(
 
     def judged() -> None:
         c = timed(judge)
-        run.curve.append([run.steps, c.success_rate, c.path_ratio_median, c.complete, c.met])
+        run.curve.append(curve_entry(run.steps, c))
         bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
         if c.met:
             run.met(run.steps)
@@ -789,19 +784,7 @@ class MapFreePlanner:
             return Trip(driven.decisions, driven.steps, driven.path_length, driven.success)
 
         def evaluation(early_stop: bool) -> Evaluation:
-            return evaluate_planner(
-                world,
-                config,
-                planner.frozen(),
-                starts,
-                crit.eval_seed,
-                optimum=crit.optimum,
-                max_failures=crit.max_failures if early_stop else None,
-                max_slow=crit.early_stop if early_stop else None,
-                cut_ratio=crit.cut_ratio if early_stop else None,
-                keep_paths=False,
-                clearance=False,
-            )
+            return planner_evaluation(world, config, planner.frozen(), starts, crit, early_stop)
 
         first = starts[seed % len(starts)]
         every = self.eval_every or crit.eval_every
@@ -849,18 +832,34 @@ class MemorylessPlanner:
         config = load_preset("fast")
         planner = getattr(tangentbug, self.planner)(world, config)
         starts = criterion_starts(world, config, crit)
-        ev = evaluate_planner(
-            world,
-            config,
-            planner,
-            starts,
-            crit.eval_seed,
-            optimum=crit.optimum,
-            keep_paths=False,
-            clearance=False,
-        )
+        ev = planner_evaluation(world, config, planner, starts, crit, early_stop=False)
         seconds = time.perf_counter() - t0
         return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
+
+
+def planner_evaluation(
+    world: World,
+    config: Config,
+    planner: Any,
+    starts: list,
+    criterion: Criterion,
+    early_stop: bool,
+) -> Evaluation:
+    """A map-free planner judged from ``starts`` as our learner is: with the criterion's early stop
+    and cut (a check), or every start in full."""
+    return evaluate_planner(
+        world,
+        config,
+        planner,
+        starts,
+        criterion.eval_seed,
+        optimum=criterion.optimum,
+        max_failures=criterion.max_failures if early_stop else None,
+        max_slow=criterion.early_stop if early_stop else None,
+        cut_ratio=criterion.cut_ratio if early_stop else None,
+        keep_paths=False,
+        clearance=False,
+    )
 
 
 def planner_policy(world: World, planner: str) -> Policy:
