@@ -1,15 +1,17 @@
 """The fast preset's targets of the issue on real maps: criterion v2 in a median of at most 3
 episodes over 20 seeds, success >= 0.99 and median path ratio <= 1.08, on every map.
 
-    python benchmarks/targets.py [--seeds 20] [--jobs 2] [--out DIR] [MAP ...]
+    python benchmarks/targets.py [--seeds 20] [--jobs 2] [--out DIR] [--set FIELD=VALUE ...] [MAP ...]
 
 Maps (default): the built-in paper maps, paper-fig6-traps, the real maps depot and tb3-world,
 benchmarks/maps/narrow-door.yaml, and the fresh maps of tests/fresh_maps.py (layout 0, written
 into DIR/maps). Per map and seed: `run_to_criterion` with the preset, evaluated after every
 episode (at most 30), then a full evaluation from the 100 blocked starts where it stopped and
 another after 10 training episodes in all (the same learner trained on).
-Prints a markdown table and writes DIR/targets.json (every run) and DIR/targets.md. Run from
-the repository's root (it imports tests/fresh_maps.py).
+`--set` changes fields of the preset (YAML values: `--set stall_window=3`), to measure a change
+of the preset against the targets before it is made. Prints a markdown table and writes
+DIR/targets.json (every run) and DIR/targets.md. Run from the repository's root (it imports
+tests/fresh_maps.py).
 """
 
 from __future__ import annotations
@@ -23,12 +25,14 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE.parent))
 
 from rbfnav import load_map  # noqa: E402
-from rbfnav.config import load_preset  # noqa: E402
+from rbfnav.config import Config, from_mapping, load_preset  # noqa: E402
+from rbfnav.errors import RbfnavError  # noqa: E402
 from rbfnav.experiments.protocol import (  # noqa: E402
     Criterion,
     full_evaluation,
@@ -46,18 +50,30 @@ EPISODES, SUCCESS, MEDIAN = 3, 0.99, 1.08
 AFTER = 10
 
 
-def job(spec: tuple[str, int]) -> dict:
+def preset(changes: dict) -> Config:
+    """The fast preset with ``changes`` (fields and values) applied and checked."""
+    return from_mapping(changes, load_preset("fast"), source="--set")
+
+
+def job(spec: tuple[str, int, dict]) -> dict:
     """One map and seed: episodes to v2 and the full evaluation where the run stopped."""
-    path, seed = spec
+    path, seed, changes = spec
     world = load_map(path)
-    config = load_preset("fast")
+    config = preset(changes)
     t0 = time.perf_counter()
     run = run_to_criterion(world, config, seed=seed, criterion=CRITERION)
     row = {"map": path, "seed": seed, "episodes_to_criterion": run.episodes_to_criterion}
     for when in ("", "_10"):
         if when:  # trained on to 10 episodes in all
             run.learner.learn(max(0, AFTER - run.learner.episodes_done))
-        ev = full_evaluation(world, run.learner.prbf, config, CRITERION, clearance=False)
+        ev = full_evaluation(
+            world,
+            run.learner.prbf,
+            config,
+            CRITERION,
+            clearance=False,
+            memory=run.learner.sim.memory.evidence,
+        )
         c = CRITERION.judge(ev)
         row[f"success{when}"] = ev.success_rate
         row[f"path_ratio_median{when}"] = c.path_ratio_median
@@ -112,7 +128,24 @@ def main() -> int:
     p.add_argument("--seeds", type=int, default=20)
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--out", default="results/targets")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="change a field of the preset (repeatable)",
+    )
     args = p.parse_args()
+    changes = {}
+    for item in args.set:
+        field, eq, value = item.partition("=")
+        if not eq:
+            p.error(f"--set {item!r}: expected FIELD=VALUE")
+        changes[field] = yaml.safe_load(value)
+    try:
+        preset(changes)
+    except RbfnavError as exc:
+        p.error(str(exc))
     out = Path(args.out)
     (out / "maps").mkdir(parents=True, exist_ok=True)
     if args.maps:
@@ -123,7 +156,7 @@ def main() -> int:
         for make in fresh_maps.MAKERS:
             path = make(out / "maps", seed=0)
             labels[str(path)] = f"fresh: {path.stem}"
-    specs = [(m, s) for m in labels for s in range(args.seeds)]
+    specs = [(m, s, changes) for m in labels for s in range(args.seeds)]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.jobs) as pool:
         rows = list(pool.map(job, specs))

@@ -445,3 +445,23 @@ def test_the_first_run_says_it_builds_the_compiled_core_once(tmp_path):
         )  # fmt: skip
         notices.append("building the compiled core" in proc.stderr)
     assert notices == [True, False]
+
+
+def test_train_then_evaluate_with_greedy_planning(tmp_path, capsys):
+    """A model whose greedy rollouts plan keeps its obstacle memory, so `evaluate` can run it; a
+    model file without one is refused in one line."""
+    out = tmp_path / "run"
+    args = ["train", "paper-fig3", "--preset", "fast", "--greedy-planning", "dyna"]
+    assert main([*args, "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    model = load_model(out / "model.npz")
+    assert model.config.greedy_planning == "dyna" and model.memory.any()
+    assert main(["evaluate", str(out / "model.npz"), "--starts", "10", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["success_rate"] == 1.0
+    from rbfnav.model import save_model
+
+    model.memory = None
+    save_model(model, tmp_path / "bare.npz")
+    assert main(["evaluate", str(tmp_path / "bare.npz"), "--starts", "10"]) == 2
+    err = capsys.readouterr().err
+    assert "greedy_planning='dyna' needs the robot's obstacle memory" in err
+    assert err.count("\n") == 1

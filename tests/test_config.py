@@ -123,6 +123,13 @@ ACTIVE = {
     "spread": "phi",
     "plan_margin": "graded",
     "stall_window": 6,
+    "stall_knowledge": "block",
+    "greedy_planning": "dyna",
+}
+#: What else a rule's option needs before its rule can bite (checked by Config's own checks).
+CONTEXT = {
+    "stall_knowledge": {"stall_window": 6, "candidate_filter": "ring"},
+    "greedy_planning": {"dyna_every": 25, "candidate_filter": "ring"},
 }
 
 
@@ -134,7 +141,10 @@ def test_every_rule_of_the_variant_table_is_covered():
 def test_each_rule_refuses_its_combination_naming_both_options(rule):
     other = next(v for v in variants.OPTIONS[rule.needs] if v not in rule.allowed)
     with pytest.raises(ConfigError) as err:
-        from_mapping({rule.option: ACTIVE[rule.option], rule.needs: other}, source="x.yaml")
+        from_mapping(
+            {**CONTEXT.get(rule.option, {}), rule.option: ACTIVE[rule.option], rule.needs: other},
+            source="x.yaml",
+        )
     message = str(err.value)
     assert message.startswith(f"x.yaml: {rule.option}: ")
     assert (
@@ -142,7 +152,8 @@ def test_each_rule_refuses_its_combination_naming_both_options(rule):
     )
     assert "\n" not in message
     # with an allowed value of the other option the setting is accepted (with what it needs)
-    fine = {rule.option: ACTIVE[rule.option], rule.needs: rule.allowed[0]}
+    fine = {**CONTEXT.get(rule.option, {}), rule.option: ACTIVE[rule.option]}
+    fine[rule.needs] = rule.allowed[0]
     if rule.option == "dyna" or rule.needs in ("candidate_filter", "dyna"):
         fine["candidate_filter"] = "ring"
     if rule.needs == "update":
@@ -165,3 +176,9 @@ def test_unknown_option_values_name_the_option_and_its_choices(option):
         ConfigError, match=f"{option}: must be one of {', '.join(variants.OPTIONS[option])}"
     ):
         from_mapping({option: "nonsense"})
+
+
+def test_the_stall_knowledge_needs_the_stall_rule():
+    with pytest.raises(ConfigError, match="stall_knowledge: needs the stall rule"):
+        from_mapping({"candidate_filter": "ring", "dyna": "sweep", "stall_knowledge": "block"})
+    assert load_preset("fast").replace(stall_knowledge="block").stall_knowledge == "block"

@@ -230,3 +230,32 @@ def test_a_planner_is_judged_as_the_learner_is():
     assert not stopped.complete and len(stopped.rollouts) < 20
     assert any(r.cut for r in stopped.rollouts)
     assert all(not r.success for r in stopped.rollouts if r.cut)
+
+
+def test_greedy_planning_senses_and_plans_within_rollouts_and_changes_nothing():
+    """greedy_planning='dyna': the untrained fast learner, planning within each greedy rollout as
+    in training, reaches the target from every blocked start of paper-fig5 where its frozen V
+    fails on many; the learner's weights and obstacle memory are left as they were."""
+    from rbfnav.config import load_preset
+
+    world = load_map("paper-fig5")
+    frozen = load_preset("fast").replace(dyna_every=1)
+    online = frozen.replace(greedy_planning="dyna")
+    learner = TDLearner(world, online, seed=0)
+    learner.learn(1)
+    weights = learner.prbf.weights.copy()
+    memory = learner.sim.memory.evidence.copy()
+    fresh = TDLearner(world, online, seed=0)
+    starts = eval_starts(world, online, 20, 0, "blocked")
+    kw = {"starts": starts, "keep_paths": False, "clearance": False, "optimum": "body"}
+    ev_frozen = evaluate(world, fresh.prbf, frozen, **kw)
+    ev_online = evaluate(world, fresh.prbf, online, memory=fresh.sim.memory.evidence, **kw)
+    assert ev_frozen.success_rate <= 0.8 and ev_online.success_rate == 1.0
+    # each rollout starts from the same knowledge: the same result twice, nothing changed
+    first = evaluate(world, learner.prbf, online, memory=learner.sim.memory.evidence, **kw)
+    again = evaluate(world, learner.prbf, online, memory=learner.sim.memory.evidence, **kw)
+    assert first.rollouts == again.rollouts
+    np.testing.assert_array_equal(learner.prbf.weights, weights)
+    np.testing.assert_array_equal(learner.sim.memory.evidence, memory)
+    with pytest.raises(ConfigError, match="greedy_planning='dyna' needs the robot's obstacle"):
+        evaluate(world, learner.prbf, online, **kw)

@@ -74,3 +74,22 @@ def test_pickle_payload_is_refused(tmp_path):
     with pytest.raises(ModelError):
         load_model(tmp_path / "evil.npz")
     assert pickle  # the payload above is a real pickle
+
+
+def test_a_model_keeps_the_obstacle_memory_its_greedy_rollouts_plan_on(tmp_path):
+    from rbfnav.config import load_preset
+    from rbfnav.model import planning_memory
+
+    world = load_map("paper-fig3")
+    online = load_preset("fast").replace(greedy_planning="dyna")
+    learner = TDLearner(world, online, seed=0)
+    learner.learn(1)
+    assert learner.sim.memory.evidence.any()
+    save_model(Model(world, online, learner.prbf, {}, planning_memory(learner)), tmp_path / "m.npz")
+    back = load_model(tmp_path / "m.npz")
+    np.testing.assert_array_equal(back.memory, learner.sim.memory.evidence)
+    # the frozen preset keeps none: its model files are as before
+    frozen = TDLearner(world, load_preset("fast"), seed=0)
+    assert planning_memory(frozen) is None
+    save_model(Model(world, frozen.config, frozen.prbf), tmp_path / "f.npz")
+    assert load_model(tmp_path / "f.npz").memory is None

@@ -434,7 +434,7 @@ def _start_or_resume(args):
 
 
 def cmd_train(args) -> int:
-    from .model import Model, save_model
+    from .model import Model, planning_memory, save_model
     from .training import save_checkpoint, write_episodes
 
     if args.episodes is not None:
@@ -499,7 +499,10 @@ def cmd_train(args) -> int:
         "map": map_name,
         "rbfnav": __version__,
     }
-    save_model(Model(learner.world, learner.config, learner.prbf, meta), out / "model.npz")
+    save_model(
+        Model(learner.world, learner.config, learner.prbf, meta, planning_memory(learner)),
+        out / "model.npz",
+    )
     if not args.quiet:
         records = learner.history[first:]
         wins = sum(r.success for r in records)
@@ -531,6 +534,7 @@ def cmd_evaluate(args) -> int:
         progress_bar=not args.json and sys.stderr.isatty(),
         start_set=args.start_set,
         optimum=args.optimum,
+        memory=model.memory,
     )
     if args.trajectories is not None:
         text = json.dumps(ev.trajectories())
@@ -572,7 +576,9 @@ def cmd_plot(args) -> int:
     _fresh_file(args.out, "--out", args.force)
     figure_format(args.out)
     model = load_model(args.model)
-    ev = evaluate(model.world, model.prbf, model.config, args.starts, args.seed)
+    ev = evaluate(
+        model.world, model.prbf, model.config, args.starts, args.seed, memory=model.memory
+    )
     wins = sum(r.success for r in ev.rollouts)
     title = (
         f"{model.world.name} after {model.meta.get('episodes', '?')} training episodes: "

@@ -118,6 +118,10 @@ class Config:
     """Dyna planning: 'cut' (a neuron whose every way passes within robot_radius + ring_margin of a remembered point gets 0) or 'graded' (such a neuron gets its distance over ways that keep only the body, robot_radius, clear, after every neuron the margin leaves reachable: a passage narrower than the margins keeps its values instead of a dip)."""
     stall_window: int = 0
     """Ring sensors: learning steps over which the robot must move at least one step length; when it has not (it oscillates, say at the mouth of a passage narrower than the body grown by ring_margin), the ring checks the body alone, without the margin, for as many learning steps again (0 = never)."""
+    stall_knowledge: str = "off"
+    """Stall rule: 'block' (when the robot is stalled again in the window after the margin was dropped, the move V wants there, its best candidate with the sensors set aside, becomes blocked in the model: an obstacle point of Dyna planning where the move would take the body's centre; needs stall_window > 0 and dyna='sweep') or 'off'."""
+    greedy_planning: str = "off"
+    """Greedy rollouts (evaluation): 'off' reads the learned V frozen (the paper); 'dyna' keeps the robot's sensors and planner on, as the replanner is evaluated: the ring's readings go into a copy of the obstacle memory and Dyna plans every dyna_every learning steps within each rollout, on a copy of the weights, restored before the next (needs dyna='sweep' and dyna_every > 0; nothing learns by TD)."""
     start_offers: int = 1
     """Exploring starts: free start points offered per training episode; the learner takes the one farthest from where it has been (1 = the paper's random start)."""
 
@@ -234,6 +238,18 @@ def validate(config: Config, source: str = "config") -> Config:
     _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
     _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
     _check(c.stall_window >= 0, "stall_window", f"must be >= 0, got {c.stall_window}", source)
+    _check(
+        c.greedy_planning != "dyna" or c.dyna_every > 0,
+        "greedy_planning",
+        "needs Dyna planning within episodes: dyna_every > 0",
+        source,
+    )
+    _check(
+        c.stall_knowledge != "block" or c.stall_window > 0,
+        "stall_knowledge",
+        "needs the stall rule: stall_window > 0",
+        source,
+    )
     _check(
         c.bypass_max_steps >= c.bypass_min_steps,
         "bypass_max_steps",

@@ -287,6 +287,7 @@ def evaluate(
     start_set: str = "uniform",
     optimum: str = "point",
     cut_ratio: float | None = None,
+    memory: np.ndarray | None = None,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
@@ -307,6 +308,10 @@ def evaluate(
     rollout is run again in full only if the evaluation is still undecided
     when every start has run, so a complete evaluation is the same as without
     ``cut_ratio``, and an incomplete one lacks the cut rollouts.
+
+    With ``config.greedy_planning == 'dyna'`` the rollouts sense and plan as in training, each
+    from ``memory`` (the robot's obstacle memory, ``Simulation.memory.evidence``) and the
+    weights as given; neither is changed.
     """
     if optimum not in GEODESICS:
         raise ConfigError(
@@ -315,9 +320,31 @@ def evaluate(
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
-    sim = Simulation(world, config, prbf)
+    online = config.greedy_planning != "off"
+    if online:
+        if memory is None:
+            raise ConfigError(
+                "greedy_planning='dyna' needs the robot's obstacle memory, and none came with "
+                "this value function (pass a learner's sim.memory.evidence; model files that "
+                "train writes keep it)",
+                field="greedy_planning",
+            )
+        prbf = prbf.copy()  # the rollouts plan on copies: the learner's weights stay as they are
+    sim = Simulation(world, config, prbf, remember=online)
+    if online:
+        if memory.shape != sim.memory.evidence.shape:
+            raise ConfigError(
+                f"the obstacle memory has shape {memory.shape}, this map and configuration "
+                f"need {sim.memory.evidence.shape}",
+                field="greedy_planning",
+            )
+        weights = prbf.weights.copy()
 
     def run(k: int, max_length: float):
+        if online:  # every rollout starts from what the robot knew when the evaluation began
+            sim.kit.weights[:] = weights
+            sim.memory.evidence[:] = memory
+            sim.memory.fresh[0] = 0
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
         return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)

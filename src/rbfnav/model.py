@@ -32,6 +32,17 @@ class Model:
     config: Config
     prbf: PRBF
     meta: dict[str, Any] = field(default_factory=dict)
+    memory: np.ndarray | None = None
+    """The robot's obstacle memory (``Simulation.memory.evidence``), kept when its greedy
+    rollouts plan on it (``greedy_planning``); None otherwise."""
+
+
+def planning_memory(learner: Any) -> np.ndarray | None:
+    """What a model file of ``learner`` (a :class:`rbfnav.TDLearner`) keeps of its obstacle
+    memory: a copy when its greedy rollouts plan on it (``greedy_planning``), else None."""
+    if learner.config.greedy_planning == "off":
+        return None
+    return learner.sim.memory.evidence.copy()
 
 
 def save_model(model: Model, path: str | Path) -> None:
@@ -49,6 +60,8 @@ def save_model(model: Model, path: str | Path) -> None:
     grid = model.world.grid_array()
     if grid is not None:
         arrays["map_grid"] = grid
+    if model.memory is not None:
+        arrays["obstacle_memory"] = np.asarray(model.memory, dtype=np.uint8)
     atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
 
 
@@ -89,6 +102,9 @@ def load_model(path: str | Path) -> Model:
         prbf = PRBF(
             centers, weights, float(data["sigma"]), grid, target_ties=config.nearest_tie == "target"
         )
+        memory = data.get("obstacle_memory")
+        if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):
+            raise ModelError("the obstacle memory is not a grid of cells", source=src)
     except ModelError:
         raise
     except RbfnavError as exc:
@@ -97,4 +113,4 @@ def load_model(path: str | Path) -> Model:
         raise ModelError(
             f"corrupt or incomplete model file ({type(exc).__name__}: {exc})", source=src
         ) from None
-    return Model(world, config, prbf, header.get("meta", {}))
+    return Model(world, config, prbf, header.get("meta", {}), memory)

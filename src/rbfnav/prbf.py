@@ -80,6 +80,12 @@ class PRBF:
         #: Whether the target neuron is the nearest when as near as a grid neuron (``nearest_tie``).
         self.target_ties = bool(target_ties)
 
+    def copy(self) -> PRBF:
+        """The same network with its own copy of the weights (the centres are shared: fixed)."""
+        return PRBF(
+            self.centers, self.weights.copy(), self.sigma, self.grid, self.window, self.target_ties
+        )
+
     @classmethod
     def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
         """Centres on a grid of ``config.grid_spacing`` over ``world``, weights initialised per ``config.init``."""

@@ -374,6 +374,8 @@ def _params(world: World, config: Config) -> Params:
         dyna_every=c.dyna_every,
         plan_inner=c.robot_radius if c.plan_margin == "graded" else 0.0,
         stall_window=c.stall_window,
+        stall_block=int(c.stall_knowledge == "block"),
+        greedy_planning=int(c.greedy_planning == "dyna"),
     )
 
 

@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 from .errors import ModelError
 from .io import atomic_write
 from .learner import Episode, TDLearner
-from .model import Model, load_model, save_model
+from .model import Model, load_model, planning_memory, save_model
 
 #: The columns of ``episodes.csv``, one row per training episode.
 EPISODE_COLUMNS = (
@@ -52,7 +52,9 @@ def save_checkpoint(
     """Write ``learner`` with its training state to ``path`` (atomically); ``meta`` is kept beside it."""
     m = {**(meta or {}), "episodes": learner.episodes_done, "seed": learner.seed}
     m["training"] = {**learner.training_state(), "planned": planned}
-    save_model(Model(learner.world, learner.config, learner.prbf, m), path)
+    save_model(
+        Model(learner.world, learner.config, learner.prbf, m, planning_memory(learner)), path
+    )
 
 
 def load_checkpoint(path: str | Path) -> Resumed:

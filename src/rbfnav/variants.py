@@ -37,6 +37,8 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "discount": ("interval", "elapsed"),
     "nearest_tie": ("grid", "target"),
     "plan_margin": ("cut", "graded"),
+    "stall_knowledge": ("off", "block"),
+    "greedy_planning": ("off", "dyna"),
 }
 
 
@@ -106,6 +108,10 @@ RULES: tuple[Rule, ...] = (
          "it grades the margin of Dyna planning"),
     Rule("stall_window", lambda c: c.stall_window > 0, "candidate_filter", ("ring",),
          "it drops the ring sensors' margin"),
+    Rule("stall_knowledge", lambda c: c.stall_knowledge != "off", "dyna", ("sweep",),
+         "the blocked move is a point of Dyna planning's obstacle memory"),
+    Rule("greedy_planning", lambda c: c.greedy_planning != "off", "dyna", ("sweep",),
+         "greedy rollouts then plan as training does"),
 )  # fmt: skip
 
 

@@ -36,3 +36,20 @@ def test_the_stall_rule_is_off_at_zero_and_the_margin_stays():
     for _ in range(20):
         loop.stall_rule(1.0, 1.0, st, sim.kit)
     assert sim.kit.ring_now[0] == config.ring_margin and config.stall_window == 0
+
+
+def test_the_stall_rule_tells_a_second_stall_running_and_forgets_it_on_progress():
+    world = load_map("paper-fig3")
+    config = Config(candidate_filter="ring", stall_window=3)
+    kit = Simulation(world, config).kit
+    st = loop.new_state(1.0, 1.0, 0.0, kit.prm)
+    again = [loop.stall_rule(1.0, 1.0, st, kit) for _ in range(9)]
+    # checks at the 3rd, 6th and 9th learning steps: the first stall drops the margin, the next
+    # ones (no progress with the margin dropped) are stalls again
+    assert again == [False, False, False, False, False, True, False, False, True]
+    step = config.speed * config.learning_interval
+    moved = [loop.stall_rule(1.0 + 2 * step * i, 1.0, st, kit) for i in range(1, 7)]
+    assert moved == [False] * 6
+    # stays at 3.0 (0.4 m back from the last check): moved at the first check, then stalled twice
+    again = [loop.stall_rule(3.0, 1.0, st, kit) for _ in range(9)]
+    assert again == [False] * 8 + [True]

@@ -78,3 +78,36 @@ def test_a_graded_margin_keeps_values_in_a_passage_narrower_than_the_margins():
     far = weights["cut"] > 0
     np.testing.assert_array_equal(weights["cut"][far], weights["graded"][far])
     assert Config().plan_margin == "cut"
+
+
+def test_the_stall_block_puts_the_wanted_move_into_the_obstacle_memory(empty_world):
+    """stall_knowledge block: the best candidate by V over the open ring (the sensors set aside) becomes a
+    remembered point one step length ahead, and Dyna planning then cuts the ways past it."""
+    from rbfnav.core.policy import SCORE_VALUE, best_candidate
+
+    c, sim = beyond(
+        empty_world, grid_spacing=0.1, sigma=0.05, stall_window=3, stall_knowledge="block"
+    )
+    kit, memory = sim.kit, sim.memory
+    sim.plan()
+    before = sim.prbf.weights.copy()
+    x, y = 2.0, 2.0  # the target at (5, 2): V's ridge runs along +x
+    a, _, found = best_candidate(
+        x, y, 0.0, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE
+    )
+    assert found and abs(a) < 1e-9
+    assert planning.block_wanted_move(x, y, 0.0, kit)
+    x0, y0, h = memory.ev_geom
+    assert np.flatnonzero(memory.evidence).tolist() == [
+        int((y - y0) / h) * memory.evidence.shape[1] + int((x + c.step_length - x0) / h)
+    ]
+    sim.plan()
+    ahead = sim.prbf.nearest(x + c.step_length, y)
+    assert sim.prbf.weights[ahead] == 0.0 < before[ahead]  # the blocked move's neuron is cut
+
+
+def test_the_stall_block_never_blocks_the_target(empty_world):
+    _, sim = beyond(empty_world, stall_window=3, stall_knowledge="block")
+    sim.plan()
+    assert not planning.block_wanted_move(4.6, 2.0, 0.0, sim.kit)
+    assert not sim.memory.evidence.any()

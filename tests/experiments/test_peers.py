@@ -317,6 +317,23 @@ def test_only_reuses_cached_results_and_reruns_changed_ones(tmp_path):
     assert "| basic | " in (out / "summary.md").read_text()
 
 
+def test_a_run_made_before_an_option_existed_still_matches_its_cache(tmp_path):
+    """A stored key that lacks a Config field (the option came later) matches with the field at
+    its default, and only then."""
+    basic = peers.OurLearner("basic", {}, budget=400)
+    out = tmp_path / "o"
+    peers.run_peers(["paper-fig3"], 1, out, [basic], settings=TINY)
+    path = out / "runs" / "paper-fig3__basic__seed0.json"
+    data = json.loads(path.read_text())
+    del data["key"]["contender"]["config"]["greedy_planning"]  # as written before the option
+    path.write_text(json.dumps(data))
+    key = peers._key(basic, peers.resolve_maps(["paper-fig3"])[0], 0, TINY)
+    assert peers._cached(path, key) is not None
+    data["key"]["contender"]["config"]["eta"] = 0.5  # a field that differs: no match
+    path.write_text(json.dumps(data))
+    assert peers._cached(path, key) is None
+
+
 def test_ours_spec_adds_a_contender(tmp_path):
     cfg = tmp_path / "fast.yaml"
     cfg.write_text("bypass: random\neta: 0.2\n")

@@ -88,9 +88,10 @@ def paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
 @inline
 def sensed_choice(x, y, psi, learn, kit):
     """The sensors' reading at (x, y), then the best free candidate by its backup: (heading,
-    backed-up value, found); the reading is left in ``kit.memory.work``."""
+    backed-up value, found); the reading is left in ``kit.memory.work``, and goes into the
+    obstacle memory while learning or, with ``greedy_planning``, while greedy too."""
     free = kit.memory.work
-    sense(x, y, psi, kit, free, learn)
+    sense(x, y, psi, kit, free, learn or kit.prm.greedy_planning > 0)
     return best_candidate(x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from . import jit
 from .behaviours import BYPASS, ESCAPE, NORMAL, follow_heading, follow_reach, on_obstacle
 from .learning import discount, learning_step
-from .planning import within_episode
+from .planning import block_wanted_move, within_episode
 from .sensors import cast_gathered, gather
 from .value import eq6
 
@@ -28,8 +28,8 @@ CONTACT_GAP = 1e-9
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
 S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED, S_MAX_LENGTH = 8, 9, 10, 11, 12, 13, 14
-S_STALL_X, S_STALL_Y, S_STALL_N, S_RELAXED = 15, 16, 17, 18
-STATE_SIZE = 19
+S_STALL_X, S_STALL_Y, S_STALL_N, S_RELAXED, S_STALLS = 15, 16, 17, 18, 19
+STATE_SIZE = 20
 # What stopped :func:`advance`.
 DUE, REACHED, CAPPED = 0, 1, 2
 
@@ -55,7 +55,8 @@ def new_state(x, y, psi, prm):
 
 @jit
 def stall_rule(x, y, st, kit):
-    """Before a learning step at (x, y): the ring's margin for it (``kit.ring_now``).
+    """Before a learning step at (x, y): the ring's margin for it (``kit.ring_now``); returns True
+    when the robot is stalled for the second window running (``Config.stall_knowledge``).
 
     Every ``stall_window`` learning steps the robot's displacement since the
     last such check is measured; below one step length the robot is stalled
@@ -67,11 +68,16 @@ def stall_rule(x, y, st, kit):
     prm = kit.prm
     window = prm.stall_window
     if window <= 0:
-        return
+        return False
+    again = False
     st[S_STALL_N] += 1.0
     if st[S_STALL_N] >= window:
         if math.hypot(x - st[S_STALL_X], y - st[S_STALL_Y]) < prm.speed * prm.learning_interval:
             st[S_RELAXED] = window
+            st[S_STALLS] += 1.0
+            again = st[S_STALLS] >= 2.0
+        else:
+            st[S_STALLS] = 0.0
         st[S_STALL_X] = x
         st[S_STALL_Y] = y
         st[S_STALL_N] = 0.0
@@ -80,6 +86,7 @@ def stall_rule(x, y, st, kit):
         kit.ring_now[0] = 0.0
     else:
         kit.ring_now[0] = prm.ring_margin
+    return again
 
 
 @jit
@@ -122,8 +129,10 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
             gamma_t = discount(elapsed, kit)
-            stall_rule(x, y, st, kit)
+            stalled_again = stall_rule(x, y, st, kit)
             psi, prev_k = learning_step(x, y, psi, learn, prev_k, r, gamma_t, kit)
+            if stalled_again and learn and prm.stall_block > 0:
+                block_wanted_move(x, y, psi, kit)
             elapsed = 0
             penalised = False
             since = 0

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from . import inline, jit
-from .policy import SCORE_BACKUP, best_candidate
+from .policy import SCORE_BACKUP, SCORE_VALUE, best_candidate
 from .value import move_towards, nearest_neuron
 
 INF = math.inf
@@ -30,11 +30,15 @@ def within_episode(learn, counters, kit):
     """The within-episode seam, after each learning step (``counters[0]`` learning steps so far).
 
     ``WITHIN_DYNA``: Dyna planning (:func:`plan`) every ``dyna_every``
-    learning steps while learning.
+    learning steps while learning; while greedy, with ``greedy_planning``, every ``dyna_every``
+    learning steps at which the ring has put new points into the memory since the last plan
+    (in a greedy rollout nothing else changes the weights, so a plan without new points would
+    give the same ones).
     """
-    if kit.variant.within == WITHIN_DYNA and learn:
-        if counters[0] % kit.prm.dyna_every == 0:
-            plan(kit.weights, kit.net, kit.prm, kit.memory)
+    if kit.variant.within != WITHIN_DYNA or counters[0] % kit.prm.dyna_every != 0:
+        return
+    if learn or (kit.prm.greedy_planning > 0 and kit.memory.fresh[0] > 0):
+        plan(kit.weights, kit.net, kit.prm, kit.memory)
 
 
 @jit
@@ -156,7 +160,44 @@ def plan(weights, net, prm, memory):
         _dijkstra(heap, dist, fixed, net, prm.plan_inner, ev, g)
     for p in range(n):
         weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+    memory.fresh[0] = 0
     return reached
+
+
+@jit
+def block_wanted_move(x, y, psi, kit):
+    """The stall block: the move V wants at (x, y), which the robot has failed to make for two
+    stall windows running, becomes an obstacle point of the model; returns True if one was added.
+
+    The move is the best candidate by V over the open ring (the sensors set
+    aside): the way V's ridge runs, into a passage the body cannot pass, say.
+    The point goes into the cell where that move would take the body's
+    centre, so Dyna planning routes around it from then on; never into the
+    target disc grown by the body (the target itself is never blocked).
+    """
+    memory = kit.memory
+    ev = memory.evidence
+    if ev.shape[0] == 0:
+        return False
+    prm = kit.prm
+    a, _, found = best_candidate(
+        x, y, psi, kit.weights, kit.net, prm, kit.open_ring, kit.scratch, SCORE_VALUE
+    )
+    if not found:
+        return False
+    step = prm.speed * prm.learning_interval
+    px = x + step * math.cos(a)
+    py = y + step * math.sin(a)
+    if math.hypot(px - prm.target_x, py - prm.target_y) <= prm.target_radius + prm.robot_radius:
+        return False
+    g = memory.ev_geom
+    i = int(math.floor((px - g[0]) / g[2]))
+    j = int(math.floor((py - g[1]) / g[2]))
+    if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
+        ev[j, i] = 1
+        memory.fresh[0] += 1
+        return True
+    return False
 
 
 @jit

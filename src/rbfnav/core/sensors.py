@@ -228,8 +228,9 @@ def ring_scan(x, y, psi, geo, prm, near, out, memory, record, margin):
                 g = memory.ev_geom
                 i = int(math.floor((x + r * ux - g[0]) / g[2]))
                 j = int(math.floor((y + r * uy - g[1]) / g[2]))
-                if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0]:
+                if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
                     ev[j, i] = 1
+                    memory.fresh[0] += 1
 
 
 @jit

@@ -49,6 +49,12 @@ class Params(NamedTuple):
     (``plan_margin``: 'graded' gives robot_radius, 'cut' 0)."""
     stall_window: int
     """Learning steps of the stall rule (``Config.stall_window``; 0 = off)."""
+    stall_block: int
+    """1: a second stall window running blocks V's wanted move in the obstacle memory
+    (``Config.stall_knowledge``: 'block'); 0: off."""
+    greedy_planning: int
+    """1: greedy rollouts too record the ring's readings and run Dyna planning
+    (``Config.greedy_planning``: 'dyna'); 0: they only read V."""
 
 
 class Variant(NamedTuple):
@@ -83,7 +89,8 @@ class Memory(NamedTuple):
     ``evidence`` is the obstacle memory for Dyna planning: a grid of cells
     ``ev_geom[2]`` metres wide from (``ev_geom[0]``, ``ev_geom[1]``), where a
     cell is 1 once a ring sensor's reading has put an obstacle point in it.
-    An empty (0 x 0) grid records nothing.
+    An empty (0 x 0) grid records nothing. ``fresh[0]`` counts the cells
+    that became 1 since the last Dyna plan.
     """
 
     xy: np.ndarray
@@ -92,6 +99,7 @@ class Memory(NamedTuple):
     work: np.ndarray
     evidence: np.ndarray
     ev_geom: np.ndarray
+    fresh: np.ndarray
 
 
 class Net(NamedTuple):
@@ -169,4 +177,5 @@ def new_memory(
         np.ones(n_candidates, dtype=np.uint8),
         np.zeros((ny, nx), dtype=np.uint8),
         np.array([x0, y0, cell], dtype=np.float64),
+        np.zeros(1, dtype=np.int64),
     )

@@ -578,7 +578,15 @@ class OurLearner:
             return check(learner, crit, starts)
 
         def full() -> Evaluation:
-            return full_evaluation(world, learner.prbf, config, crit, starts, clearance=False)
+            return full_evaluation(
+                world,
+                learner.prbf,
+                config,
+                crit,
+                starts,
+                clearance=False,
+                memory=learner.sim.memory.evidence,
+            )
 
         first = starts[seed % len(starts)]
         every = self.eval_every or crit.eval_every
@@ -721,7 +729,9 @@ class Untrained:
         crit = settings.criterion
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
-        ev = full_evaluation(world, learner.prbf, config, crit, clearance=False)
+        ev = full_evaluation(
+            world, learner.prbf, config, crit, clearance=False, memory=learner.sim.memory.evidence
+        )
         seconds = time.perf_counter() - t0
         return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
 
@@ -997,10 +1007,21 @@ def run_path(out: Path, map_label: str, contender: str, seed: int) -> Path:
     return Path(out) / "runs" / f"{map_label}__{contender}__seed{seed}.json"
 
 
+def _with_defaults(key: dict) -> dict:
+    """A stored key with the :class:`Config` fields it predates filled in at their defaults (a
+    new option's default is the behaviour before it, as the identity tests hold), so that adding
+    an option leaves the runs made before it standing."""
+    contender = key.get("contender")
+    if isinstance(contender, dict) and isinstance(contender.get("config"), dict):
+        full = json.loads(json.dumps(Config().to_dict()))
+        key = {**key, "contender": {**contender, "config": {**full, **contender["config"]}}}
+    return key
+
+
 def _cached(path: Path, key: dict) -> PeerRun | None:
     try:
         data = json.loads(path.read_text())
-        if data.get("key") != json.loads(json.dumps(key)):
+        if _with_defaults(data.get("key") or {}) != json.loads(json.dumps(key)):
             return None
         return PeerRun.from_dict(data)
     except (OSError, ValueError, TypeError):

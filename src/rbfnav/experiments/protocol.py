@@ -230,8 +230,10 @@ def full_evaluation(
     *,
     keep_paths: bool = False,
     clearance: bool = True,
+    memory: np.ndarray | None = None,
 ) -> Evaluation:
-    """A greedy evaluation from every one of the criterion's starts, with no early stop."""
+    """A greedy evaluation from every one of the criterion's starts, with no early stop
+    (``memory``: the robot's obstacle memory, which ``greedy_planning`` needs)."""
     return evaluate(
         world,
         prbf,
@@ -241,6 +243,7 @@ def full_evaluation(
         keep_paths=keep_paths,
         clearance=clearance,
         optimum=criterion.optimum,
+        memory=memory,
     )
 
 
@@ -261,6 +264,7 @@ def check_evaluation(
         clearance=False,
         optimum=criterion.optimum,
         cut_ratio=criterion.cut_ratio if cut else None,
+        memory=learner.sim.memory.evidence,
     )
 
 
