@@ -15,8 +15,11 @@ from rbfnav import ConfigError
 from rbfnav.cli import main
 from rbfnav.experiments.journal import NAME, Journal
 
+#: Jobs of SPEC: enough that a Ctrl-C after the second lands before the last, even when a busy
+#: machine lets the workers run far ahead of the watching test (12 were too few there).
+JOBS = 48
 SPEC = """maps: [paper-fig3]
-seeds: 6
+seeds: 24
 episodes: 3
 grid:
   eta: [0.05, 0.1]
@@ -73,7 +76,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
     os.killpg(proc.pid, how)  # to the whole group, as a terminal's Ctrl-C is
     _, err = proc.communicate(timeout=120)
     done = _lines(out / NAME) - 1
-    assert 2 <= done < 12 and not (out / "results.csv").exists()
+    assert 2 <= done < JOBS and not (out / "results.csv").exists()
     if how == signal.SIGINT:
         assert proc.returncode == 130
         assert f"resume with rbfnav sweep {spec} --resume {out}" in err
@@ -81,7 +84,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
     assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "2"]) == 0
     assert _table(out) == _table(whole)
     finished = [json.loads(x) for x in (out / NAME).read_text().splitlines()[1:]]
-    assert len(finished) == 12
+    assert len(finished) == JOBS
 
 
 def test_ablate_resumes_too(tmp_path):
