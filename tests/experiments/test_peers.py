@@ -390,6 +390,20 @@ def test_eval_every_one_checks_after_every_episode(fig3):
     assert "eval_every" not in peers.OurLearner("x", {}).spec()  # old cache keys still match
 
 
+def test_fast_online_is_judged_with_its_planner_on_and_meets_the_criterion_before_learning():
+    """The contender evaluated as the replanner is: on paper-fig5 the untrained frozen preset
+    fails the criterion (6 blocked starts), the same preset planning in its rollouts meets it."""
+    fig5 = load_map("paper-fig5")
+    names = {c.name: c for c in peers.default_contenders()}
+    online = names["fast-online"]
+    assert online.config == {**names["fast"].config, **peers.ONLINE}
+    run = peers.OurLearner("fast-online", online.config, 1, eval_every=1).run(fig5, 0, TINY)
+    assert_well_formed(run, 1)
+    assert run.reached and run.steps_to_criterion == 0 and run.metres == 0
+    frozen = peers.OurLearner("fast", names["fast"].config, 1, eval_every=1).run(fig5, 0, TINY)
+    assert run.curve[0][4] and not frozen.curve[0][4]  # met before learning, and not
+
+
 def test_tangentbug_is_one_full_evaluation_and_its_first_trip_is_the_seeds_start(fig3):
     settings = peers.PeerSettings(criterion=Criterion(eval_starts=6), progress_bar=False)
     runs = [peers.MemorylessPlanner("tangentbug").run(fig3, seed, settings) for seed in (0, 1)]
