@@ -15,11 +15,10 @@ from rbfnav import ConfigError
 from rbfnav.cli import main
 from rbfnav.experiments.journal import NAME, Journal
 
-#: Jobs of SPEC: enough that a Ctrl-C after the second lands before the last, even when a busy
-#: machine lets the workers run far ahead of the watching test (12 were too few there).
-JOBS = 48
+#: Jobs of SPEC.
+JOBS = 12
 SPEC = """maps: [paper-fig3]
-seeds: 24
+seeds: 6
 episodes: 3
 grid:
   eta: [0.05, 0.1]
@@ -67,6 +66,9 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        # as from a terminal: a test run started in the background (`pytest &`) ignores SIGINT,
+        # and a child that inherits SIG_IGN never sees the Ctrl-C (it then finishes every job)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     t0 = time.monotonic()
     while _lines(out / NAME) < 3:  # the header and two finished jobs
