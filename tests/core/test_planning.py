@@ -81,8 +81,9 @@ def test_a_graded_margin_keeps_values_in_a_passage_narrower_than_the_margins():
 
 
 def test_the_stall_block_puts_the_wanted_move_into_the_obstacle_memory(empty_world):
-    """stall_knowledge block: the best candidate by V over the open ring (the sensors set aside) becomes a
-    remembered point one step length ahead, and Dyna planning then cuts the ways past it."""
+    """stall_knowledge 'block': the best candidate by V over the open ring (the sensors set
+    aside) becomes a remembered point one step length ahead, and Dyna planning then cuts the ways
+    past it."""
     from rbfnav.core.policy import SCORE_VALUE, best_candidate
 
     c, sim = beyond(

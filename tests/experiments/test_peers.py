@@ -401,7 +401,7 @@ def test_fast_online_is_judged_with_its_planner_on_and_meets_the_criterion_befor
     assert_well_formed(run, 1)
     assert run.reached and run.steps_to_criterion == 0 and run.metres == 0
     frozen = peers.OurLearner("fast", names["fast"].config, 1, eval_every=1).run(fig5, 0, TINY)
-    assert run.curve[0][4] and not frozen.curve[0][4]  # met before learning, and not
+    assert run.curve[0][4] and not frozen.curve[0][4]  # met before learning; frozen, not
 
 
 def test_tangentbug_is_one_full_evaluation_and_its_first_trip_is_the_seeds_start(fig3):
