@@ -329,16 +329,15 @@ def evaluate(
                 "train writes keep it)",
                 field="greedy_planning",
             )
-        prbf = prbf.copy()  # the rollouts plan on copies: the learner's weights stay as they are
+        weights = prbf.weights  # left as they are: the rollouts plan on a copy
+        prbf = prbf.copy()
     sim = Simulation(world, config, prbf, remember=online)
-    if online:
-        if memory.shape != sim.memory.evidence.shape:
-            raise ConfigError(
-                f"the obstacle memory has shape {memory.shape}, this map and configuration "
-                f"need {sim.memory.evidence.shape}",
-                field="greedy_planning",
-            )
-        weights = prbf.weights.copy()
+    if online and memory.shape != sim.memory.evidence.shape:
+        raise ConfigError(
+            f"the obstacle memory has shape {memory.shape}, this map and configuration "
+            f"need {sim.memory.evidence.shape}",
+            field="greedy_planning",
+        )
 
     def run(k: int, max_length: float):
         if online:  # every rollout starts from what the robot knew when the evaluation began

@@ -16,7 +16,6 @@ V at many points (:func:`values`), distances to obstacles
 
 from __future__ import annotations
 
-import copy
 import math
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -330,9 +329,7 @@ def core_is_cached() -> bool:
 def warm_up(world: World, config: Config, prbf: PRBF) -> None:
     """Compile (or load from the cache) every kernel a training episode runs, so that a progress
     bar's clock starts after it; ``prbf``, the learner and its generator are left untouched."""
-    clone = copy.copy(prbf)
-    clone.weights = prbf.weights.copy()
-    sim = Simulation(world, config.replace(max_steps=2), clone, remember=True)
+    sim = Simulation(world, config.replace(max_steps=2), prbf.copy(), remember=True)
     sim.episode(world.target, 0.0, np.random.default_rng(0), learn=True)
     sim.after_episode()
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import inline, jit
 from .policy import SCORE_BACKUP, SCORE_VALUE, best_candidate
+from .sensors import remember_point
 from .value import move_towards, nearest_neuron
 
 INF = math.inf
@@ -175,9 +176,7 @@ def block_wanted_move(x, y, psi, kit):
     centre, so Dyna planning routes around it from then on; never into the
     target disc grown by the body (the target itself is never blocked).
     """
-    memory = kit.memory
-    ev = memory.evidence
-    if ev.shape[0] == 0:
+    if kit.memory.evidence.shape[0] == 0:
         return False
     prm = kit.prm
     a, _, found = best_candidate(
@@ -190,14 +189,7 @@ def block_wanted_move(x, y, psi, kit):
     py = y + step * math.sin(a)
     if math.hypot(px - prm.target_x, py - prm.target_y) <= prm.target_radius + prm.robot_radius:
         return False
-    g = memory.ev_geom
-    i = int(math.floor((px - g[0]) / g[2]))
-    j = int(math.floor((py - g[1]) / g[2]))
-    if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
-        ev[j, i] = 1
-        memory.fresh[0] += 1
-        return True
-    return False
+    return remember_point(kit.memory, px, py)
 
 
 @jit

@@ -225,12 +225,23 @@ def ring_scan(x, y, psi, geo, prm, near, out, memory, record, margin):
         if record:
             r = cast_gathered(x, y, ux, uy, 0.0, geo, near, ns, nc)
             if r < prm.ring_range:
-                g = memory.ev_geom
-                i = int(math.floor((x + r * ux - g[0]) / g[2]))
-                j = int(math.floor((y + r * uy - g[1]) / g[2]))
-                if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
-                    ev[j, i] = 1
-                    memory.fresh[0] += 1
+                remember_point(memory, x + r * ux, y + r * uy)
+
+
+@jit
+def remember_point(memory, px, py):
+    """Put an obstacle point at (px, py) into the obstacle memory: its cell becomes 1 (counted in
+    ``memory.fresh`` if it was 0); returns True if the cell is new. Points off the grid are
+    dropped."""
+    ev = memory.evidence
+    g = memory.ev_geom
+    i = int(math.floor((px - g[0]) / g[2]))
+    j = int(math.floor((py - g[1]) / g[2]))
+    if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
+        ev[j, i] = 1
+        memory.fresh[0] += 1
+        return True
+    return False
 
 
 @jit
