@@ -338,12 +338,12 @@ def evaluate(
             f"need {sim.memory.evidence.shape}",
             field="greedy_planning",
         )
+    known = sim.set_obstacle_memory(memory) if online else None
 
     def run(k: int, max_length: float):
         if online:  # every rollout starts from what the robot knew when the evaluation began
             sim.kit.weights[:] = weights
-            sim.memory.evidence[:] = memory
-            sim.memory.fresh[0] = 0
+            sim.restore_obstacle_memory(known)
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
         return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)

@@ -132,8 +132,8 @@ class Simulation:
         capacity = c.replay_memory if remember and c.replay_sweeps else 0
         #: The learning steps remembered for replay and the obstacle memory of Dyna planning
         #: (both empty unless ``remember`` and those options are on).
-        self.memory: Memory = new_memory(capacity, c.n_candidates, evidence)
         net = network(prbf) if prbf is not None else _placeholder_network(world)
+        self.memory: Memory = new_memory(capacity, c.n_candidates, evidence, net.gnx * net.gny)
         weights = prbf.weights if prbf is not None else np.zeros(net.centers.shape[0])
         self.kit = Kit(
             weights,
@@ -208,6 +208,22 @@ class Simulation:
         self._need_value("plan")
         k = self.kit
         return int(planning.plan(k.weights, k.net, k.prm, k.memory))
+
+    def set_obstacle_memory(self, evidence: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Make ``evidence`` the obstacle memory (no cell counted fresh) and bring Dyna's edge
+        cache up to it; returns a snapshot for :meth:`restore_obstacle_memory`."""
+        m = self.memory
+        m.evidence[:] = evidence
+        m.fresh[0] = 0
+        if self.prbf is not None:
+            planning.sync_cuts(self.kit.net, self.prm, m)
+        return m.evidence.copy(), m.cuts.copy(), m.planned.copy()
+
+    def restore_obstacle_memory(self, snapshot: tuple[np.ndarray, ...]) -> None:
+        """Put back the obstacle memory (and its edge cache) of a :meth:`set_obstacle_memory`."""
+        m = self.memory
+        m.evidence[:], m.cuts[:], m.planned[:] = snapshot
+        m.fresh[0] = 0
 
     # --- one decision at a time (the Gymnasium environment) ---------------------------
     def begin(self, start: tuple[float, float], heading: float) -> None:

@@ -112,3 +112,63 @@ def test_the_stall_block_never_blocks_the_target(empty_world):
     sim.plan()
     assert not planning.block_wanted_move(4.6, 2.0, 0.0, sim.kit)
     assert not sim.memory.evidence.any()
+
+
+def _definition_cuts(sim):
+    """Every edge's cut bits by the definition (:func:`planning.evidence_blocked`)."""
+    net, prm, memory = sim.kit.net, sim.kit.prm, sim.memory
+    rho = prm.robot_radius + prm.ring_margin
+    bits = np.zeros_like(memory.cuts)
+    for p in range(net.gnx * net.gny):
+        i, j = p % net.gnx, p // net.gnx
+        x, y = net.centers[p]
+        for m, (di, dj) in enumerate(planning._MOVES):
+            if not (0 <= i + di < net.gnx and 0 <= j + dj < net.gny):
+                continue
+            dx, dy = net.centers[(j + dj) * net.gnx + i + di] - (x, y)
+            length = math.hypot(dx, dy)
+            u = (dx / length, dy / length, length)
+            for bit, r in ((1, rho), (2, prm.plan_inner)):
+                if r > 0 and planning.evidence_blocked(
+                    x, y, *u, r, memory.evidence, memory.ev_geom
+                ):
+                    bits[p, m] |= bit
+    return bits
+
+
+def test_the_edge_cache_cuts_exactly_the_edges_the_definition_cuts(empty_world):
+    """The cache, brought up in two batches of cells, then after losing some, holds the bits that
+    testing every edge against every remembered cell gives (both margins of 'graded')."""
+    _, sim = beyond(empty_world, grid_spacing=0.2, sigma=0.1, plan_margin="graded")
+    memory = sim.memory
+    assert sim.kit.prm.plan_inner > 0
+    rng = np.random.default_rng(3)
+    cells = rng.random(memory.evidence.shape) < 0.01
+    first = cells & (rng.random(cells.shape) < 0.5)
+    memory.evidence[first] = 1
+    assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == first.sum()
+    memory.evidence[cells] = 1
+    assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == (cells & ~first).sum()
+    assert memory.cuts.any() and not memory.cuts.all()
+    np.testing.assert_array_equal(memory.cuts, _definition_cuts(sim))
+    memory.evidence[:] = first  # an earlier memory restored: cached again from scratch
+    assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == first.sum()
+    np.testing.assert_array_equal(memory.cuts, _definition_cuts(sim))
+    np.testing.assert_array_equal(memory.planned, first)
+
+
+def test_a_snapshot_of_the_obstacle_memory_restores_its_edge_cache(empty_world):
+    _, sim = beyond(empty_world, grid_spacing=0.2, sigma=0.1)
+    known = np.zeros_like(sim.memory.evidence)
+    known[10:12, 20:40] = 1
+    snapshot = sim.set_obstacle_memory(known)
+    cuts = sim.memory.cuts.copy()
+    assert cuts.any() and sim.memory.fresh[0] == 0
+    sim.memory.evidence[30:32, 20:40] = 1
+    sim.memory.fresh[0] = 40
+    sim.plan()
+    assert (sim.memory.cuts != cuts).any()
+    sim.restore_obstacle_memory(snapshot)
+    np.testing.assert_array_equal(sim.memory.evidence, known)
+    np.testing.assert_array_equal(sim.memory.cuts, cuts)
+    assert sim.memory.fresh[0] == 0

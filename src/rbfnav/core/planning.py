@@ -44,7 +44,11 @@ def within_episode(learn, counters, kit):
 
 @jit
 def evidence_blocked(x, y, ux, uy, step, rho, ev, g):
-    """True when a remembered obstacle point lies within rho of the move from (x, y) by ``step`` along u."""
+    """True when a remembered obstacle point lies within rho of the move from (x, y) by ``step`` along u.
+
+    The definition of a cut edge; plans read the edge cache instead (:func:`sync_cuts`), which
+    the tests hold to this.
+    """
     ex = x + step * ux
     ey = y + step * uy
     i0 = max(int(math.floor((min(x, ex) - rho - g[0]) / g[2])), 0)
@@ -74,9 +78,105 @@ _MOVES = np.array(
 
 
 @jit
-def _dijkstra(heap, dist, fixed, net, rho, ev, g):
+def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
+    """The bits of :attr:`Memory.cuts` that the obstacle cell (i, j) sets on the move
+    from (x, y) by ``step`` along u: 1 if within ``rho`` of it, 2 if within ``inner``.
+
+    The test is :func:`evidence_blocked`'s for one cell, computed as it computes it (the same
+    search box, the same arithmetic), so that the cache cuts exactly the edges it would.
+    """
+    ex = x + step * ux
+    ey = y + step * uy
+    bits = 0
+    for level in range(2):
+        r = rho if level == 0 else inner
+        if r <= 0.0:
+            continue
+        i0 = int(math.floor((min(x, ex) - r - g[0]) / g[2]))
+        i1 = int(math.floor((max(x, ex) + r - g[0]) / g[2]))
+        j0 = int(math.floor((min(y, ey) - r - g[1]) / g[2]))
+        j1 = int(math.floor((max(y, ey) + r - g[1]) / g[2]))
+        if i < i0 or i > i1 or j < j0 or j > j1:
+            continue
+        px = g[0] + (i + 0.5) * g[2] - x
+        py = g[1] + (j + 0.5) * g[2] - y
+        s = min(step, max(0.0, px * ux + py * uy))
+        dx = px - s * ux
+        dy = py - s * uy
+        if dx * dx + dy * dy < r * r:
+            bits |= 1 << level
+    return bits
+
+
+@jit
+def _add_cell_cuts(ci, cj, net, rho, inner, memory):
+    """Set the cut bits of every edge near the obstacle cell (ci, cj) of the memory."""
+    g = memory.ev_geom
+    cx = g[0] + (ci + 0.5) * g[2]
+    cy = g[1] + (cj + 0.5) * g[2]
+    reach = max(rho, inner) + 2.0 * math.hypot(net.ghx, net.ghy) + g[2]
+    gnx = net.gnx
+    i0 = max(int(math.floor((cx - reach - net.gx0) / net.ghx)), 0)
+    i1 = min(int(math.ceil((cx + reach - net.gx0) / net.ghx)), gnx - 1)
+    j0 = max(int(math.floor((cy - reach - net.gy0) / net.ghy)), 0)
+    j1 = min(int(math.ceil((cy + reach - net.gy0) / net.ghy)), net.gny - 1)
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            p = j * gnx + i
+            x = net.centers[p, 0]
+            y = net.centers[p, 1]
+            for m in range(_MOVES.shape[0]):
+                ii = i + _MOVES[m, 0]
+                jj = j + _MOVES[m, 1]
+                if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                    continue
+                q = jj * gnx + ii
+                dx = net.centers[q, 0] - x
+                dy = net.centers[q, 1] - y
+                length = math.hypot(dx, dy)
+                memory.cuts[p, m] |= _cut_bits(
+                    x, y, dx / length, dy / length, length, ci, cj, rho, inner, g
+                )
+
+
+@jit
+def sync_cuts(net, prm, memory):
+    """Bring the edge cache (``memory.cuts``) up to the obstacle memory; returns the cells added.
+
+    Only the cells that arrived since the cache was last brought up (those
+    ``memory.evidence`` holds and ``memory.planned`` does not) are tested,
+    against the edges near them. A memory that lost cells since (a caller
+    restored an earlier one) is cached again from scratch.
+    """
+    ev = memory.evidence
+    done = memory.planned
+    if memory.cuts.shape[0] == 0:
+        return 0
+    for j in range(ev.shape[0]):
+        for i in range(ev.shape[1]):
+            if done[j, i] != 0 and ev[j, i] == 0:
+                memory.cuts[:] = 0
+                done[:] = 0
+                break
+        else:
+            continue
+        break
+    rho = prm.robot_radius + prm.ring_margin
+    added = 0
+    for j in range(ev.shape[0]):
+        for i in range(ev.shape[1]):
+            if ev[j, i] != 0 and done[j, i] == 0:
+                _add_cell_cuts(i, j, net, rho, prm.plan_inner, memory)
+                done[j, i] = 1
+                added += 1
+    return added
+
+
+@jit
+def _dijkstra(heap, dist, fixed, net, cuts, bit):
     """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``,
-    an edge cut where a remembered point lies within ``rho`` of it; returns the neurons settled."""
+    an edge cut where ``cuts`` (:attr:`Memory.cuts`, none when empty) has ``bit`` set; returns
+    the neurons settled."""
     gnx = net.gnx
     settled = 0
     while len(heap) > 0:
@@ -102,9 +202,7 @@ def _dijkstra(heap, dist, fixed, net, rho, ev, g):
             nd = d + length
             if nd >= dist[q]:
                 continue
-            if ev.shape[0] > 0 and evidence_blocked(
-                x, y, dx / length, dy / length, length, rho, ev, g
-            ):
+            if cuts.shape[0] > 0 and cuts[p, m] & bit:
                 continue
             dist[q] = nd
             heapq.heappush(heap, (nd, q))
@@ -128,13 +226,14 @@ def plan(weights, net, prm, memory):
     did not, over edges that keep only ``plan_inner`` (the body) clear: a passage narrower than
     the margins then keeps values falling towards its walls instead of zeros beside a ridge,
     whose blend in V(x) is a dip that traps the greedy search at its mouth.
+
+    Which edges are cut comes from the edge cache (:func:`sync_cuts`), brought up to the
+    memory first: a plan tests only the edges near the cells new since the last one.
     """
     gnx = net.gnx
     n = gnx * net.gny
     step = prm.speed * prm.learning_interval
-    rho = prm.robot_radius + prm.ring_margin
-    ev = memory.evidence
-    g = memory.ev_geom
+    sync_cuts(net, prm, memory)
     dist = np.full(n, INF)
     heap = [(0.0, 0)]
     heap.pop()
@@ -150,7 +249,7 @@ def plan(weights, net, prm, memory):
             0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
         )
         heapq.heappush(heap, (dist[k], k))
-    reached = _dijkstra(heap, dist, np.zeros(n, dtype=np.bool_), net, rho, ev, g)
+    reached = _dijkstra(heap, dist, np.zeros(n, dtype=np.bool_), net, memory.cuts, 1)
     if prm.plan_inner > 0.0:
         # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
         # that keep only the body clear, continuing from the neurons the first pass reached
@@ -158,7 +257,7 @@ def plan(weights, net, prm, memory):
         for p in range(n):
             if fixed[p]:
                 heapq.heappush(heap, (dist[p], p))
-        _dijkstra(heap, dist, fixed, net, prm.plan_inner, ev, g)
+        _dijkstra(heap, dist, fixed, net, memory.cuts, 2)
     for p in range(n):
         weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
     memory.fresh[0] = 0

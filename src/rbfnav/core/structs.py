@@ -11,6 +11,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+#: Edges from each neuron of the planning graph (the king and knight moves of core/planning.py).
+N_MOVES = 16
+
 
 class Params(NamedTuple):
     """Scalar parameters of an episode, in the kernel's units (see :class:`rbfnav.config.Config`)."""
@@ -91,6 +94,13 @@ class Memory(NamedTuple):
     cell is 1 once a ring sensor's reading has put an obstacle point in it.
     An empty (0 x 0) grid records nothing. ``fresh[0]`` counts the cells
     that became 1 since the last Dyna plan.
+
+    ``cuts`` caches which edges of the neurons' graph the obstacle memory
+    cuts, so that a plan tests only the edges near the cells that arrived
+    since the last one: ``cuts[p, m]`` has bit 1 set when a cell lies within
+    ``robot_radius + ring_margin`` of the move ``m`` from grid neuron ``p``,
+    bit 2 when within ``plan_inner``; ``planned`` is the obstacle memory
+    those bits stand for (see :func:`rbfnav.core.planning.sync_cuts`).
     """
 
     xy: np.ndarray
@@ -100,6 +110,8 @@ class Memory(NamedTuple):
     evidence: np.ndarray
     ev_geom: np.ndarray
     fresh: np.ndarray
+    cuts: np.ndarray
+    planned: np.ndarray
 
 
 class Net(NamedTuple):
@@ -165,11 +177,16 @@ class Kit(NamedTuple):
 
 
 def new_memory(
-    capacity: int, n_candidates: int, evidence: tuple[float, float, float, int, int] | None = None
+    capacity: int,
+    n_candidates: int,
+    evidence: tuple[float, float, float, int, int] | None = None,
+    grid_neurons: int = 0,
 ) -> Memory:
     """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
-    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory."""
+    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory whose edge cache
+    covers ``grid_neurons`` grid neurons."""
     x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
+    edges = grid_neurons if evidence is not None else 0
     return Memory(
         np.zeros((capacity, 3)),
         np.zeros((capacity, n_candidates), dtype=np.uint8),
@@ -178,4 +195,6 @@ def new_memory(
         np.zeros((ny, nx), dtype=np.uint8),
         np.array([x0, y0, cell], dtype=np.float64),
         np.zeros(1, dtype=np.int64),
+        np.zeros((edges, N_MOVES), dtype=np.uint8),
+        np.zeros((ny, nx), dtype=np.uint8),
     )
