@@ -210,19 +210,20 @@ class Simulation:
         return int(planning.plan(k.weights, k.net, k.prm, k.memory))
 
     def set_obstacle_memory(self, evidence: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Make ``evidence`` the obstacle memory (no cell counted fresh) and bring Dyna's edge
+        """Make ``evidence`` the obstacle memory (no cell counted fresh) and bring Dyna's plan
         cache up to it; returns a snapshot for :meth:`restore_obstacle_memory`."""
         m = self.memory
         m.evidence[:] = evidence
         m.fresh[0] = 0
         if self.prbf is not None:
-            planning.sync_cuts(self.kit.net, self.prm, m)
-        return m.evidence.copy(), m.cuts.copy(), m.planned.copy()
+            planning.search(self.kit.net, self.prm, m)
+        return (m.evidence.copy(), *(a.copy() for a in m.plan))
 
     def restore_obstacle_memory(self, snapshot: tuple[np.ndarray, ...]) -> None:
-        """Put back the obstacle memory (and its edge cache) of a :meth:`set_obstacle_memory`."""
+        """Put back the obstacle memory (and its plan cache) of a :meth:`set_obstacle_memory`."""
         m = self.memory
-        m.evidence[:], m.cuts[:], m.planned[:] = snapshot
+        for array, saved in zip((m.evidence, *m.plan), snapshot, strict=True):
+            array[:] = saved
         m.fresh[0] = 0
 
     # --- one decision at a time (the Gymnasium environment) ---------------------------

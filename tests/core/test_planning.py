@@ -118,7 +118,7 @@ def _definition_cuts(sim):
     """Every edge's cut bits by the definition (:func:`planning.evidence_blocked`)."""
     net, prm, memory = sim.kit.net, sim.kit.prm, sim.memory
     rho = prm.robot_radius + prm.ring_margin
-    bits = np.zeros_like(memory.cuts)
+    bits = np.zeros_like(memory.plan.cuts)
     for p in range(net.gnx * net.gny):
         i, j = p % net.gnx, p // net.gnx
         x, y = net.centers[p]
@@ -149,12 +149,12 @@ def test_the_edge_cache_cuts_exactly_the_edges_the_definition_cuts(empty_world):
     assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == first.sum()
     memory.evidence[cells] = 1
     assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == (cells & ~first).sum()
-    assert memory.cuts.any() and not memory.cuts.all()
-    np.testing.assert_array_equal(memory.cuts, _definition_cuts(sim))
+    assert memory.plan.cuts.any() and not memory.plan.cuts.all()
+    np.testing.assert_array_equal(memory.plan.cuts, _definition_cuts(sim))
     memory.evidence[:] = first  # an earlier memory restored: cached again from scratch
     assert planning.sync_cuts(sim.kit.net, sim.kit.prm, memory) == first.sum()
-    np.testing.assert_array_equal(memory.cuts, _definition_cuts(sim))
-    np.testing.assert_array_equal(memory.planned, first)
+    np.testing.assert_array_equal(memory.plan.cuts, _definition_cuts(sim))
+    np.testing.assert_array_equal(memory.plan.planned, first)
 
 
 def test_a_snapshot_of_the_obstacle_memory_restores_its_edge_cache(empty_world):
@@ -162,13 +162,51 @@ def test_a_snapshot_of_the_obstacle_memory_restores_its_edge_cache(empty_world):
     known = np.zeros_like(sim.memory.evidence)
     known[10:12, 20:40] = 1
     snapshot = sim.set_obstacle_memory(known)
-    cuts = sim.memory.cuts.copy()
+    cuts = sim.memory.plan.cuts.copy()
     assert cuts.any() and sim.memory.fresh[0] == 0
     sim.memory.evidence[30:32, 20:40] = 1
     sim.memory.fresh[0] = 40
     sim.plan()
-    assert (sim.memory.cuts != cuts).any()
+    assert (sim.memory.plan.cuts != cuts).any()
     sim.restore_obstacle_memory(snapshot)
     np.testing.assert_array_equal(sim.memory.evidence, known)
-    np.testing.assert_array_equal(sim.memory.cuts, cuts)
+    np.testing.assert_array_equal(sim.memory.plan.cuts, cuts)
     assert sim.memory.fresh[0] == 0
+
+
+def test_a_plan_that_builds_on_the_last_gives_the_weights_of_a_plan_from_scratch():
+    """Walls remembered piece by piece, one plan after each piece (the plan repairs only what the
+    new cells cut), against a plan from scratch of the same memory: the same weights, bit for
+    bit, with both margins of 'graded' and neurons that no way reaches."""
+    from rbfnav import load_map
+    from rbfnav.config import load_preset
+    from rbfnav.prbf import PRBF
+    from rbfnav.sim import Simulation
+
+    world = load_map("benchmarks/maps/narrow-door.yaml")
+    config = load_preset("fast")
+    grown = Simulation(
+        world, config, PRBF.for_world(world, config, np.random.default_rng(0)), remember=True
+    )
+    ev, (x0, y0, h) = grown.memory.evidence, grown.memory.ev_geom
+    rng = np.random.default_rng(5)
+    walls = [  # a wall with a door too narrow for the margins, a closed box, a random scatter
+        [(x, y) for x in np.arange(1.0, 10.0, h) if not 9.0 < x < 9.5 for y in (4.9, 5.1)],
+        [(x, y) for x in np.arange(2.0, 3.0, h) for y in (7.0, 8.0)],
+        [(x, y) for x in (2.0, 3.0) for y in np.arange(7.0, 8.0 + h, h)],
+        [tuple(p) for p in rng.uniform(0.5, 9.5, size=(40, 2))],
+        [(x, y) for x in (9.0, 9.5) for y in np.arange(4.9, 5.1, h / 2)],
+    ]
+    for k, piece in enumerate(walls):
+        for x, y in piece:
+            ev[int((y - y0) / h), int((x - x0) / h)] = 1
+        reached = grown.plan()
+        scratch = Simulation(
+            world, config, PRBF.for_world(world, config, np.random.default_rng(0)), remember=True
+        )
+        scratch.memory.evidence[:] = ev
+        assert scratch.plan() == reached
+        np.testing.assert_array_equal(grown.prbf.weights, scratch.prbf.weights, err_msg=f"{k}")
+    box = grown.prbf.nearest(2.5, 7.5)
+    assert grown.prbf.weights[box] == 0.0  # nothing reaches inside the closed box
+    assert reached < grown.prbf.centers.shape[0] - 1

@@ -110,7 +110,9 @@ def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
 
 @jit
 def _add_cell_cuts(ci, cj, net, rho, inner, memory):
-    """Set the cut bits of every edge near the obstacle cell (ci, cj) of the memory."""
+    """Set the cut bits of every edge near the obstacle cell (ci, cj) of the memory; a neuron
+    whose first-pass way comes over an edge this cuts is marked for :func:`_repair`."""
+    cache = memory.plan
     g = memory.ev_geom
     cx = g[0] + (ci + 0.5) * g[2]
     cy = g[1] + (cj + 0.5) * g[2]
@@ -134,29 +136,32 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
                 dx = net.centers[q, 0] - x
                 dy = net.centers[q, 1] - y
                 length = math.hypot(dx, dy)
-                memory.cuts[p, m] |= _cut_bits(
-                    x, y, dx / length, dy / length, length, ci, cj, rho, inner, g
-                )
+                bits = _cut_bits(x, y, dx / length, dy / length, length, ci, cj, rho, inner, g)
+                if bits & 1 and not cache.cuts[p, m] & 1 and cache.parent[q] == p:
+                    cache.mark[q] = 1
+                cache.cuts[p, m] |= bits
 
 
 @jit
 def sync_cuts(net, prm, memory):
-    """Bring the edge cache (``memory.cuts``) up to the obstacle memory; returns the cells added.
+    """Bring the edge cache (``memory.plan.cuts``) up to the obstacle memory; returns the cells
+    added.
 
     Only the cells that arrived since the cache was last brought up (those
-    ``memory.evidence`` holds and ``memory.planned`` does not) are tested,
-    against the edges near them. A memory that lost cells since (a caller
-    restored an earlier one) is cached again from scratch.
+    ``memory.evidence`` holds and ``memory.plan.planned`` does not) are
+    tested, against the edges near them. A memory that lost cells since (a
+    caller restored an earlier one) is cached again from scratch, and the
+    next plan searches from scratch.
     """
     ev = memory.evidence
-    done = memory.planned
-    if memory.cuts.shape[0] == 0:
-        return 0
+    cache = memory.plan
+    done = cache.planned
     for j in range(ev.shape[0]):
         for i in range(ev.shape[1]):
             if done[j, i] != 0 and ev[j, i] == 0:
-                memory.cuts[:] = 0
+                cache.cuts[:] = 0
                 done[:] = 0
+                cache.valid[0] = 0
                 break
         else:
             continue
@@ -173,17 +178,15 @@ def sync_cuts(net, prm, memory):
 
 
 @jit
-def _dijkstra(heap, dist, fixed, net, cuts, bit):
-    """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``,
-    an edge cut where ``cuts`` (:attr:`Memory.cuts`, none when empty) has ``bit`` set; returns
-    the neurons settled."""
+def _dijkstra(heap, dist, parent, fixed, net, cuts, bit):
+    """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``
+    (none when ``fixed`` is empty), an edge cut where ``cuts`` has ``bit`` set; each improved
+    distance's neuron is written to ``parent`` (when not empty)."""
     gnx = net.gnx
-    settled = 0
     while len(heap) > 0:
         d, p = heapq.heappop(heap)
         if d > dist[p]:
             continue
-        settled += 1
         i = p % gnx
         j = p // gnx
         x = net.centers[p, 0]
@@ -194,7 +197,7 @@ def _dijkstra(heap, dist, fixed, net, cuts, bit):
             if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
                 continue
             q = jj * gnx + ii
-            if fixed[q]:
+            if fixed.shape[0] > 0 and fixed[q]:
                 continue
             dx = net.centers[q, 0] - x
             dy = net.centers[q, 1] - y
@@ -202,11 +205,154 @@ def _dijkstra(heap, dist, fixed, net, cuts, bit):
             nd = d + length
             if nd >= dist[q]:
                 continue
-            if cuts.shape[0] > 0 and cuts[p, m] & bit:
+            if cuts[p, m] & bit:
                 continue
             dist[q] = nd
+            if parent.shape[0] > 0:
+                parent[q] = p
             heapq.heappush(heap, (nd, q))
-    return settled
+
+
+@jit
+def _sources(net, prm, init):
+    """The first pass's sources: 0 in the target disc and, for the neuron nearest the target
+    when outside it, its distance to the disc; inf elsewhere."""
+    n = init.shape[0]
+    tr = prm.target_radius
+    init[:] = INF
+    for p in range(n):
+        d = math.hypot(net.centers[p, 0] - prm.target_x, net.centers[p, 1] - prm.target_y) - tr
+        if d <= 0.0:
+            init[p] = 0.0
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
+    if k < n and init[k] > 0.0:
+        init[k] = max(
+            0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
+        )
+
+
+@jit
+def _repair(heap, net, cache):
+    """The first pass after new cuts: the neurons whose way (``parent`` chain) crosses a newly
+    cut edge (marked by :func:`_add_cell_cuts`) lose their distance, and Dijkstra labels them
+    again from their neighbours that kept theirs (into ``heap``).
+
+    Cutting edges can only lengthen ways, and a neuron whose chain of parents
+    is intact keeps a way of its old length, so every other distance stands;
+    those labelled again get the shortest over the same edges as a search
+    from scratch, from the same sums, so the distances are the same to the bit.
+    """
+    gnx = net.gnx
+    gny = net.gny
+    n = gnx * gny
+    dist, parent, mark = cache.dist, cache.parent, cache.mark
+    lost = [0]
+    lost.pop()
+    stack = [p for p in range(n) if mark[p] == 1]
+    while len(stack) > 0:
+        a = stack.pop()
+        if mark[a] == 2:
+            continue
+        mark[a] = 2
+        lost.append(a)
+        i = a % gnx
+        j = a // gnx
+        for m in range(_MOVES.shape[0]):
+            ii = i + _MOVES[m, 0]
+            jj = j + _MOVES[m, 1]
+            if 0 <= ii < gnx and 0 <= jj < gny:
+                c = jj * gnx + ii
+                if parent[c] == a and mark[c] != 2:
+                    stack.append(c)
+    for a in lost:
+        dist[a] = INF
+        parent[a] = -1
+    for q in lost:
+        best = cache.init[q]
+        via = -1
+        i = q % gnx
+        j = q // gnx
+        for m in range(_MOVES.shape[0]):
+            ii = i - _MOVES[m, 0]  # the neuron p whose move m reaches q
+            jj = j - _MOVES[m, 1]
+            if ii < 0 or ii >= gnx or jj < 0 or jj >= gny:
+                continue
+            p = jj * gnx + ii
+            if mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
+                continue
+            dx = net.centers[q, 0] - net.centers[p, 0]
+            dy = net.centers[q, 1] - net.centers[p, 1]
+            nd = dist[p] + math.hypot(dx, dy)
+            if nd < best:
+                best = nd
+                via = p
+        dist[q] = best
+        parent[q] = via
+        if best < INF:
+            heapq.heappush(heap, (best, q))
+    for a in lost:
+        mark[a] = 0
+    return len(lost)
+
+
+@jit
+def search(net, prm, memory):
+    """The search of :func:`plan`, without writing the weights: brings ``memory.plan`` up to
+    the obstacle memory (its distances and the weights they give); returns the neurons the
+    first pass reached."""
+    gnx = net.gnx
+    n = gnx * net.gny
+    step = prm.speed * prm.learning_interval
+    cache = memory.plan
+    sync_cuts(net, prm, memory)
+    heap = [(0.0, 0)]
+    heap.pop()
+    no_parent = np.empty(0, dtype=np.int64)
+    no_fixed = np.empty(0, dtype=np.bool_)
+    fresh_search = cache.valid[0] == 0
+    if fresh_search:
+        _sources(net, prm, cache.init)
+        cache.dist[:] = cache.init
+        cache.parent[:] = -1
+        cache.mark[:] = 0
+        for p in range(n):
+            if cache.init[p] < INF:
+                heapq.heappush(heap, (cache.init[p], p))
+    else:
+        _repair(heap, net, cache)
+    _dijkstra(heap, cache.dist, cache.parent, no_fixed, net, cache.cuts, 1)
+    dist = cache.work
+    dist[:] = cache.dist
+    reached = 0
+    for p in range(n):
+        if dist[p] < INF:
+            reached += 1
+    if prm.plan_inner > 0.0 and reached < n:
+        # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
+        # that keep only the body clear, continuing from the reached neurons beside them
+        fixed = dist < INF
+        for q in range(n):
+            if fixed[q]:
+                continue
+            i = q % gnx
+            j = q // gnx
+            for m in range(_MOVES.shape[0]):
+                ii = i - _MOVES[m, 0]
+                jj = j - _MOVES[m, 1]
+                if 0 <= ii < gnx and 0 <= jj < net.gny:
+                    p = jj * gnx + ii
+                    if fixed[p] and cache.mark[p] == 0:
+                        cache.mark[p] = 3
+                        heapq.heappush(heap, (dist[p], p))
+        for p in range(n):
+            cache.mark[p] = 0
+        _dijkstra(heap, dist, no_parent, fixed, net, cache.cuts, 2)
+    for p in range(n):
+        if fresh_search or dist[p] != cache.final[p]:
+            cache.final[p] = dist[p]
+            cache.values[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+    cache.valid[0] = 1
+    return reached
 
 
 @jit
@@ -227,39 +373,14 @@ def plan(weights, net, prm, memory):
     the margins then keeps values falling towards its walls instead of zeros beside a ridge,
     whose blend in V(x) is a dip that traps the greedy search at its mouth.
 
-    Which edges are cut comes from the edge cache (:func:`sync_cuts`), brought up to the
-    memory first: a plan tests only the edges near the cells new since the last one.
+    A plan builds on the last (``memory.plan``, :class:`~rbfnav.core.structs.PlanCache`): it
+    tests only the edges near the cells new since then (:func:`sync_cuts`) and searches again
+    only the neurons whose way they cut (:func:`_repair`); the weights are those of a plan from
+    scratch, bit for bit.
     """
-    gnx = net.gnx
-    n = gnx * net.gny
-    step = prm.speed * prm.learning_interval
-    sync_cuts(net, prm, memory)
-    dist = np.full(n, INF)
-    heap = [(0.0, 0)]
-    heap.pop()
-    tr = prm.target_radius
-    for p in range(n):
-        d = math.hypot(net.centers[p, 0] - prm.target_x, net.centers[p, 1] - prm.target_y) - tr
-        if d <= 0.0:
-            dist[p] = 0.0
-            heapq.heappush(heap, (0.0, p))
-    k = nearest_neuron(prm.target_x, prm.target_y, net)
-    if k < n and dist[k] > 0.0:
-        dist[k] = max(
-            0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
-        )
-        heapq.heappush(heap, (dist[k], k))
-    reached = _dijkstra(heap, dist, np.zeros(n, dtype=np.bool_), net, memory.cuts, 1)
-    if prm.plan_inner > 0.0:
-        # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
-        # that keep only the body clear, continuing from the neurons the first pass reached
-        fixed = dist < INF
-        for p in range(n):
-            if fixed[p]:
-                heapq.heappush(heap, (dist[p], p))
-        _dijkstra(heap, dist, fixed, net, memory.cuts, 2)
-    for p in range(n):
-        weights[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+    reached = search(net, prm, memory)
+    n = net.gnx * net.gny
+    weights[:n] = memory.plan.values
     memory.fresh[0] = 0
     return reached
 

@@ -81,6 +81,40 @@ class Variant(NamedTuple):
     """How the bootstrapped value of a learning step is discounted (core/learning.py)."""
 
 
+class PlanCache(NamedTuple):
+    """What a Dyna plan keeps for the next (see :func:`rbfnav.core.planning.plan`), so that a
+    plan tests only the edges near the obstacle cells new since the last one and searches
+    again only the neurons whose shortest way those cells cut.
+
+    Everything here follows from the obstacle memory and the network; a
+    cache that does not stand for the memory any more is rebuilt, so it
+    changes how long a plan takes, never what it gives.
+    """
+
+    cuts: np.ndarray
+    """(grid neurons, 16) uint8: bit 1 set when an obstacle cell lies within
+    ``robot_radius + ring_margin`` of the move m from neuron p, bit 2 when within ``plan_inner``."""
+    planned: np.ndarray
+    """The obstacle memory (cells) that ``cuts`` stands for."""
+    init: np.ndarray
+    """The sources' distances (the target disc 0, the neuron nearest the target its distance to
+    the disc), inf elsewhere."""
+    dist: np.ndarray
+    """Shortest distances over the edges bit 1 leaves (the first pass), inf where unreached."""
+    parent: np.ndarray
+    """The neuron each first-pass distance came from (-1: a source or unreached)."""
+    final: np.ndarray
+    """The distances the last plan gave (both passes)."""
+    values: np.ndarray
+    """The weights those distances give: reward gamma^(final / step length), 0 where inf."""
+    work: np.ndarray
+    """Work array of distances."""
+    mark: np.ndarray
+    """Work array of flags, 0 between plans."""
+    valid: np.ndarray
+    """(1,) 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts``."""
+
+
 class Memory(NamedTuple):
     """What the robot remembers of its learning steps, for replay (a ring buffer).
 
@@ -95,12 +129,8 @@ class Memory(NamedTuple):
     An empty (0 x 0) grid records nothing. ``fresh[0]`` counts the cells
     that became 1 since the last Dyna plan.
 
-    ``cuts`` caches which edges of the neurons' graph the obstacle memory
-    cuts, so that a plan tests only the edges near the cells that arrived
-    since the last one: ``cuts[p, m]`` has bit 1 set when a cell lies within
-    ``robot_radius + ring_margin`` of the move ``m`` from grid neuron ``p``,
-    bit 2 when within ``plan_inner``; ``planned`` is the obstacle memory
-    those bits stand for (see :func:`rbfnav.core.planning.sync_cuts`).
+    ``plan`` is what the last Dyna plan left for the next one to build on
+    (:class:`PlanCache`).
     """
 
     xy: np.ndarray
@@ -110,8 +140,7 @@ class Memory(NamedTuple):
     evidence: np.ndarray
     ev_geom: np.ndarray
     fresh: np.ndarray
-    cuts: np.ndarray
-    planned: np.ndarray
+    plan: PlanCache
 
 
 class Net(NamedTuple):
@@ -183,10 +212,10 @@ def new_memory(
     grid_neurons: int = 0,
 ) -> Memory:
     """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
-    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory whose edge cache
-    covers ``grid_neurons`` grid neurons."""
+    with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory; the plan cache covers
+    ``grid_neurons`` grid neurons."""
     x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
-    edges = grid_neurons if evidence is not None else 0
+    n = grid_neurons
     return Memory(
         np.zeros((capacity, 3)),
         np.zeros((capacity, n_candidates), dtype=np.uint8),
@@ -195,6 +224,16 @@ def new_memory(
         np.zeros((ny, nx), dtype=np.uint8),
         np.array([x0, y0, cell], dtype=np.float64),
         np.zeros(1, dtype=np.int64),
-        np.zeros((edges, N_MOVES), dtype=np.uint8),
-        np.zeros((ny, nx), dtype=np.uint8),
+        PlanCache(
+            np.zeros((n, N_MOVES), dtype=np.uint8),
+            np.zeros((ny, nx), dtype=np.uint8),
+            np.full(n, np.inf),
+            np.full(n, np.inf),
+            np.full(n, -1, dtype=np.int64),
+            np.full(n, np.inf),
+            np.zeros(n),
+            np.full(n, np.inf),
+            np.zeros(n, dtype=np.uint8),
+            np.zeros(1, dtype=np.int64),
+        ),
     )
