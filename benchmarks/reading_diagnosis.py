@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from rbfnav import TDLearner, load_map
-from rbfnav.experiments.protocol import Criterion, criterion_starts, full_evaluation
+from rbfnav.experiments.protocol import Criterion, criterion_starts, learner_evaluation
 from rbfnav.experiments.readings import load_reading
 
 CHANGES = {
@@ -48,7 +48,7 @@ def main() -> None:
         cells = []
         for m in marks:
             learner.learn(m - learner.episodes_done)
-            ev = full_evaluation(world, learner.prbf, config, crit, starts, clearance=False)
+            ev = learner_evaluation(learner, crit, starts, clearance=False)
             cells.append(
                 f"{ev.success_rate:.2f} / {ev.path_ratio_quantile(0.5):.2f} / "
                 f"{ev.path_ratio_p90:.2f}"
@@ -61,7 +61,7 @@ def main() -> None:
 
 def _where_paper_fails(world, config, crit, learner, starts) -> None:
     """Where the failed rollouts of ``learner`` end, and the weights at and around the target."""
-    ev = full_evaluation(world, learner.prbf, config, crit, starts, keep_paths=True)
+    ev = learner_evaluation(learner, crit, starts, keep_paths=True)
     tx, ty = world.target
     fails = [p for r, p in zip(ev.rollouts, ev.paths, strict=True) if not r.success]
     if not fails:

@@ -21,7 +21,7 @@ from rbfnav.experiments.protocol import (
     Criterion,
     check_evaluation,
     criterion_starts,
-    full_evaluation,
+    learner_evaluation,
 )
 from rbfnav.experiments.readings import load_reading
 from rbfnav.experiments.reproduce import FIGURES, variant_config
@@ -61,7 +61,7 @@ def profile_run(world, config, seed: int, crit: Criterion) -> dict:
         out["episodes"] = learner.episodes_done
         met = check()
     t0 = time.perf_counter()
-    full_evaluation(world, learner.prbf, config, crit, starts)
+    learner_evaluation(learner, crit, starts)
     out["final_s"] = time.perf_counter() - t0
     return out
 

@@ -35,7 +35,7 @@ from rbfnav.config import Config, from_mapping, load_preset  # noqa: E402
 from rbfnav.errors import RbfnavError  # noqa: E402
 from rbfnav.experiments.protocol import (  # noqa: E402
     Criterion,
-    full_evaluation,
+    learner_evaluation,
     median_none_as_inf,
     run_to_criterion,
 )
@@ -66,14 +66,7 @@ def job(spec: tuple[str, int, dict]) -> dict:
     for when in ("", "_10"):
         if when:  # trained on to 10 episodes in all
             run.learner.learn(max(0, AFTER - run.learner.episodes_done))
-        ev = full_evaluation(
-            world,
-            run.learner.prbf,
-            config,
-            CRITERION,
-            clearance=False,
-            memory=run.learner.sim.memory.evidence,
-        )
+        ev = learner_evaluation(run.learner, CRITERION, clearance=False)
         c = CRITERION.judge(ev)
         row[f"success{when}"] = ev.success_rate
         row[f"path_ratio_median{when}"] = c.path_ratio_median

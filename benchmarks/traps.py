@@ -26,7 +26,7 @@ from rbfnav.evaluation import drive_planner, evaluate_planner
 from rbfnav.experiments.protocol import (
     Criterion,
     criterion_starts,
-    full_evaluation,
+    learner_evaluation,
     run_to_criterion,
 )
 from rbfnav.replanner import Replanner
@@ -71,12 +71,7 @@ def main() -> None:
                 )
                 for c in (before, config)
             ]
-            evs = [
-                full_evaluation(
-                    world, r.learner.prbf, r.learner.config, crit, starts, clearance=False
-                )
-                for r in runs
-            ]
+            evs = [learner_evaluation(r.learner, crit, starts, clearance=False) for r in runs]
             planner = Replanner(world, config)
             sim = Simulation(world, config)
             free = FreeSpace(world, config.robot_radius)

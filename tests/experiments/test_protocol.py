@@ -115,3 +115,31 @@ def test_an_untrained_policy_that_meets_a_criterion_has_met_it_before_learning()
     assert not r2.met_before_learning and not r2.untrained.met
     assert r2.untrained.path_ratio_median is None or r2.untrained.path_ratio_median > 1.2
     assert r2.episodes == 10 and len(r2.curve) == 1
+
+
+def test_learner_evaluation_judges_a_learner_with_its_own_obstacle_memory(small_world):
+    """A greedy-planning learner is judged from what it sensed: the rollouts of
+    ``full_evaluation`` given its memory by hand; without the memory it is refused."""
+    from rbfnav.config import load_preset
+    from rbfnav.errors import ConfigError
+    from rbfnav.experiments.protocol import full_evaluation, learner_evaluation
+
+    config = load_preset("fast").replace(greedy_planning="dyna", dyna_every=5)
+    learner = TDLearner(small_world, config, seed=0)
+    learner.learn(1)
+    assert learner.sim.memory.evidence.any()
+    crit = Criterion()
+    starts = eval_starts(small_world, config, 6, 0, "blocked")
+    ev = learner_evaluation(learner, crit, starts, clearance=False)
+    by_hand = full_evaluation(
+        small_world,
+        learner.prbf,
+        config,
+        crit,
+        starts,
+        clearance=False,
+        memory=learner.sim.memory.evidence,
+    )
+    assert ev.rollouts == by_hand.rollouts and len(ev.rollouts) == 6
+    with pytest.raises(ConfigError, match="needs the robot's obstacle memory"):
+        full_evaluation(small_world, learner.prbf, config, crit, starts, clearance=False)

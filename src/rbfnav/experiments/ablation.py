@@ -34,7 +34,7 @@ from .protocol import (
     Criterion,
     criterion_from,
     finite_median,
-    full_evaluation,
+    learner_evaluation,
     median_none_as_inf,
     run_to_criterion,
     summarise,
@@ -101,7 +101,7 @@ def _run_job(job: dict) -> dict:
     config = from_mapping(job["config"])
     criterion = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], criterion)
-    full = full_evaluation(world, r.learner.prbf, config, criterion, keep_paths=True)
+    full = learner_evaluation(r.learner, criterion, keep_paths=True)
     ev = full.summary()
     clearance = ev["min_clearance"]
     # the body's least clearance once the robot is AWAY_FROM_START metres from its start (a start

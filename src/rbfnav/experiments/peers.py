@@ -71,7 +71,7 @@ from .protocol import (
     criterion_starts,
     finite_median,
     finite_or_none,
-    full_evaluation,
+    learner_evaluation,
     median_none_as_inf,
     summarise,
 )
@@ -578,15 +578,7 @@ class OurLearner:
             return check(learner, crit, starts)
 
         def full() -> Evaluation:
-            return full_evaluation(
-                world,
-                learner.prbf,
-                config,
-                crit,
-                starts,
-                clearance=False,
-                memory=learner.sim.memory.evidence,
-            )
+            return learner_evaluation(learner, crit, starts, clearance=False)
 
         first = starts[seed % len(starts)]
         every = self.eval_every or crit.eval_every
@@ -729,9 +721,7 @@ class Untrained:
         crit = settings.criterion
         config = Config().replace(**self.config)
         learner = TDLearner(world, config, seed=seed)
-        ev = full_evaluation(
-            world, learner.prbf, config, crit, clearance=False, memory=learner.sim.memory.evidence
-        )
+        ev = learner_evaluation(learner, crit, clearance=False)
         seconds = time.perf_counter() - t0
         return PeerRun.evaluated(self.name, self.kind, world.name, seed, ev, crit, seconds)
 

@@ -247,6 +247,28 @@ def full_evaluation(
     )
 
 
+def learner_evaluation(
+    learner: TDLearner,
+    criterion: Criterion,
+    starts: list | None = None,
+    *,
+    keep_paths: bool = False,
+    clearance: bool = True,
+) -> Evaluation:
+    """:func:`full_evaluation` of a learner as it stands: its map, value function,
+    configuration and obstacle memory (which ``greedy_planning`` plans on)."""
+    return full_evaluation(
+        learner.world,
+        learner.prbf,
+        learner.config,
+        criterion,
+        starts,
+        keep_paths=keep_paths,
+        clearance=clearance,
+        memory=learner.sim.memory.evidence,
+    )
+
+
 def check_evaluation(
     learner: TDLearner, criterion: Criterion, starts, *, cut: bool = True
 ) -> Evaluation:

@@ -35,7 +35,7 @@ from .protocol import (
     criterion_from,
     criterion_starts,
     finite_or_none,
-    full_evaluation,
+    learner_evaluation,
     median_none_as_inf,
     run_to_criterion,
     summarise,
@@ -181,15 +181,15 @@ def _run_job(job: dict) -> dict:
     crit = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], crit)
     starts = criterion_starts(world, config, crit)
-    final = _final_of(full_evaluation(world, r.learner.prbf, config, crit, starts))
+    final = _final_of(learner_evaluation(r.learner, crit, starts))
     untrained = None
     if r.untrained is not None:
         untrained = {"met": r.untrained.met}
         if job["seed"] == 0:
             # the untrained policy's figures from a full evaluation (the run's own check stops
             # early); with init 'target' the initial weights do not depend on the seed
-            fresh = TDLearner(world, config, seed=0).prbf
-            before = full_evaluation(world, fresh, config, crit, starts, clearance=False)
+            fresh = TDLearner(world, config, seed=0)
+            before = learner_evaluation(fresh, crit, starts, clearance=False)
             untrained.update(_final_of(before))
     return {
         "reading": job["reading"],

@@ -161,7 +161,13 @@ def _run_job(job: dict) -> dict:
     records = learner.learn(job["episodes"])
     t1 = time.perf_counter()
     ev = evaluate(
-        world, learner.prbf, config, job["eval_starts"], job["eval_seed"], keep_paths=False
+        world,
+        learner.prbf,
+        config,
+        job["eval_starts"],
+        job["eval_seed"],
+        keep_paths=False,
+        memory=learner.sim.memory.evidence,
     )
     s = ev.summary()
     row = {"map": job["map"], "seed": job["seed"], **job["point"]}
