@@ -79,31 +79,32 @@ _MOVES = np.array(
 
 @jit
 def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
-    """The bits of :attr:`Memory.cuts` that the obstacle cell (i, j) sets on the move
+    """The bits of :attr:`PlanCache.cuts` that the obstacle cell (i, j) sets on the move
     from (x, y) by ``step`` along u: 1 if within ``rho`` of it, 2 if within ``inner``.
 
     The test is :func:`evidence_blocked`'s for one cell, computed as it computes it (the same
     search box, the same arithmetic), so that the cache cuts exactly the edges it would.
     """
+    px = g[0] + (i + 0.5) * g[2] - x
+    py = g[1] + (j + 0.5) * g[2] - y
+    s = min(step, max(0.0, px * ux + py * uy))
+    dx = px - s * ux
+    dy = py - s * uy
+    d2 = dx * dx + dy * dy
+    if not d2 < rho * rho and not d2 < inner * inner:
+        return 0
     ex = x + step * ux
     ey = y + step * uy
     bits = 0
     for level in range(2):
         r = rho if level == 0 else inner
-        if r <= 0.0:
+        if r <= 0.0 or not d2 < r * r:
             continue
         i0 = int(math.floor((min(x, ex) - r - g[0]) / g[2]))
         i1 = int(math.floor((max(x, ex) + r - g[0]) / g[2]))
         j0 = int(math.floor((min(y, ey) - r - g[1]) / g[2]))
         j1 = int(math.floor((max(y, ey) + r - g[1]) / g[2]))
-        if i < i0 or i > i1 or j < j0 or j > j1:
-            continue
-        px = g[0] + (i + 0.5) * g[2] - x
-        py = g[1] + (j + 0.5) * g[2] - y
-        s = min(step, max(0.0, px * ux + py * uy))
-        dx = px - s * ux
-        dy = py - s * uy
-        if dx * dx + dy * dy < r * r:
+        if i0 <= i <= i1 and j0 <= j <= j1:
             bits |= 1 << level
     return bits
 
@@ -116,7 +117,9 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
     g = memory.ev_geom
     cx = g[0] + (ci + 0.5) * g[2]
     cy = g[1] + (cj + 0.5) * g[2]
-    reach = max(rho, inner) + 2.0 * math.hypot(net.ghx, net.ghy) + g[2]
+    # an edge (at most a knight's move long) within max(rho, inner) of the cell starts within
+    # this of its centre
+    reach = max(rho, inner) + math.hypot(2.0 * max(net.ghx, net.ghy), min(net.ghx, net.ghy)) + g[2]
     gnx = net.gnx
     i0 = max(int(math.floor((cx - reach - net.gx0) / net.ghx)), 0)
     i1 = min(int(math.ceil((cx + reach - net.gx0) / net.ghx)), gnx - 1)
