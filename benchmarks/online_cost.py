@@ -32,7 +32,7 @@ def trained(pkg, map_name: str, episodes: int, seed: int):
     """A `fast-online` learner of ``pkg`` after ``episodes`` training episodes."""
     world = pkg.load_map(map_name)
     preset = importlib.import_module(f"{pkg.__name__}.config").load_preset("fast")
-    config = dataclasses.replace(preset, **ONLINE)
+    config = dataclasses.replace(preset, **ONLINE)  # the fast-online preset, in any revision
     learner = pkg.TDLearner(world, config, seed=seed)
     learner.learn(episodes)
     return world, config, learner

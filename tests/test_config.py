@@ -109,6 +109,23 @@ def test_the_fast_preset_is_a_readable_file_of_options():
     assert (PRESETS_DIR / "fast.yaml").read_text().count("#") >= 5  # commented for readers
 
 
+def test_the_fast_online_preset_is_the_fast_preset_judged_with_its_planner_on(
+    tmp_path, monkeypatch
+):
+    """``extends: fast``: the preset holds only what it changes; base fields pass through both."""
+    from rbfnav import config as cfg
+
+    online = cfg.load_preset("fast-online")
+    assert online == cfg.load_preset("fast").replace(greedy_planning="dyna", dyna_every=5)
+    base = Config(robot_radius=0.2)
+    assert cfg.load_preset("fast-online", base).robot_radius == 0.2
+    # a preset extending one that does not exist is refused in one line naming the choices
+    (tmp_path / "broken.yaml").write_text("extends: slow\neta: 0.5\n")
+    monkeypatch.setattr(cfg, "PRESETS_DIR", tmp_path)
+    with pytest.raises(ConfigError, match=r"unknown preset 'slow'"):
+        cfg.load_preset("broken")
+
+
 def test_unknown_preset_names_the_choices():
     from rbfnav.config import load_preset
 

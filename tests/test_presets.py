@@ -1,11 +1,16 @@
-"""The fast preset on maps the project does not ship: made fresh by the tests, in both formats."""
+"""The fast presets on maps the project does not ship: made fresh by the tests, in both formats."""
 
 import numpy as np
 import pytest
 
 from rbfnav import TDLearner, load_map
 from rbfnav.config import load_preset
-from rbfnav.experiments.protocol import Criterion, full_evaluation, run_to_criterion
+from rbfnav.experiments.protocol import (
+    Criterion,
+    full_evaluation,
+    learner_evaluation,
+    run_to_criterion,
+)
 from tests import fresh_maps
 
 #: The targets of the fast preset (issue: learn faster than the paper): criterion v2 with stricter
@@ -65,17 +70,40 @@ def test_fast_preset_learns_the_real_maps_of_other_projects(name):
     assert run.reached and run.episodes_to_criterion <= 5, run.curve
 
 
+@pytest.mark.parametrize("preset", ["fast", "fast-online"])
 @pytest.mark.parametrize("name", ["depot", "tb3-world"])
-def test_rbfnav_train_with_the_preset_meets_criterion_v2_on_the_real_maps(tmp_path, name):
-    """The command a user types: `rbfnav train MAP --preset fast` on the real maps of other
-    projects (builtin/SOURCES.md), 5 episodes; its model.npz meets criterion v2."""
+def test_rbfnav_train_with_the_preset_meets_criterion_v2_on_the_real_maps(tmp_path, name, preset):
+    """The command a user types: `rbfnav train MAP --preset fast` (or `fast-online`) on the real
+    maps of other projects (builtin/SOURCES.md), 5 episodes; its model.npz meets criterion v2
+    (`fast-online`'s judged with the obstacle memory the file keeps)."""
     from rbfnav import load_model
     from rbfnav.cli import main
 
     out = tmp_path / "run"
-    argv = ["train", name, "--preset", "fast", "--episodes", "5", "--seed", "1", "--out", str(out)]
+    argv = ["train", name, "--preset", preset, "--episodes", "5", "--seed", "1", "--out", str(out)]
     assert main([*argv, "--quiet"]) == 0
     model = load_model(out / "model.npz")
+    assert (model.memory is not None) == (preset == "fast-online")
     crit = Criterion()
-    ev = full_evaluation(model.world, model.prbf, model.config, crit, clearance=False)
+    ev = full_evaluation(
+        model.world, model.prbf, model.config, crit, clearance=False, memory=model.memory
+    )
     assert crit.judge(ev).met, (ev.success_rate, ev.path_ratio_median, ev.path_ratio_p90)
+
+
+@pytest.mark.parametrize(
+    "make", [fresh_maps.rooms_yaml, fresh_maps.narrow_passage_yaml], ids=lambda f: f.__name__
+)
+def test_fast_online_meets_the_episodes_target_where_the_frozen_preset_does_not(tmp_path, make):
+    """Two fresh maps where `fast`, judged frozen, needs a median of 5 episodes over 20 seeds
+    (docs/beyond/targets): `fast-online`, judged with its planner on, meets criterion v2 within
+    3 episodes (evaluated after every one), with success 1.00 after 10 in all."""
+    world = load_map(make(tmp_path, seed=0))
+    config = load_preset("fast-online")
+    crit = Criterion(eval_every=1, max_episodes=3)
+    run = run_to_criterion(world, config, seed=3, criterion=crit)
+    assert run.reached and run.episodes_to_criterion <= 3, run.curve
+    run.learner.learn(10 - run.learner.episodes_done)
+    assert learner_evaluation(run.learner, Criterion(), clearance=False).success_rate == 1.0
+    frozen = run_to_criterion(world, load_preset("fast"), seed=3, criterion=crit)
+    assert not frozen.reached, frozen.curve  # the same seed judged frozen: 5 episodes

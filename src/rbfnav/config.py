@@ -288,18 +288,22 @@ def from_mapping(data: Any, base: Config | None = None, source: str = "config") 
     return validate(replace(base or Config(), **values), source)
 
 
-def load_config(path: str | Path, base: Config | None = None) -> Config:
-    """Read a YAML file of parameters (flat keys named as the fields of :class:`Config`)."""
-    path = Path(path)
+def _read_yaml(path: Path) -> Any:
+    """The data of a YAML file; ConfigError naming the file when it cannot be read or parsed."""
     try:
         text = path.read_text()
     except OSError as exc:
         raise ConfigError(f"cannot read: {exc.strerror or exc}", source=str(path)) from None
     try:
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ConfigError(f"malformed YAML: {_yaml_problem(exc)}", source=str(path)) from None
-    return from_mapping(data, base, source=str(path))
+
+
+def load_config(path: str | Path, base: Config | None = None) -> Config:
+    """Read a YAML file of parameters (flat keys named as the fields of :class:`Config`)."""
+    path = Path(path)
+    return from_mapping(_read_yaml(path), base, source=str(path))
 
 
 PRESETS_DIR = Path(__file__).with_name("presets")
@@ -311,12 +315,20 @@ def preset_names() -> list[str]:
 
 
 def load_preset(name: str, base: Config | None = None) -> Config:
-    """A shipped preset by name (``fast``): a readable YAML file of parameters over ``base``."""
+    """A shipped preset by name (``fast``): a readable YAML file of parameters over ``base``.
+
+    A preset file whose ``extends`` names another preset holds only what it changes from that one.
+    """
     if name not in preset_names():
         raise ConfigError(
             f"unknown preset {name!r} (presets: {', '.join(preset_names())})", field="preset"
         )
-    return load_config(PRESETS_DIR / f"{name}.yaml", base)
+    path = PRESETS_DIR / f"{name}.yaml"
+    data = _read_yaml(path)
+    if isinstance(data, dict) and "extends" in data:
+        data = dict(data)
+        base = load_preset(str(data.pop("extends")), base)
+    return from_mapping(data, base, source=str(path))
 
 
 def _yaml_problem(exc: yaml.YAMLError) -> str:

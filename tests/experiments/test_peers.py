@@ -396,7 +396,7 @@ def test_fast_online_is_judged_with_its_planner_on_and_meets_the_criterion_befor
     fig5 = load_map("paper-fig5")
     names = {c.name: c for c in peers.default_contenders()}
     online = names["fast-online"]
-    assert online.config == {**names["fast"].config, **peers.ONLINE}
+    assert online.config == {**names["fast"].config, "greedy_planning": "dyna", "dyna_every": 5}
     run = peers.OurLearner("fast-online", online.config, 1, eval_every=1).run(fig5, 0, TINY)
     assert_well_formed(run, 1)
     assert run.reached and run.steps_to_criterion == 0 and run.metres == 0

@@ -895,7 +895,7 @@ def default_contenders() -> list[Contender]:
         OurLearner("bypass-random", {"bypass": "random"}),
         OurLearner("gradual", {"gradual_r0": 0.5}),
         OurLearner("fast", _preset_changes("fast"), eval_every=1),
-        OurLearner("fast-online", {**_preset_changes("fast"), **ONLINE}, eval_every=1),
+        OurLearner("fast-online", _preset_changes("fast-online"), eval_every=1),
         SB3Peer("dqn", "DQN", "rbfnav/NavigationDiscrete-v0", PPO_DQN_BUDGET),
         SB3Peer("ppo", "PPO", "rbfnav/Navigation-v0", PPO_DQN_BUDGET),
         SB3Peer("sac", "SAC", "rbfnav/Navigation-v0", SAC_BUDGET),
@@ -910,10 +910,6 @@ def default_contenders() -> list[Contender]:
         ),
     ]
 
-
-#: The ``fast`` preset evaluated as the replanner is: its sensors and Dyna planning on within every
-#: greedy rollout, planning every 5 learning steps (docs/beyond.md, "Evaluated as the replanner is").
-ONLINE: dict[str, Any] = {"greedy_planning": "dyna", "dyna_every": 5}
 
 #: RL Zoo's tuned SAC hyperparameters for MountainCarContinuous-v0 (its ``hyperparams/sac.yml``),
 #: the closest tuned sparse-reward continuous task.

@@ -1,0 +1,12 @@
+image: rooms-ros-0.pgm
+resolution: 0.05
+origin:
+- 0.0
+- 0.0
+- 0.0
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+target:
+- 8.5
+- 6.5
