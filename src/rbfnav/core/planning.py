@@ -78,6 +78,17 @@ _MOVES = np.array(
 
 
 @jit
+def _neighbour(p, m, sign, net):
+    """The grid neuron that move ``m`` (``sign`` 1) leads to from grid neuron ``p``, or that
+    leads to ``p`` by it (``sign`` -1); -1 off the grid."""
+    ii = p % net.gnx + sign * _MOVES[m, 0]
+    jj = p // net.gnx + sign * _MOVES[m, 1]
+    if ii < 0 or ii >= net.gnx or jj < 0 or jj >= net.gny:
+        return -1
+    return jj * net.gnx + ii
+
+
+@jit
 def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
     """The bits of :attr:`PlanCache.cuts` that the obstacle cell (i, j) sets on the move
     from (x, y) by ``step`` along u: 1 if within ``rho`` of it, 2 if within ``inner``.
@@ -131,11 +142,9 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
             x = net.centers[p, 0]
             y = net.centers[p, 1]
             for m in range(_MOVES.shape[0]):
-                ii = i + _MOVES[m, 0]
-                jj = j + _MOVES[m, 1]
-                if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
+                q = _neighbour(p, m, 1, net)
+                if q < 0:
                     continue
-                q = jj * gnx + ii
                 dx = net.centers[q, 0] - x
                 dy = net.centers[q, 1] - y
                 length = math.hypot(dx, dy)
@@ -185,22 +194,15 @@ def _dijkstra(heap, dist, parent, fixed, net, cuts, bit):
     """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``
     (none when ``fixed`` is empty), an edge cut where ``cuts`` has ``bit`` set; each improved
     distance's neuron is written to ``parent`` (when not empty)."""
-    gnx = net.gnx
     while len(heap) > 0:
         d, p = heapq.heappop(heap)
         if d > dist[p]:
             continue
-        i = p % gnx
-        j = p // gnx
         x = net.centers[p, 0]
         y = net.centers[p, 1]
         for m in range(_MOVES.shape[0]):
-            ii = i + _MOVES[m, 0]
-            jj = j + _MOVES[m, 1]
-            if ii < 0 or ii >= gnx or jj < 0 or jj >= net.gny:
-                continue
-            q = jj * gnx + ii
-            if fixed.shape[0] > 0 and fixed[q]:
+            q = _neighbour(p, m, 1, net)
+            if q < 0 or (fixed.shape[0] > 0 and fixed[q]):
                 continue
             dx = net.centers[q, 0] - x
             dy = net.centers[q, 1] - y
@@ -245,9 +247,7 @@ def _repair(heap, net, cache):
     those labelled again get the shortest over the same edges as a search
     from scratch, from the same sums, so the distances are the same to the bit.
     """
-    gnx = net.gnx
-    gny = net.gny
-    n = gnx * gny
+    n = net.gnx * net.gny
     dist, parent, mark = cache.dist, cache.parent, cache.mark
     lost = [0]
     lost.pop()
@@ -258,30 +258,19 @@ def _repair(heap, net, cache):
             continue
         mark[a] = 2
         lost.append(a)
-        i = a % gnx
-        j = a // gnx
         for m in range(_MOVES.shape[0]):
-            ii = i + _MOVES[m, 0]
-            jj = j + _MOVES[m, 1]
-            if 0 <= ii < gnx and 0 <= jj < gny:
-                c = jj * gnx + ii
-                if parent[c] == a and mark[c] != 2:
-                    stack.append(c)
+            c = _neighbour(a, m, 1, net)
+            if c >= 0 and parent[c] == a and mark[c] != 2:
+                stack.append(c)
     for a in lost:
         dist[a] = INF
         parent[a] = -1
     for q in lost:
         best = cache.init[q]
         via = -1
-        i = q % gnx
-        j = q // gnx
         for m in range(_MOVES.shape[0]):
-            ii = i - _MOVES[m, 0]  # the neuron p whose move m reaches q
-            jj = j - _MOVES[m, 1]
-            if ii < 0 or ii >= gnx or jj < 0 or jj >= gny:
-                continue
-            p = jj * gnx + ii
-            if mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
+            p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
+            if p < 0 or mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
                 continue
             dx = net.centers[q, 0] - net.centers[p, 0]
             dy = net.centers[q, 1] - net.centers[p, 1]
@@ -303,8 +292,7 @@ def search(net, prm, memory):
     """The search of :func:`plan`, without writing the weights: brings ``memory.plan`` up to
     the obstacle memory (its distances and the weights they give); returns the neurons the
     first pass reached."""
-    gnx = net.gnx
-    n = gnx * net.gny
+    n = net.gnx * net.gny
     step = prm.speed * prm.learning_interval
     cache = memory.plan
     sync_cuts(net, prm, memory)
@@ -337,16 +325,11 @@ def search(net, prm, memory):
         for q in range(n):
             if fixed[q]:
                 continue
-            i = q % gnx
-            j = q // gnx
             for m in range(_MOVES.shape[0]):
-                ii = i - _MOVES[m, 0]
-                jj = j - _MOVES[m, 1]
-                if 0 <= ii < gnx and 0 <= jj < net.gny:
-                    p = jj * gnx + ii
-                    if fixed[p] and cache.mark[p] == 0:
-                        cache.mark[p] = 3
-                        heapq.heappush(heap, (dist[p], p))
+                p = _neighbour(q, m, -1, net)
+                if p >= 0 and fixed[p] and cache.mark[p] == 0:
+                    cache.mark[p] = 3
+                    heapq.heappush(heap, (dist[p], p))
         for p in range(n):
             cache.mark[p] = 0
         _dijkstra(heap, dist, no_parent, fixed, net, cache.cuts, 2)
