@@ -155,6 +155,16 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
 
 
 @jit
+def _lost_cells(done, ev):
+    """Whether a cell the cache stands for (``done``) is no longer in the obstacle memory."""
+    for j in range(ev.shape[0]):
+        for i in range(ev.shape[1]):
+            if done[j, i] != 0 and ev[j, i] == 0:
+                return True
+    return False
+
+
+@jit
 def sync_cuts(net, prm, memory):
     """Bring the edge cache (``memory.plan.cuts``) up to the obstacle memory; returns the cells
     added.
@@ -168,16 +178,10 @@ def sync_cuts(net, prm, memory):
     ev = memory.evidence
     cache = memory.plan
     done = cache.planned
-    for j in range(ev.shape[0]):
-        for i in range(ev.shape[1]):
-            if done[j, i] != 0 and ev[j, i] == 0:
-                cache.cuts[:] = 0
-                done[:] = 0
-                cache.valid[0] = 0
-                break
-        else:
-            continue
-        break
+    if _lost_cells(done, ev):
+        cache.cuts[:] = 0
+        done[:] = 0
+        cache.valid[0] = 0
     rho = prm.robot_radius + prm.ring_margin
     added = 0
     for j in range(ev.shape[0]):
@@ -330,8 +334,7 @@ def search(net, prm, memory):
                 if p >= 0 and fixed[p] and cache.mark[p] == 0:
                     cache.mark[p] = 3
                     heapq.heappush(heap, (dist[p], p))
-        for p in range(n):
-            cache.mark[p] = 0
+        cache.mark[:] = 0
         _dijkstra(heap, dist, no_parent, fixed, net, cache.cuts, 2)
     for p in range(n):
         if fresh_search or dist[p] != cache.final[p]:
