@@ -3,7 +3,8 @@
 For each map, each revision's package trains the same learner (the
 `fast` preset, ``greedy_planning: dyna``, ``dyna_every: 5``, the peers
 benchmark's `fast-online`) for a few episodes, then times one greedy
-evaluation from its obstacle memory and one Dyna plan from scratch on a copy;
+evaluation from its obstacle memory, one Dyna plan from scratch on a copy and
+the same plan again with nothing new sensed;
 the rounds alternate which revision goes first. It also checks that both
 revisions learned the same weights and that their evaluations agree rollout
 by rollout (a faster plan must not change a path).
@@ -60,8 +61,16 @@ def measure(pkg, learner_kit, n_starts: int) -> dict:
     t0 = time.perf_counter()
     sim.plan()
     t_plan = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sim.plan()  # again, nothing new sensed
+    t_replan = time.perf_counter() - t0
     rollouts = [(r.success, r.steps, r.path_length) for r in ev.rollouts]
-    return {"eval_seconds": t_eval, "plan_seconds": t_plan, "rollouts": rollouts}
+    return {
+        "eval_seconds": t_eval,
+        "plan_seconds": t_plan,
+        "replan_seconds": t_replan,
+        "rollouts": rollouts,
+    }
 
 
 def main() -> None:
@@ -100,7 +109,7 @@ def main() -> None:
             med = {
                 label: {
                     key: float(np.median([r[key] for r in rs]))
-                    for key in ("eval_seconds", "plan_seconds")
+                    for key in ("eval_seconds", "plan_seconds", "replan_seconds")
                 }
                 for label, rs in runs.items()
             }
