@@ -13,12 +13,11 @@ import math
 import signal
 import sys
 import tempfile
-import threading
 import traceback
 from dataclasses import fields
 from pathlib import Path
 
-from . import __version__
+from . import __version__, interrupts
 from .config import Config, field_docs, from_mapping, load_config, load_preset, preset_names
 from .errors import ConfigError, RbfnavError
 from .variants import OPTIONS
@@ -802,21 +801,17 @@ COMMANDS = {
 }
 
 
-def _terminate_as_interrupt(signum, frame) -> None:
-    """SIGTERM (a scheduler, ``kill``) ends a command as Ctrl-C does: checkpoint, workers stopped."""
-    raise KeyboardInterrupt
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rbfnav`` command."""
     args = build_parser().parse_args(argv)
     import matplotlib
 
     matplotlib.use("Agg")  # the commands only write image files
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     try:
-        return COMMANDS[args.command](args)
+        # SIGTERM (a scheduler, ``kill``) ends a command as Ctrl-C does, and a second signal
+        # never interrupts the clean-up of the first (rbfnav.interrupts)
+        with interrupts.once(to_the_end=True):
+            return COMMANDS[args.command](args)
     except RbfnavError as exc:
         print(f"rbfnav: error: {exc}", file=sys.stderr)
         return 2

@@ -12,11 +12,14 @@ import multiprocessing
 import os
 import signal
 import threading
+import time
 from collections.abc import Callable, Sequence
+from multiprocessing import connection as mp_connection
 from typing import Any
 
 from tqdm.auto import tqdm
 
+from .. import interrupts
 from ..errors import ConfigError
 
 BACKENDS = ("local", "ray")
@@ -54,7 +57,8 @@ def run_jobs(
     bar = tqdm(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
     try:
         if backend == "ray":
-            return _run_ray(fn, jobs, n_jobs, address, bar, on_result)
+            with interrupts.once():
+                return _run_ray(fn, jobs, n_jobs, address, bar, on_result)
         return _run_local(fn, jobs, n_jobs or default_jobs(), bar, on_result)
     finally:
         bar.close()
@@ -67,44 +71,125 @@ def _landed(results: list[Any], k: int, result: Any, bar, on_result) -> None:
     bar.update()
 
 
+#: Seconds a worker has to exit after SIGTERM before it is killed.
+STOP_GRACE = 2.0
+
+
 def _run_local(fn, jobs, n_jobs: int, bar, on_result=None) -> list[Any]:
+    """Jobs in worker processes, each with a pipe of its own, so that no lock is shared.
+
+    A pool whose workers share a queue (``multiprocessing.Pool``) can hang for good when a
+    worker is killed while it holds the queue's lock, or when a second Ctrl-C interrupts the
+    pool's own clean-up; here a stop is SIGTERM to each worker, then SIGKILL to those still
+    alive after :data:`STOP_GRACE` seconds, and it always ends.
+    """
     results: list[Any] = [None] * len(jobs)
-    if n_jobs == 1 or len(jobs) <= 1:
-        for k, job in enumerate(jobs):
-            _landed(results, k, fn(job), bar, on_result)
-        return results
-    # spawn: workers start clean (no inherited threads or locks) and load the numba cache; they
-    # ignore Ctrl-C, which reaches the whole process group: this process stops them cleanly
-    ctx = multiprocessing.get_context("spawn")
-    pool = ctx.Pool(min(n_jobs, len(jobs)), initializer=_worker_start)
-    try:
-        for k, result in pool.imap_unordered(_call, [(fn, k, job) for k, job in enumerate(jobs)]):
-            _landed(results, k, result, bar, on_result)
-    except BaseException:
-        pool.terminate()  # Ctrl-C, SIGTERM or a failed job: no worker outlives the run
-        raise
-    else:
-        pool.close()
-    finally:
-        pool.join()
+    with interrupts.once():
+        if n_jobs == 1 or len(jobs) <= 1:
+            for k, job in enumerate(jobs):
+                _landed(results, k, fn(job), bar, on_result)
+            return results
+        # spawn: workers start clean (no inherited threads or locks) and load the numba cache
+        ctx = multiprocessing.get_context("spawn")
+        workers: list[tuple[Any, Any]] = []
+        try:
+            with interrupts.deferred():  # workers start with Ctrl-C ignored: it is for us
+                for _ in range(min(n_jobs, len(jobs))):
+                    ours, theirs = ctx.Pipe()
+                    proc = ctx.Process(target=_worker, args=(theirs, fn), daemon=True)
+                    proc.start()
+                    theirs.close()
+                    workers.append((proc, ours))
+            _drive(workers, jobs, results, bar, on_result)
+        finally:
+            _stop(workers)
     return results
 
 
-def _worker_start() -> None:
-    """A worker's start: SIGINT is for the parent, which terminates the pool.
+def _drive(workers, jobs, results, bar, on_result) -> None:
+    """Hand out the jobs one at a time to idle workers until every result is in."""
+    todo = iter(enumerate(jobs))
+    busy: dict[Any, int] = {}  # connection -> index of the job it runs
 
-    tqdm's default lock is a multiprocessing semaphore, which a terminated worker could not
-    release (Python then warns of "leaked semaphore objects" at exit): workers, which show no
-    bars, take a thread lock instead.
+    def hand_out(conn) -> None:
+        item = next(todo, None)
+        if item is not None:
+            conn.send(item)
+            busy[conn] = item[0]
+
+    for _, conn in workers:
+        hand_out(conn)
+    sentinels = {proc.sentinel: proc for proc, _ in workers}
+    while busy:
+        ready = mp_connection.wait([*busy, *sentinels])
+        for r in ready:
+            if r not in busy:
+                continue
+            try:
+                status, k, payload = r.recv()
+            except EOFError:
+                continue  # the worker died: its sentinel says so below
+            del busy[r]
+            if status == "error":
+                raise payload
+            _landed(results, k, payload, bar, on_result)
+            hand_out(r)
+        for r in ready:
+            if r in sentinels:  # no worker ends on its own while there is work
+                proc = sentinels[r]
+                raise RuntimeError(f"a worker process died (exit status {proc.exitcode})")
+
+
+def _stop(workers) -> None:
+    """End every worker: a polite word to the idle, SIGTERM, then SIGKILL after the grace."""
+    for _, conn in workers:
+        try:
+            conn.send(None)
+        except (OSError, ValueError):
+            pass
+    deadline = time.monotonic() + 0.5
+    for proc, _ in workers:
+        proc.join(max(0.0, deadline - time.monotonic()))
+    for proc, _ in workers:
+        if proc.is_alive():
+            proc.terminate()
+    deadline = time.monotonic() + STOP_GRACE
+    for proc, _ in workers:
+        proc.join(max(0.0, deadline - time.monotonic()))
+    for proc, conn in workers:
+        if proc.is_alive():
+            proc.kill()
+            proc.join()
+        conn.close()
+
+
+def _worker(conn, fn) -> None:
+    """A worker's life: run the jobs that come down the pipe until ``None`` or the pipe closes.
+
+    SIGINT is for the parent, which stops the workers. tqdm's default lock is a multiprocessing
+    semaphore, which a terminated worker could not release (Python then warns of "leaked
+    semaphore objects" at exit): workers, which show no bars, take a thread lock instead.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, interrupts.SIGNALS)
     tqdm.set_lock(threading.RLock())
-
-
-def _call(item: tuple[Callable[[Any], Any], int, Any]) -> tuple[int, Any]:
-    """Run one job in a worker: (index, result)."""
-    fn, k, job = item
-    return k, fn(job)
+    while True:
+        try:
+            item = conn.recv()
+        except (EOFError, OSError):
+            return
+        if item is None:
+            return
+        k, job = item
+        try:
+            reply = ("ok", k, fn(job))
+        except Exception as exc:
+            reply = ("error", k, exc)
+        try:
+            conn.send(reply)
+        except Exception as exc:  # a result or an error that does not pickle
+            conn.send(("error", k, RuntimeError(f"job {k}: {type(exc).__name__}: {exc}")))
 
 
 def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar, on_result=None) -> list[Any]:
