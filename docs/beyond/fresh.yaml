@@ -10,6 +10,7 @@ base: fast
 criterion: {name: v1, success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}
 variants:
   paper-basic: {candidate_filter: "off", ring_range: 1.0, update: td, eta: 0.1, spread: nearest,
-                dyna: "off", dyna_every: 0, grid_spacing: 0.5, sigma: 0.5, start_offers: 1}
+                dyna: "off", dyna_every: 0, plan_margin: cut, stall_window: 0, grid_spacing: 0.5,
+                sigma: 0.5, start_offers: 1}
   fast: {}
   fast-uniform-starts: {start_offers: 1}

@@ -327,11 +327,27 @@ def _study_folder(args) -> tuple[Path, bool]:
     return args.out, False
 
 
+def _finished_jobs(out: Path) -> int:
+    """How many finished jobs the journal in ``out`` holds (lines after its header)."""
+    from .experiments.journal import NAME
+
+    path = out / NAME
+    if not path.is_file():
+        return 0
+    done = 0
+    for line in path.read_text().splitlines()[1:]:
+        try:
+            done += "result" in json.loads(line)
+        except (json.JSONDecodeError, TypeError):
+            pass  # a torn last line
+    return done
+
+
 def _interrupted_study(out: Path, what: str) -> int:
     from .experiments.journal import NAME
 
     path = out / NAME
-    done = max(0, len(path.read_text().splitlines()) - 1) if path.is_file() else 0
+    done = _finished_jobs(out)
     print(
         f"rbfnav: interrupted; {done} finished jobs are in {path}: resume with "
         f"rbfnav {what} --resume {out}",
@@ -671,6 +687,7 @@ def cmd_sweep(args) -> int:
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
     out, resume = _study_folder(args)
+    before = _finished_jobs(out) if resume else 0
     command = (
         "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
     )
@@ -687,7 +704,9 @@ def cmd_sweep(args) -> int:
         )
     except KeyboardInterrupt:
         return _interrupted_study(out, f"sweep {args.spec}")
-    print(f"ran {len(rows)} jobs; wrote {out / 'results.csv'} and {out / 'summary.md'}")
+    ran = len(rows) - before
+    kept = f" ({before} more from the journal)" if before else ""
+    print(f"ran {ran} jobs{kept}; wrote {out / 'results.csv'} and {out / 'summary.md'}")
     return 0
 
 

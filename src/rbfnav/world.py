@@ -9,6 +9,8 @@ is rasterised on a fine grid.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -308,6 +310,17 @@ class World:
         if self.grid is not None:
             d["grid"] = {"origin": list(self.grid.origin), "resolution": self.grid.resolution}
         return d
+
+    def digest(self) -> str:
+        """SHA-256 of what the world is (its geometry, target and grid cells, not its name):
+        equal worlds, equal digests, whichever file they came from."""
+        data = {k: v for k, v in self.to_dict().items() if k != "name"}
+        h = hashlib.sha256(json.dumps(data, sort_keys=True).encode())
+        if self.grid is not None:
+            occ = np.ascontiguousarray(self.grid.occupied, dtype=np.uint8)
+            h.update(repr(occ.shape).encode())
+            h.update(occ.tobytes())
+        return h.hexdigest()
 
     def grid_array(self) -> np.ndarray | None:
         """The occupancy grid's cells (bottom row first) as uint8, or None."""

@@ -26,7 +26,7 @@ def write_spec(tmp_path, text=SPEC):
 
 def test_spec_expands_to_every_combination(tmp_path):
     spec = load_spec(write_spec(tmp_path))
-    assert spec.seeds == [0, 1] and [m for m, _ in spec.maps] == ["paper-fig3", "small.yaml"]
+    assert spec.seeds == [0, 1] and [m for m, _, _ in spec.maps] == ["paper-fig3", "small.yaml"]
     jobs = jobs_of(spec)
     assert len(jobs) == 2 * 2 * 2
     assert {(j["map"], j["point"]["eta"], j["seed"]) for j in jobs} == {

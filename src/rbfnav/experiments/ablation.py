@@ -28,6 +28,7 @@ import numpy as np
 from ..config import Config, from_mapping, load_preset
 from ..errors import ConfigError
 from ..io import atomic_write
+from ..maps import load_ref
 from ..world import World
 from .journal import run_journaled
 from .protocol import (
@@ -67,7 +68,7 @@ AWAY_FROM_START = 0.5
 class AblationSpec:
     """A parsed ablation: maps, seeds, the criterion and the variants' configurations."""
 
-    maps: list[tuple[str, World]]
+    maps: list[tuple[str, World, dict]]
     seeds: list[int]
     criterion: Criterion
     variants: dict[str, Config]
@@ -97,7 +98,7 @@ def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
 
 def _run_job(job: dict) -> dict:
     """One (map, variant, seed) run to the criterion and a full evaluation of where it stopped."""
-    world = World.from_dict(job["world"], job["grid"])
+    world = load_ref(job["map_ref"])
     config = from_mapping(job["config"])
     criterion = criterion_from(job["criterion"])
     r = run_to_criterion(world, config, job["seed"], criterion)
@@ -135,14 +136,13 @@ def jobs_of(spec: AblationSpec) -> list[dict]:
     return [
         {
             "map": name,
-            "world": world.to_dict(),
-            "grid": world.grid_array(),
+            "map_ref": ref,
             "variant": v,
             "config": cfg.to_dict(),
             "seed": s,
             "criterion": spec.criterion.to_dict(),
         }
-        for name, world in spec.maps
+        for name, _, ref in spec.maps
         for v, cfg in spec.variants.items()
         for s in spec.seeds
     ]

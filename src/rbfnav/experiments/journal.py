@@ -23,8 +23,25 @@ from .backends import run_jobs
 NAME = "jobs.jsonl"
 
 
+def _identity(value: Any) -> Any:
+    """A job without its keys that start with ``_``: where things are, not what they are."""
+    if isinstance(value, dict):
+        return {k: _identity(v) for k, v in value.items() if not str(k).startswith("_")}
+    if isinstance(value, list | tuple):
+        return [_identity(v) for v in value]
+    return value
+
+
 def _key(job: Any) -> str:
-    return json.dumps(job, sort_keys=True)
+    """A job's identity in the journal: stable JSON (sorted keys) of its plain data.
+
+    A job must be plain JSON data (a map travels as a reference, never as its cells); keys that
+    start with ``_`` are left out, so that a study whose map files moved resumes.
+    """
+    try:
+        return json.dumps(_identity(job), sort_keys=True, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"a study's job must be plain JSON data: {exc}") from None
 
 
 class Journal:

@@ -34,7 +34,7 @@ from ..errors import ConfigError
 from ..evaluation import evaluate
 from ..io import atomic_write
 from ..learner import TDLearner
-from ..maps import load_map
+from ..maps import load_map, load_ref, map_ref
 from ..world import World
 from .journal import run_journaled
 
@@ -55,7 +55,7 @@ TIMINGS = ("train_seconds", "eval_seconds")
 class Spec:
     """A parsed sweep: maps, seeds, the grid and the evaluation."""
 
-    maps: list[tuple[str, World]]
+    maps: list[tuple[str, World, dict]]
     seeds: list[int]
     episodes: int
     grid: dict[str, list[Any]]
@@ -100,8 +100,9 @@ def read_spec(path: Path, keys: set[str], required: tuple[str, ...]) -> dict[str
     return data
 
 
-def spec_maps(value: Any, path: Path) -> list[tuple[str, World]]:
-    """A spec's ``maps``: built-in names or paths relative to the spec file, each loaded."""
+def spec_maps(value: Any, path: Path) -> list[tuple[str, World, dict]]:
+    """A spec's ``maps``: built-in names or paths relative to the spec file, each loaded, with
+    the reference its jobs carry (:func:`rbfnav.maps.map_ref`)."""
     src = str(path)
     if not isinstance(value, list) or not value:
         raise ConfigError("expected a non-empty list of maps", source=src, field="maps")
@@ -110,7 +111,9 @@ def spec_maps(value: Any, path: Path) -> list[tuple[str, World]]:
         if not isinstance(m, str):
             raise ConfigError(f"expected a map name or path, got {m!r}", source=src, field="maps")
         candidate = path.parent / m
-        maps.append((m, load_map(candidate if candidate.exists() else m)))
+        file = candidate if candidate.exists() else None
+        world = load_map(file or m)
+        maps.append((m, world, map_ref(m, world, file)))
     return maps
 
 
@@ -154,7 +157,7 @@ def load_spec(path: str | Path) -> Spec:
 
 def _run_job(job: dict) -> dict:
     """Train one (map, configuration, seed) job and evaluate it; the row of results.csv."""
-    world = World.from_dict(job["world"], job["grid"])
+    world = load_ref(job["map_ref"])
     config = from_mapping(job["config"])
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=job["seed"])
@@ -190,14 +193,13 @@ def _run_job(job: dict) -> dict:
 def jobs_of(spec: Spec) -> list[dict]:
     """The sweep's jobs, in a fixed order: map, then grid point, then seed."""
     out = []
-    for name, world in spec.maps:
+    for name, _, ref in spec.maps:
         for point in spec.points():
             for seed in spec.seeds:
                 out.append(
                     {
                         "map": name,
-                        "world": world.to_dict(),
-                        "grid": world.grid_array(),
+                        "map_ref": ref,
                         "point": point,
                         "config": {**spec.base, **point},
                         "seed": seed,

@@ -6,6 +6,7 @@ a path. A YAML file with an ``image`` key is a ROS map, any other is ours.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -14,7 +15,15 @@ from ..world import World
 from .ros import load_ros
 from .yaml_format import load_yaml_map, parse_yaml_text
 
-__all__ = ["builtin_names", "builtin_path", "load_map", "load_ros", "load_yaml_map"]
+__all__ = [
+    "builtin_names",
+    "builtin_path",
+    "load_map",
+    "load_ref",
+    "load_ros",
+    "load_yaml_map",
+    "map_ref",
+]
 
 _BUILTIN = resources.files(__package__) / "builtin"
 
@@ -49,3 +58,33 @@ def load_map(spec: str | Path, target: tuple[float, float] | None = None) -> Wor
     if isinstance(data, dict) and "image" in data:
         return load_ros(path, target=target, data=data)
     return load_yaml_map(path, target=target, data=data)
+
+
+def map_ref(name: str, world: World, path: str | Path | None = None) -> dict[str, str | None]:
+    """A job's reference to a map, as plain JSON: the name a spec gave it, the digest of what it
+    is, and, for a map file, where to load it (``_path``, absolute).
+
+    Jobs of a study carry this instead of the world itself, so that they stay small and JSON
+    (a ROS map's cells are an array) and a worker rebuilds the world with :func:`load_ref`. A
+    study's journal leaves keys that start with ``_`` out of a job's identity: a folder of maps
+    that moved is still the same study, as long as the maps are the same.
+    """
+    return {
+        "name": name,
+        "sha256": world.digest(),
+        "_path": None if path is None else str(Path(path).resolve()),
+    }
+
+
+@lru_cache(maxsize=16)
+def _load_checked(spec: str, digest: str) -> World:
+    world = load_map(spec)
+    if world.digest() != digest:
+        raise MapError("changed since the study started: its digest differs", source=spec)
+    return world
+
+
+def load_ref(ref: dict) -> World:
+    """The world a :func:`map_ref` names, loaded once per process and checked against its
+    digest (a map file edited since the study started is refused)."""
+    return _load_checked(ref.get("_path") or ref["name"], ref["sha256"])

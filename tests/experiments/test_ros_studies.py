@@ -1,0 +1,108 @@
+"""Sweeps and ablations on ROS maps: jobs name their map by reference, never carry its cells,
+and a study resumes, on the built-in depot and on a ROS map file beside the spec."""
+
+import csv
+import io
+import json
+import shutil
+
+import pytest
+
+from rbfnav.cli import main
+from rbfnav.experiments.journal import NAME, Journal
+from rbfnav.maps import builtin_path, load_map, load_ref, map_ref
+
+pytestmark = pytest.mark.slow
+
+
+def _ros_map_file(folder):
+    """depot's two files (map_server YAML and PGM) copied into ``folder``: a ROS map file."""
+    folder.mkdir(exist_ok=True)
+    src = builtin_path("depot")
+    shutil.copy(src, folder / "mine.yaml")
+    shutil.copy(src.with_name("depot.pgm"), folder / "depot.pgm")
+    return folder / "mine.yaml"
+
+
+def _rows(out):
+    rows = list(csv.DictReader(io.StringIO((out / "results.csv").read_text())))
+    return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]
+
+
+def _cut(out, keep: int) -> None:
+    """What a kill after ``keep`` finished jobs leaves: the header and ``keep`` lines."""
+    lines = (out / NAME).read_text().splitlines()
+    (out / NAME).write_text("\n".join(lines[: 1 + keep]) + "\n")
+    for name in ("results.csv", "summary.md", "summary.json"):
+        (out / name).unlink(missing_ok=True)
+
+
+def test_a_map_reference_is_json_and_loads_the_same_world(tmp_path):
+    path = _ros_map_file(tmp_path / "maps")
+    world = load_map(path)
+    ref = map_ref("maps/mine.yaml", world, path)
+    assert json.loads(json.dumps(ref)) == ref and ref["_path"] == str(path.resolve())
+    assert load_ref(ref).digest() == world.digest() == load_map("depot").digest()
+    assert load_ref(map_ref("depot", load_map("depot"))).name == "depot"
+
+
+def test_a_journal_refuses_arrays_and_ignores_where_a_map_lies(tmp_path):
+    import numpy as np
+
+    with pytest.raises(TypeError, match="plain JSON"):
+        Journal(tmp_path, "sweep", [{"grid": np.zeros(3)}], resume=False)
+    here = {"map_ref": {"name": "m.yaml", "sha256": "ab", "_path": "/one/m.yaml"}}
+    moved = {"map_ref": {"name": "m.yaml", "sha256": "ab", "_path": "/two/m.yaml"}}
+    j = Journal(tmp_path, "sweep", [here], resume=False)
+    j.record(0, {"x": 1})
+    assert Journal(tmp_path, "sweep", [moved], resume=True).pending() == []
+
+
+def test_sweep_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
+    _ros_map_file(tmp_path / "maps")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(
+        "maps: [depot, maps/mine.yaml]\nseeds: 2\nepisodes: 2\n"
+        "config: {max_steps: 1500}\neval_starts: 3\n"
+    )
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert main(["sweep", str(spec), "--out", str(whole), "--jobs", "2"]) == 0
+    rows = _rows(whole)
+    assert [r["map"] for r in rows] == ["depot", "depot", "maps/mine.yaml", "maps/mine.yaml"]
+    # the same map by name and by file: the same results
+    assert [r["success_rate"] for r in rows[:2]] == [r["success_rate"] for r in rows[2:]]
+    shutil.copytree(whole, part)
+    _cut(part, 1)
+    assert main(["sweep", str(spec), "--resume", str(part), "--jobs", "2"]) == 0
+    assert _rows(part) == rows
+
+
+def test_ablate_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
+    _ros_map_file(tmp_path / "maps")
+    spec = tmp_path / "ab.yaml"
+    spec.write_text(
+        "maps: [depot, maps/mine.yaml]\nseeds: 1\n"
+        "criterion: {max_episodes: 2, eval_every: 2, eval_starts: 3}\n"
+        "variants:\n  paper: {max_steps: 1500}\n"
+    )
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "2"]) == 0
+    shutil.copytree(whole, part)
+    _cut(part, 1)
+    assert main(["ablate", str(spec), "--resume", str(part), "--jobs", "1"]) == 0
+    assert _rows(part) == _rows(whole)
+    assert len(_rows(whole)) == 2
+
+
+def test_a_map_file_edited_since_the_study_started_is_refused_on_resume(tmp_path, capsys):
+    path = _ros_map_file(tmp_path / "maps")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(
+        "maps: [maps/mine.yaml]\nseeds: 2\nepisodes: 1\nconfig: {max_steps: 500}\neval_starts: 2\n"
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--jobs", "1"]) == 0
+    _cut(out, 1)
+    path.write_text(path.read_text().replace("target: [19.5, 3.7]", "target: [19.5, 3.9]"))
+    assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "1"]) == 2
+    assert "another study" in capsys.readouterr().err
