@@ -9,6 +9,14 @@ name, and runs each revision's own ``rbfnav bench`` measurements
 which goes first, and reports the medians and their ratios.
 
     python benchmarks/compare_revisions.py 49f6054 --rounds 8
+
+With ``--identity`` it instead runs the seeded snapshot of ``tests/fixtures/identity.py`` with
+both revisions, in this one process, and compares them bit for bit (the SHA-256 of the weights
+included): the check that a refactoring changed no result, on one machine and one set of library
+versions (across machines only the tolerant comparison of ``tests/test_identity.py`` holds).
+It exits 1 when an entry differs.
+
+    python benchmarks/compare_revisions.py HEAD~1 --identity
 """
 
 from __future__ import annotations
@@ -52,18 +60,39 @@ def measure(pkg, steps: int, learning_steps: int) -> dict:
     }
 
 
+def identical(old, new, rev: str) -> int:
+    """Both revisions' seeded snapshots, bit for bit: 0 when every entry is the same."""
+    sys.path.insert(0, str(ROOT))
+    from tests.fixtures import identity
+
+    ref = identity.snapshot(exact=True, pkg=old)
+    cur = identity.snapshot(exact=True, pkg=new)
+    differ = [name for name in identity.NAMES if ref[name] != cur[name]]
+    print(
+        json.dumps(
+            {"reference": rev, "entries": len(ref), "identical": not differ, "differ": differ}
+        )
+    )
+    return 1 if differ else 0
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("rev", help="the reference revision (a commit, tag or HEAD~1)")
     p.add_argument("--rounds", type=int, default=8, help="rounds of both (default: 8)")
     p.add_argument("--steps", type=int, default=300_000, help="simulation steps per round")
     p.add_argument("--learning-steps", type=int, default=20_000, help="learning steps per round")
+    p.add_argument(
+        "--identity", action="store_true", help="compare seeded results bit for bit instead"
+    )
     args = p.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
     import rbfnav
 
     with tempfile.TemporaryDirectory(prefix="rbfnav-rev-") as tmp:
         old = load_revision(args.rev, Path(tmp))
+        if args.identity:
+            sys.exit(identical(old, rbfnav, args.rev))
         measure(old, 20_000, 500)  # compile or load both before timing
         measure(rbfnav, 20_000, 500)
         runs = {"reference": [], "current": []}
