@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from rbfnav.cli import main
 
 KEYS = {
@@ -13,6 +15,7 @@ KEYS = {
 }
 
 
+@pytest.mark.slow
 def test_bench_quick_json(capsys):
     assert main(["bench", "--quick", "--json"]) == 0
     captured = capsys.readouterr()

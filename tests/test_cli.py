@@ -143,18 +143,38 @@ BAD_INPUTS = {
 }
 
 
+def in_process(args, capsys) -> tuple[int, str]:
+    """``rbfnav ARGS`` through :func:`main` in this process: (exit status, stderr)."""
+    capsys.readouterr()
+    try:
+        code = main([str(a) for a in args])
+    except SystemExit as exc:  # argparse's usage errors
+        code = exc.code
+    return code, capsys.readouterr().err
+
+
 @pytest.mark.parametrize("case", sorted(BAD_INPUTS))
-def test_bad_input_exits_2_with_one_line_and_no_output(tmp_path, case):
+def test_bad_input_exits_2_with_one_line_and_no_output(tmp_path, case, capsys):
     from tests.maps.test_ros import make_map
 
     args, match = BAD_INPUTS[case]
     args = [str(make_map(tmp_path, extra="")) if a == "ROS" else a for a in args]
     out = tmp_path / "out"
-    proc = run(*args, "--out", out, check=False)
-    assert proc.returncode == 2
-    assert match in proc.stderr
-    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    code, err = in_process([*args, "--out", out], capsys)
+    assert code == 2
+    assert match in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("case", ["unknown map", "unknown flag"])
+def test_bad_input_from_a_shell_exits_2_with_one_line(tmp_path, case):
+    """The same, as a separate process (no traceback reaches the terminal either)."""
+    args, match = BAD_INPUTS[case]
+    proc = run(*args, "--out", tmp_path / "out", check=False)
+    assert proc.returncode == 2 and match in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
+    assert not (tmp_path / "out").exists()
 
 
 def test_bad_config_file_and_existing_folder_untouched(tmp_path):
@@ -178,6 +198,7 @@ def test_bad_map_file_names_the_file(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_evaluate_a_corrupt_model(tmp_path):
     bad = tmp_path / "model.npz"
     bad.write_bytes(b"PK\x03\x04 truncated")
@@ -419,6 +440,7 @@ def test_resuming_a_finished_run_says_so_and_touches_nothing(tmp_path, capsys):
     assert _snapshot(out) == before
 
 
+@pytest.mark.slow
 def test_a_long_run_animates_with_a_frame_cap_and_a_notice(tmp_path, capsys, monkeypatch):
     from rbfnav import cli
 
@@ -434,17 +456,28 @@ def test_a_long_run_animates_with_a_frame_cap_and_a_notice(tmp_path, capsys, mon
     assert "5 frames" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_the_first_run_says_it_builds_the_compiled_core_once(tmp_path):
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
-    notices = []
-    for k in range(2):
-        proc = subprocess.run(
-            [sys.executable, "-m", "rbfnav.cli", "train", "paper-fig3", "--out",
-             str(tmp_path / f"r{k}"), "--episodes", "1"],
-            capture_output=True, text=True, env=env, timeout=600, check=True,
-        )  # fmt: skip
-        notices.append("building the compiled core" in proc.stderr)
-    assert notices == [True, False]
+    """With an empty numba cache the first run says it compiles (and is stopped there: the
+    compilation itself takes 20 s); with the cache warm, nothing is said."""
+    from rbfnav import Config, TDLearner, load_map
+
+    TDLearner(load_map("paper-fig3"), Config(max_steps=50), seed=0).learn(1)  # the cache is warm
+    cmd = [sys.executable, "-m", "rbfnav.cli", "train", "paper-fig3", "--episodes", "1", "--out"]
+    cold = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    proc = subprocess.Popen(
+        [*cmd, str(tmp_path / "r0")], stderr=subprocess.PIPE, text=True, env=cold
+    )
+    try:
+        first = proc.stderr.readline()
+    finally:
+        proc.kill()
+        proc.communicate()
+    assert "building the compiled core" in first
+    warm = subprocess.run(
+        [*cmd, str(tmp_path / "r1")], capture_output=True, text=True, timeout=600, check=True
+    )
+    assert "building the compiled core" not in warm.stderr
 
 
 def test_train_then_evaluate_with_greedy_planning(tmp_path, capsys):

@@ -232,6 +232,7 @@ def test_a_planner_is_judged_as_the_learner_is():
     assert all(not r.success for r in stopped.rollouts if r.cut)
 
 
+@pytest.mark.slow
 def test_greedy_planning_senses_and_plans_within_rollouts_and_changes_nothing():
     """greedy_planning='dyna': the untrained fast learner, planning within each greedy rollout as
     in training, reaches the target from every blocked start of paper-fig5 where its frozen V

@@ -70,6 +70,7 @@ def test_fast_preset_learns_the_real_maps_of_other_projects(name):
     assert run.reached and run.episodes_to_criterion <= 5, run.curve
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("preset", ["fast", "fast-online"])
 @pytest.mark.parametrize("name", ["depot", "tb3-world"])
 def test_rbfnav_train_with_the_preset_meets_criterion_v2_on_the_real_maps(tmp_path, name, preset):
@@ -94,6 +95,7 @@ def test_rbfnav_train_with_the_preset_meets_criterion_v2_on_the_real_maps(tmp_pa
 @pytest.mark.parametrize(
     "make", [fresh_maps.rooms_yaml, fresh_maps.narrow_passage_yaml], ids=lambda f: f.__name__
 )
+@pytest.mark.slow
 def test_fast_online_meets_the_episodes_target_where_the_frozen_preset_does_not(tmp_path, make):
     """Two fresh maps where `fast`, judged frozen, needs a median of 5 episodes over 20 seeds
     (docs/beyond/targets): `fast-online`, judged with its planner on, meets criterion v2 within

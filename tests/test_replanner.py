@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from rbfnav import Config, load_map
 from rbfnav.config import load_preset
@@ -47,6 +48,7 @@ def test_an_evaluation_copy_leaves_the_memory_alone():
     assert not frozen.occupied.any()
 
 
+@pytest.mark.slow
 def test_a_few_episodes_of_driving_meet_criterion_v2_on_paper_fig3():
     """The peer to beat: with its memory of ten episodes, the replanner meets criterion v2."""
     world = load_map("paper-fig3")

@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from rbfnav import load_model
 from rbfnav.cli import main
@@ -68,6 +69,7 @@ def _episodes_done(out):
     return load_model(out / "checkpoint.npz").meta["training"]["episodes_done"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path):
     out = tmp_path / "int"
     proc = _start(out, 1_000_000)  # never done before the interrupt, however fast the machine
@@ -84,6 +86,7 @@ def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path):
     assert main(["evaluate", str(out / "checkpoint.npz"), "--starts", "2", "--json"]) == 0
 
 
+@pytest.mark.slow
 def test_kill_9_then_resume_gives_the_uninterrupted_run(tmp_path):
     """Deterministic whatever the machine's speed: the run is planned far longer than the test
     waits, killed once a checkpoint exists, and compared with a run of the length it reaches."""

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -110,6 +111,7 @@ discs = st.builds(
     seed=st.integers(0, 10_000),
     bypass=st.sampled_from(["off", "random"]),
 )
+@pytest.mark.slow
 def test_random_maps_keep_the_robot_out_of_obstacles(obstacles, target, seed, bypass):
     """Random valid maps and seeds: never inside an obstacle, V finite, every episode ends properly."""
     try:

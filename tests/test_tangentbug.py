@@ -11,6 +11,7 @@ from rbfnav.sim import Simulation
 from rbfnav.tangentbug import TangentBug
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["paper-fig3", "paper-fig4", "paper-fig6", "depot"])
 def test_reaches_the_target_from_blocked_starts_without_touching(name):
     world = load_map(name)

@@ -11,12 +11,26 @@ from rbfnav.sim import obstacle_index
 from tests.helpers import beyond
 
 
-def brute_cast(px, py, psi, rho, shape, max_t=5.0, n=20001):
-    """First t where the disc at p + t u touches ``shape``, by dense sampling."""
+def brute_cast(px, py, psi, rho, shape, max_t=5.0, n=20001, every=40):
+    """First t where the disc at p + t u touches ``shape``, by dense sampling (``n`` samples).
+
+    The distance to ``shape`` changes by at most |dt| along the ray, so a coarse sample (one in
+    ``every``) farther than ``rho`` + half the coarse step rules out the dense samples around
+    it: only the windows of the other coarse samples are sampled densely, in order, which gives
+    the dense answer at a fraction of the distance computations.
+    """
     ts = np.linspace(0.0, max_t, n)
-    pts = shapely.points(px + ts * math.cos(psi), py + ts * math.sin(psi))
-    hit = np.flatnonzero(shapely.distance(shape, pts) <= rho)
-    return ts[hit[0]] if hit.size else math.inf
+    ux, uy = math.cos(psi), math.sin(psi)
+    coarse = np.arange(0, n, every)
+    d = shapely.distance(shape, shapely.points(px + ts[coarse] * ux, py + ts[coarse] * uy))
+    half = every // 2
+    for i in coarse[d <= rho + (half + 1) * (ts[1] - ts[0])]:
+        window = ts[max(0, i - half) : i + half + 1]
+        near = shapely.distance(shape, shapely.points(px + window * ux, py + window * uy))
+        hit = np.flatnonzero(near <= rho)
+        if hit.size:
+            return window[hit[0]]
+    return math.inf
 
 
 def test_cast_disc_matches_sampling(wall_world):

@@ -117,6 +117,7 @@ def test_a_spec_can_name_criterion_v2(tmp_path):
         load_ablation(write_spec(tmp_path, SPEC.replace("criterion: {", "criterion: {name: v9, ")))
 
 
+@pytest.mark.slow
 def test_the_ablation_of_the_docs_builds_the_preset_it_measures():
     """docs/beyond/ablation.yaml spells the fast preset out idea by idea: it must stay the preset."""
     from pathlib import Path

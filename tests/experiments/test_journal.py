@@ -53,6 +53,7 @@ def _lines(path):
     return len(path.read_text().splitlines()) if path.exists() else 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "kill-9"])
 def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how):
     spec = tmp_path / "spec.yaml"
@@ -89,6 +90,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
     assert len(finished) == JOBS
 
 
+@pytest.mark.slow
 def test_ablate_resumes_too(tmp_path):
     spec = tmp_path / "ab.yaml"
     spec.write_text(

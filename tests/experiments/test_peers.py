@@ -69,6 +69,7 @@ def assert_well_formed(run: peers.PeerRun, every: int, settings=TINY):
     assert run.decision_seconds > 0
 
 
+@pytest.mark.slow
 def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
     c = peers.SB3Peer(
         "ppo", "PPO", "rbfnav/Navigation-v0", 600, {"n_steps": 128, "batch_size": 32, "n_epochs": 1}
@@ -83,11 +84,13 @@ def test_ppo_tiny_run_is_well_formed_and_repeats_exactly(fig3):
 @pytest.mark.parametrize(
     ("algo", "env_id"), [("DQN", "rbfnav/NavigationDiscrete-v0"), ("SAC", "rbfnav/Navigation-v0")]
 )
+@pytest.mark.slow
 def test_dqn_and_sac_tiny_runs(fig3, algo, env_id):
     run = peers.SB3Peer(algo.lower(), algo, env_id, 300, {"learning_starts": 50}).run(fig3, 1, TINY)
     assert_well_formed(run, 256)
 
 
+@pytest.mark.slow
 def test_sac_ring_tiny_run_sees_the_ring_and_is_named_in_the_contenders(fig3):
     ring = peers.ring_view()
     zoo = {**peers.ZOO_SAC_MOUNTAINCAR, "buffer_size": 2_000}  # its policy_kwargs shared
@@ -369,6 +372,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
         assert not out.exists()
 
 
+@pytest.mark.slow
 def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
     crit = Criterion(eval_every=2, eval_starts=6)
     settings = peers.PeerSettings(criterion=crit, progress_bar=False, checkpoints=(1, 3))

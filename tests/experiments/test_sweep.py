@@ -61,6 +61,7 @@ def _untimed(rows):
     return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]
 
 
+@pytest.mark.slow
 def test_local_sweep_writes_results_and_summary(tmp_path):
     spec = write_spec(tmp_path)
     sweep(spec, tmp_path / "a", n_jobs=2, progress_bar=False)
@@ -86,6 +87,7 @@ def test_run_jobs_keeps_the_jobs_order():
         run_jobs(_square, [1], backend="dask", progress_bar=False)
 
 
+@pytest.mark.slow
 def test_ray_backend_gives_the_same_results(tmp_path):
     spec = write_spec(tmp_path)
     sweep(spec, tmp_path / "local", n_jobs=2, progress_bar=False)
@@ -95,6 +97,7 @@ def test_ray_backend_gives_the_same_results(tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_sigterm_stops_a_local_sweep_and_its_workers(tmp_path):
     """A killed sweep exits like Ctrl-C (130) and leaves no worker processes behind."""
     import os

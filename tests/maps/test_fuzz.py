@@ -1,6 +1,7 @@
 """Fuzzed map files: whatever the input, a map loads as a valid world or raises MapError."""
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -62,6 +63,7 @@ def _load_or_map_error(path):
     return world
 
 
+@pytest.mark.slow
 @FUZZ
 @given(doc=documents)
 def test_random_yaml_structures(tmp_path, doc):
@@ -97,6 +99,7 @@ ros_values = st.one_of(
 )
 
 
+@pytest.mark.slow
 @FUZZ
 @given(header=st.dictionaries(st.sampled_from(ROS_KEYS), ros_values, min_size=1, max_size=10))
 def test_random_ros_headers(tmp_path, header):
