@@ -498,3 +498,17 @@ def test_train_then_evaluate_with_greedy_planning(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "greedy_planning='dyna' needs the robot's obstacle memory" in err
     assert err.count("\n") == 1
+
+
+@pytest.mark.parametrize("form", ["spaced", "equals"])
+def test_negative_target_coordinates(tmp_path, form, capsys):
+    """ROS maps have their origin near the centre: a target with negative coordinates works in
+    both spellings."""
+    from tests.maps.test_ros import make_map
+
+    path = make_map(tmp_path, extra="")
+    flag = ["--target", "-0.5,-0.25"] if form == "spaced" else ["--target=-0.5,-0.25"]
+    out = tmp_path / "run"
+    args = ["train", str(path), *flag, "--out", str(out), "--episodes", "1", "--quiet"]
+    assert main([*args, "--max-steps", "300"]) == 0
+    assert load_model(out / "model.npz").world.target == (-0.5, -0.25)

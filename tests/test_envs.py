@@ -96,3 +96,16 @@ def test_the_ring_observation_reads_the_learners_ring():
     assert plain.reset(seed=0, options={"start": [4.0, 5.0]})[0].shape == (4,)
     with pytest.raises(ValueError, match="observation must be one of"):
         gym.make("rbfnav/Navigation-v0", map="paper-fig3", observation="lidar")
+
+
+def test_a_ros_map_takes_its_target_from_the_keyword(tmp_path):
+    from rbfnav import MapError
+    from tests.maps.test_ros import make_map
+
+    path = make_map(tmp_path, extra="")  # a map_server file without rbfnav's target key
+    with pytest.raises(MapError, match=r"gym.make\(\.\.\., target=\(x, y\)\)"):
+        gym.make("rbfnav/Navigation-v0", map=str(path))
+    env = gym.make("rbfnav/Navigation-v0", map=str(path), target=(2.0, 1.0))
+    assert env.unwrapped.world.target == (2.0, 1.0)
+    with pytest.raises(ValueError, match="target= must be two numbers"):
+        gym.make("rbfnav/Navigation-v0", map=str(path), target="2,1")

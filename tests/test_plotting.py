@@ -78,3 +78,62 @@ def test_the_layout_check_sees_a_cut_title():
     fig.suptitle("x" * 400)
     assert _texts_outside(fig)
     assert np.isfinite(fig.get_figwidth())
+
+
+def test_a_long_title_stays_above_the_panel_titles(model):
+    ev = evaluate(model.world, model.prbf, model.config, 2, seed=0)
+    fig = model_figure(model, ev.paths, [r.success for r in ev.rollouts], "a long title " * 30)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    bottom_of_title = fig._suptitle.get_window_extent(renderer).y0
+    assert all(ax.title.get_window_extent(renderer).y1 < bottom_of_title for ax in fig.axes)
+
+
+def test_a_ros_map_is_drawn_cropped_to_its_free_space():
+    world = load_map("tb3-world")  # a 19 m image around a 6 m arena
+    x0, y0, x1, y1 = world.view_bounds()
+    wx0, wy0, wx1, wy1 = world.bounds
+    assert (x1 - x0) * (y1 - y0) < 0.2 * (wx1 - wx0) * (wy1 - wy0)
+    free = ~world.grid.occupied
+    j, i = np.nonzero(free)
+    h, (ox, oy) = world.grid.resolution, world.grid.origin
+    assert x0 <= ox + i.min() * h and ox + (i.max() + 1) * h <= x1
+    assert y0 <= oy + j.min() * h and oy + (j.max() + 1) * h <= y1
+    fig = map_figure(world)
+    assert fig.axes[0].get_xlim() == pytest.approx((x0, x1))
+    assert load_map("paper-fig3").view_bounds() == load_map("paper-fig3").bounds
+
+
+def _vertical_lines(frame: np.ndarray) -> set[int]:
+    """Columns that are dark over most of the frame's height: the axes' spines and colour bar."""
+    dark = frame.mean(axis=2) < 60
+    return set(np.flatnonzero(dark.mean(axis=0) > 0.5).tolist())
+
+
+def test_the_animation_keeps_its_layout_and_has_a_colour_bar(tmp_path):
+    import io
+
+    from PIL import Image
+
+    from rbfnav.experiments.replay import replay_training
+    from rbfnav.plotting import learning_animation
+
+    world = load_map("tb3-world")
+    config = Config(max_steps=400)
+    learner = TDLearner(world, config, seed=0)
+    learner.learn(3)
+    m = Model(world, config, learner.prbf, {"episodes": 3, "seed": 0})
+    frames, X, Y = replay_training(m, grid=40)
+    gif = Image.open(io.BytesIO(learning_animation(frames, X, Y, world)))
+    shots = []
+    for k in range(gif.n_frames):
+        gif.seek(k)
+        shots.append(np.asarray(gif.convert("RGB")))
+    lines = [_vertical_lines(s) for s in shots]
+    assert len(lines[0]) >= 4 and all(x == lines[0] for x in lines)
+    width = shots[0].shape[1]
+    bars = [s[:, int(0.92 * width) : int(0.935 * width)].astype(float) for s in shots]
+    # the same bar in every frame (up to each frame's GIF palette)
+    assert all(np.abs(b - bars[0]).mean() < 4 for b in bars)
+    bar = bars[0].astype(np.uint8)
+    assert len(np.unique(bar.reshape(-1, 3), axis=0)) > 20  # a colour ramp, not background

@@ -160,7 +160,13 @@ def build_parser() -> argparse.ArgumentParser:
         "docs/beyond.md); --config and flags override it",
     )
     t.add_argument("--config", type=Path, help="a YAML file of parameters; flags override it")
-    t.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
+    t.add_argument(
+        "--target",
+        type=_pair,
+        metavar="X,Y",
+        help="target point (overrides the map's); negative coordinates as --target -6,-3.5 or "
+        "--target=-6,-3.5",
+    )
     t.add_argument("--quiet", action="store_true", help="no progress bar or summary")
     t.add_argument(
         "--force",
@@ -820,8 +826,31 @@ COMMANDS = {
 }
 
 
+#: Flags whose value is a pair ``A,B`` of numbers, which may be negative.
+_PAIR_FLAGS = ("--target", "--gradual")
+
+
+def _attach_negative_pairs(argv: list[str]) -> list[str]:
+    """``--target -6,-3.5`` as ``--target=-6,-3.5``: argparse takes a value that starts with
+    ``-`` (and is not a plain negative number) for a flag, and ROS maps, whose origin is often
+    at their centre, have negative coordinates everywhere."""
+    out: list[str] = []
+    k = 0
+    while k < len(argv):
+        a = argv[k]
+        nxt = argv[k + 1] if k + 1 < len(argv) else None
+        if a in _PAIR_FLAGS and nxt is not None and nxt[:1] == "-" and nxt[1:2] in "0123456789.":
+            out.append(f"{a}={nxt}")
+            k += 2
+            continue
+        out.append(a)
+        k += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rbfnav`` command."""
+    argv = _attach_negative_pairs(list(sys.argv[1:] if argv is None else argv))
     args = build_parser().parse_args(argv)
     import matplotlib
 

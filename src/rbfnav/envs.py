@@ -20,6 +20,17 @@ from .starts import FreeSpace
 from .world import World
 
 
+def _point(value: Any) -> tuple[float, float]:
+    """``target=`` as two finite numbers, or a ValueError naming the keyword."""
+    try:
+        x, y = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"target= must be two numbers (x, y), got {value!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"target= must be finite, got {value!r}")
+    return x, y
+
+
 def observed_position(world: World, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The robot's (x, y) from observations (one of shape (4,) or a batch (n, 4)): the inverse of
     the environment's position scaling."""
@@ -73,8 +84,10 @@ class NavigationEnv(gym.Env):
 
     ## Arguments
     ``gymnasium.make(id, map="paper-fig3", render_mode=None, n_headings=8,
-    observation="position", **config)``
-    where ``config`` are fields of :class:`rbfnav.Config` (``bypass="random"``,
+    observation="position", target=None, **config)``
+    where ``map`` is a built-in name, a map file or a :class:`rbfnav.World`,
+    ``target=(x, y)`` overrides a map file's target (ROS maps usually have
+    none), and ``config`` are fields of :class:`rbfnav.Config` (``bypass="random"``,
     ``speed=...``). ``reset(options={"start": [x, y]})`` sets the start;
     ``options={"start_radius": R}`` draws it in a disc of radius R around the
     target (gradual learning). The stuck check of section 4.1 belongs to the
@@ -90,9 +103,17 @@ class NavigationEnv(gym.Env):
         discrete: bool = False,
         n_headings: int = 8,
         observation: str = "position",
+        target: tuple[float, float] | None = None,
         **config: Any,
     ):
-        self.world = map if isinstance(map, World) else load_map(map)
+        if isinstance(map, World):
+            if target is not None:
+                raise ValueError(
+                    "target= is for a map given by name or path: pass World(target=...)"
+                )
+            self.world = map
+        else:
+            self.world = load_map(map, target=None if target is None else _point(target))
         self.config = from_mapping({**config, "stuck_check": 0}, Config(), source="environment")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")

@@ -72,8 +72,9 @@ def draw_world(ax, world: World, *, target: bool = True) -> None:
             )
         )
         ax.plot(*world.target, marker="+", color="white", zorder=5)
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
+    vx0, vy0, vx1, vy1 = world.view_bounds()
+    ax.set_xlim(vx0, vx1)
+    ax.set_ylim(vy0, vy1)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -110,28 +111,32 @@ def path_legend(ax, successes) -> None:
     ax.legend(
         handles=handles,
         loc="upper center",
-        bbox_to_anchor=(0.5, -0.12),
+        bbox_to_anchor=(0.5, -0.16),
         ncol=2,
         fontsize=8,
         frameon=False,
     )
 
 
-def suptitle(fig: Figure, text: str) -> None:
-    """A figure title wrapped to the figure's width, so that it is never cut at the edges."""
+def suptitle(fig: Figure, text: str) -> int:
+    """A figure title wrapped to the figure's width, so that it is never cut at the edges; the
+    number of lines it takes."""
     import textwrap
 
     width = max(20, int(fig.get_figwidth() * 9))  # about 9 characters per inch at 12 pt
-    fig.suptitle(textwrap.fill(text, width))
+    wrapped = textwrap.fill(text, width)
+    fig.suptitle(wrapped)
+    return wrapped.count("\n") + 1
 
 
 def _mesh(world: World, n: int) -> tuple[np.ndarray, np.ndarray]:
-    xmin, ymin, xmax, ymax = world.bounds
+    xmin, ymin, xmax, ymax = world.view_bounds()
     return np.meshgrid(np.linspace(xmin, xmax, n), np.linspace(ymin, ymax, n))
 
 
 def value_grid(model: Model, n: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """V(x) on an n x n grid over the world: X, Y and V (NaN inside obstacles)."""
+    """V(x) on an n x n grid over the part of the world worth drawing
+    (:meth:`~rbfnav.World.view_bounds`): X, Y and V (NaN inside obstacles)."""
     X, Y = _mesh(model.world, n)
     V = model.prbf(X, Y)
     V = np.where(model.world.occupied(X, Y) & _interior(X, Y, model.world), np.nan, V)
@@ -146,10 +151,8 @@ def _interior(X, Y, world: World) -> np.ndarray:
 def draw_value(ax, model: Model, n: int = 200):
     """V(x) as a heat map under the obstacles; returns the image for a colour bar."""
     _, _, V = value_grid(model, n)
-    xmin, ymin, xmax, ymax = model.world.bounds
-    # V spans orders of magnitude (gamma per learning step): a log scale shows its shape
-    low = np.nanmin(V)
-    norm = matplotlib.colors.LogNorm(vmin=max(low, np.nanmax(V) * 1e-6)) if low > 0 else None
+    xmin, ymin, xmax, ymax = model.world.view_bounds()
+    norm = _value_norm(V)
     im = ax.imshow(
         V, origin="lower", extent=(xmin, xmax, ymin, ymax), cmap="viridis", norm=norm, zorder=1
     )
@@ -157,9 +160,23 @@ def draw_value(ax, model: Model, n: int = 200):
     return im
 
 
+def _value_norm(V: np.ndarray):
+    """A log colour scale from 1e-6 of V's maximum (V spans orders of magnitude, gamma per
+    learning step, and a log scale shows its shape); values below it, zeros included, take the
+    lowest colour. Linear when V has no positive value."""
+    top = np.nanmax(V)
+    if not top > 0:
+        return None
+    low = np.nanmin(np.where(V > 0, V, np.inf))
+    return matplotlib.colors.LogNorm(vmin=max(low, top * 1e-6), vmax=top, clip=True)
+
+
 def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
-    """The map with trajectories, V(x) as a heat map, and V(x) as a 3-D surface (the paper's Fig. 4b)."""
-    fig = plt.figure(figsize=(16, 5.2))
+    """The map with trajectories, V(x) as a heat map (log scale), and V(x) as a 3-D surface (the
+    paper's Fig. 4b). Every panel shows :meth:`~rbfnav.World.view_bounds`: on a ROS map, its
+    free space and a margin, not the unknown space around it; and there the surface is of
+    log10 V, since V over tens of metres is a plane with one spike on a linear scale."""
+    fig = plt.figure(figsize=(16, 5.6))
     ax1 = fig.add_subplot(1, 3, 1)
     draw_world(ax1, model.world)
     draw_paths(ax1, paths, successes)
@@ -171,10 +188,15 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     ax2.set_title("learned V(x)")
     ax3 = fig.add_subplot(1, 3, 3, projection="3d")
     X, Y = _mesh(model.world, 120)
+    Z, zlabel = model.prbf(X, Y), "V(x)"
+    if model.world.grid is not None and np.nanmax(Z) > 0:
+        # a real map is tens of metres across and V falls by gamma per learning step: on a
+        # linear scale it is a plane with one spike, on a log scale it shows its slopes
+        Z, zlabel = np.log10(np.clip(Z, np.nanmax(Z) * 1e-6, None)), "log10 V(x)"
     ax3.plot_surface(
         X,
         Y,
-        model.prbf(X, Y),
+        Z,
         cmap="viridis",
         linewidth=0,
         antialiased=True,
@@ -183,13 +205,19 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     )
     ax3.set_xlabel("x [m]")
     ax3.set_ylabel("y [m]")
-    ax3.set_zlabel("V(x)")
+    ax3.set_zlabel(zlabel)
     ax3.view_init(elev=40, azim=-120)
-    ax3.set_title("V(x) surface")
-    if title:
-        suptitle(fig, title)
-    fig.tight_layout()
+    ax3.set_title(f"{zlabel} surface")
+    _title(fig, title)
     return fig
+
+
+def _title(fig: Figure, title: str) -> None:
+    """Lay the figure out under its (wrapped) title, which then never overlaps a panel's, and
+    over the legend under the first panel (which tight_layout leaves out)."""
+    lines = suptitle(fig, title) if title else 0
+    height = fig.get_figheight()
+    fig.tight_layout(rect=(0, 0.35 / height, 1, 1 - (0.3 * lines + 0.1 * bool(lines)) / height))
 
 
 def map_figure(world: World, title: str | None = None) -> Figure:
@@ -223,7 +251,7 @@ def save_figure(fig: Figure, path: str | Path, dpi: int = 110) -> None:
     """Write ``fig`` atomically in the format of ``path``'s extension, then close it."""
     kind = figure_format(path)
     buf = io.BytesIO()
-    fig.savefig(buf, format=kind, dpi=dpi)
+    fig.savefig(buf, format=kind, dpi=dpi, bbox_inches="tight")  # legends under the axes too
     plt.close(fig)
     atomic_write(path, lambda f: f.write(buf.getvalue()))
 
@@ -359,36 +387,45 @@ def learning_curves(curves: dict, criterion) -> Figure:
 def learning_animation(
     frames, X, Y, world: World, fps: int = 6, progress_bar: bool = False
 ) -> bytes:
-    """An animated GIF of the robot learning: each frame an episode's path and V(x) after it."""
+    """An animated GIF of the robot learning: each frame an episode's path and V(x) after it.
+
+    Every frame has the same layout (axes placed once, not laid out per frame, so that nothing
+    moves), one colour bar for V on a scale fixed over the whole replay, and the map's name.
+    """
     from PIL import Image
     from tqdm.auto import tqdm
 
-    top = max(float(np.nanmax(f.value)) for f in frames)
-    low = max(min(float(np.nanmin(f.value)) for f in frames), top * 1e-6)
-    norm = matplotlib.colors.LogNorm(vmin=low, vmax=top) if low > 0 else None
-    xmin, ymin, xmax, ymax = world.bounds
+    values = np.stack([f.value for f in frames])
+    norm = _value_norm(values) or matplotlib.colors.Normalize(
+        vmin=np.nanmin(values), vmax=np.nanmax(values)
+    )
+    extent = (X.min(), X.max(), Y.min(), Y.max())
+    fig = plt.figure(figsize=(10.4, 4.8), dpi=80)
+    left = fig.add_axes((0.06, 0.1, 0.38, 0.78))
+    right = fig.add_axes((0.52, 0.1, 0.38, 0.78))
+    bar = fig.add_axes((0.92, 0.15, 0.015, 0.68))
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=bar, label="V(x)")
+    fig.suptitle(world.name or "map", fontsize=11)
     images = []
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), dpi=80)
     for f in tqdm(frames, desc="drawing", unit="frame", disable=not progress_bar):
-        for ax in axes:
+        for ax in (left, right):
             ax.clear()
-        draw_world(axes[0], world)
-        draw_paths(axes[0], [f.path], [f.record.success], linewidth=0.7)
+        draw_world(left, world)
+        draw_paths(left, [f.path], [f.record.success], linewidth=0.7)
         status = "reached the target" if f.record.success else "step cap"
-        axes[0].set_title(
+        left.set_title(
             f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}", fontsize=10
         )
-        axes[1].imshow(
-            np.clip(f.value, low, None),
+        right.imshow(
+            f.value,
             origin="lower",
-            extent=(xmin, xmax, ymin, ymax),
+            extent=extent,
             cmap="viridis",
             norm=norm,
             zorder=1,
         )
-        draw_world(axes[1], world)
-        axes[1].set_title("V(x) after the episode", fontsize=10)
-        fig.tight_layout()
+        draw_world(right, world)
+        right.set_title("V(x) after the episode", fontsize=10)
         fig.canvas.draw()
         rgba = np.asarray(fig.canvas.buffer_rgba())
         images.append(Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE))

@@ -266,6 +266,26 @@ class World:
         d[self.occupied(x, y)] = 0.0
         return d
 
+    def view_bounds(self, margin: float = 0.5) -> tuple[float, float, float, float]:
+        """The part of the world worth drawing: for a map with an occupancy grid, the box of its
+        free cells grown by ``margin`` metres (a ROS map's image is often mostly unknown space
+        around the building); otherwise the whole world."""
+        if self.grid is None:
+            return self.bounds
+        g = self.grid
+        rows = np.flatnonzero((~g.occupied).any(axis=1))
+        cols = np.flatnonzero((~g.occupied).any(axis=0))
+        if rows.size == 0:
+            return self.bounds
+        xmin, ymin, xmax, ymax = self.bounds
+        h = g.resolution
+        return (
+            max(xmin, g.origin[0] + cols[0] * h - margin),
+            max(ymin, g.origin[1] + rows[0] * h - margin),
+            min(xmax, g.origin[0] + (cols[-1] + 1) * h + margin),
+            min(ymax, g.origin[1] + (rows[-1] + 1) * h + margin),
+        )
+
     # --- rasters --------------------------------------------------------------
     def raster_resolution(self) -> float:
         """The fine raster's cell size: 2 cm, or a divisor of the grid's cell for ROS maps."""

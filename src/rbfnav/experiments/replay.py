@@ -35,7 +35,7 @@ def replay_training(
     if not isinstance(seed, int) or not isinstance(episodes, int):
         raise ModelError("the model does not record the seed and episodes it was trained with")
     learner = TDLearner(model.world, model.config, seed=seed)
-    xmin, ymin, xmax, ymax = model.world.bounds
+    xmin, ymin, xmax, ymax = model.world.view_bounds()
     X, Y = np.meshgrid(np.linspace(xmin, xmax, grid), np.linspace(ymin, ymax, grid))
     frames: list[Frame] = []
 
@@ -44,9 +44,11 @@ def replay_training(
             frames.append(Frame(record, path[:: max(1, len(path) // 2000)], learner.prbf(X, Y)))
 
     learner.learn(episodes, callback=keep, progress_bar=progress_bar)
-    if not np.array_equal(learner.prbf.weights, model.prbf.weights):
+    # within rounding, not bit for bit: a model trained on another machine differs in the last
+    # bits (docs/reliability.md), a tampered or foreign one by far more
+    if not np.allclose(learner.prbf.weights, model.prbf.weights, rtol=1e-9, atol=1e-12):
         raise ModelError(
             "replaying the training did not reproduce the model's weights "
-            "(trained by another version of rbfnav, or on another machine?)"
+            "(trained by another version of rbfnav?)"
         )
     return frames, X, Y

@@ -120,7 +120,8 @@ def load_ros(
     if target is None:
         if "target" not in data:
             raise MapError(
-                "no target: add 'target: [x, y]' to the map file or pass --target X,Y",
+                "no target: add 'target: [x, y]' to the map file, or give one (rbfnav's "
+                "--target X,Y, load_map(..., target=(x, y)), gym.make(..., target=(x, y)))",
                 source=src,
                 field="target",
             )
