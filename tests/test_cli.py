@@ -512,3 +512,16 @@ def test_negative_target_coordinates(tmp_path, form, capsys):
     args = ["train", str(path), *flag, "--out", str(out), "--episodes", "1", "--quiet"]
     assert main([*args, "--max-steps", "300"]) == 0
     assert load_model(out / "model.npz").world.target == (-0.5, -0.25)
+
+
+def test_evaluate_and_plot_take_a_run_folder(tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["train", "paper-fig3", "--preset", "fast-online", "--episodes", "1", "--quiet"]
+    assert main([*args, "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", str(out), "--starts", "3"]) == 0
+    captured = capsys.readouterr()
+    assert "the rollouts plan as they go" in captured.out and "success rate" in captured.out
+    assert main(["plot", str(out), "--out", str(tmp_path / "f.png"), "--starts", "2"]) == 0
+    code, err = in_process(["evaluate", tmp_path], capsys)
+    assert code == 2 and "without a model.npz or checkpoint.npz" in err

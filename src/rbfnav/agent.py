@@ -16,13 +16,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from .config import Config, from_mapping
 from .envs import observed_position
 from .errors import ConfigError
 from .learner import Episode, TDLearner
 from .maps import load_map
+from .progress import bar as progress_bar_of
 from .training import load_checkpoint, save_checkpoint
 from .world import World
 
@@ -93,7 +93,7 @@ class PRBFAgent:
             self.num_timesteps = 0
         else:
             total_timesteps += self.num_timesteps
-        bar = tqdm(
+        bar = progress_bar_of(
             total=total_timesteps,
             initial=min(self.num_timesteps, total_timesteps),
             desc="training",

@@ -123,7 +123,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     sub.add_parser("maps", help="list the built-in maps, one per line")
 
-    t = sub.add_parser("train", help="train the PRBF learner on a map")
+    t = sub.add_parser(
+        "train",
+        help="train the PRBF learner on a map",
+        description="Train the PRBF learner on a map; write DIR/model.npz, episodes.csv and "
+        "checkpoint.npz.\n\n"
+        "On your own map, start with --preset fast-online: it met criterion v2 within 3\n"
+        "episodes on every real and freshly generated map we tried, as its evaluations sense\n"
+        "and plan as they go. Take --preset fast when the policy must be judged frozen (V\n"
+        "alone, as the paper reads it), and no preset for the paper's learner.",
+        epilog="examples:\n"
+        "  rbfnav train mymap.yaml --target -6,-3.5 --preset fast-online --episodes 3 --out runs/m\n"
+        "  rbfnav evaluate runs/m --starts 20\n"
+        "  rbfnav train paper-fig5 --bypass random --episodes 60 --out runs/fig5   # the paper\n",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     t.add_argument(
         "map", nargs="?", help="a built-in map name or a map file (our YAML or a ROS map YAML)"
     )
@@ -176,7 +190,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_config_flags(t)
 
     e = sub.add_parser("evaluate", help="greedy rollouts of a trained model, learning off")
-    e.add_argument("model", type=Path, help="a model.npz written by train")
+    e.add_argument(
+        "model", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
+    )
     e.add_argument("--starts", type=int, default=100, help="number of seeded starts (default: 100)")
     e.add_argument("--seed", type=int, default=0, help="seed of the starts (default: 0)")
     e.add_argument("--json", action="store_true", help="print one JSON object on one line")
@@ -200,7 +216,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_force_flag(e, "FILE.json")
 
     pl = sub.add_parser("plot", help="map, trajectories and the learned V(x) of a model")
-    pl.add_argument("model", type=Path, help="a model.npz written by train")
+    pl.add_argument(
+        "model", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
+    )
     pl.add_argument(
         "--out",
         required=True,
@@ -501,7 +519,7 @@ def cmd_train(args) -> int:
     try:
         learner.learn(
             planned - first,
-            progress_bar=not args.quiet and sys.stderr.isatty(),
+            progress_bar=not args.quiet,
             callback=after_episode,
         )
     finally:
@@ -537,6 +555,16 @@ def cmd_train(args) -> int:
     return 0
 
 
+def _model_file(path: Path) -> Path:
+    """A model file, or a train output folder's: its model.npz, else its checkpoint.npz."""
+    if not path.is_dir():
+        return path
+    for name in ("model.npz", "checkpoint.npz"):
+        if (path / name).is_file():
+            return path / name
+    raise ConfigError("is a folder without a model.npz or checkpoint.npz", source=str(path))
+
+
 def cmd_evaluate(args) -> int:
     from .evaluation import evaluate
     from .io import atomic_write
@@ -545,14 +573,14 @@ def cmd_evaluate(args) -> int:
     _positive(args.starts, "--starts")
     if args.trajectories is not None:
         _fresh_file(args.trajectories, "--trajectories", args.force)
-    model = load_model(args.model)
+    model = load_model(_model_file(args.model))
     ev = evaluate(
         model.world,
         model.prbf,
         model.config,
         args.starts,
         args.seed,
-        progress_bar=not args.json and sys.stderr.isatty(),
+        progress_bar=not args.json,
         start_set=args.start_set,
         optimum=args.optimum,
         memory=model.memory,
@@ -572,6 +600,12 @@ def cmd_evaluate(args) -> int:
             f"map {model.world.name}, {s['n_starts']} {args.start_set} starts (seed {args.seed}), "
             f"path ratio against the {args.optimum}'s geodesic"
         )
+        if model.config.greedy_planning == "dyna":
+            print(
+                f"  the rollouts plan as they go (greedy_planning: dyna, every "
+                f"{model.config.dyna_every} learning steps): the robot senses and replans within "
+                "each, as a replanner is judged"
+            )
         print(f"  success rate       {fmt(s['success_rate'])}")
         print(f"  path ratio median  {fmt(s['path_ratio_median'])} (successful rollouts)")
         print(f"  path ratio mean    {fmt(s['path_ratio_mean'])} (successful rollouts)")
@@ -596,7 +630,7 @@ def cmd_plot(args) -> int:
     _positive(args.starts, "--starts")
     _fresh_file(args.out, "--out", args.force)
     figure_format(args.out)
-    model = load_model(args.model)
+    model = load_model(_model_file(args.model))
     ev = evaluate(
         model.world, model.prbf, model.config, args.starts, args.seed, memory=model.memory
     )
@@ -670,7 +704,7 @@ def cmd_reproduce(args) -> int:
         backend=args.backend,
         address=args.address,
         criterion=crit,
-        progress_bar=sys.stderr.isatty(),
+        progress_bar=True,
         command=command,
     )
     for e in summary["experiments"]:
@@ -704,7 +738,7 @@ def cmd_sweep(args) -> int:
             backend=args.backend,
             n_jobs=args.jobs,
             address=args.address,
-            progress_bar=sys.stderr.isatty(),
+            progress_bar=True,
             command=command,
             resume=resume,
         )
@@ -734,7 +768,7 @@ def cmd_ablate(args) -> int:
             backend=args.backend,
             n_jobs=args.jobs,
             address=args.address,
-            progress_bar=sys.stderr.isatty(),
+            progress_bar=True,
             resume=resume,
         )
     except KeyboardInterrupt:
@@ -761,7 +795,7 @@ def cmd_animate(args) -> int:
         raise ConfigError(
             "an animation is written as a GIF: give a .gif file", source=str(args.out)
         )
-    model = load_model(args.run / "model.npz" if args.run.is_dir() else args.run)
+    model = load_model(_model_file(args.run))
     every = args.every
     episodes = model.meta.get("episodes")
     if every is None:
@@ -772,7 +806,7 @@ def cmd_animate(args) -> int:
                 f"{MAX_FRAMES} frames; --every N to choose)",
                 file=sys.stderr,
             )
-    bar = sys.stderr.isatty()
+    bar = True  # live on a terminal, a line every few seconds elsewhere (rbfnav.progress)
     frames, X, Y = replay_training(model, every=every, progress_bar=bar)
     gif = learning_animation(frames, X, Y, model.world, fps=args.fps, progress_bar=bar)
     atomic_write(args.out, lambda f: f.write(gif))

@@ -17,11 +17,11 @@ from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 import skfmm
-from tqdm.auto import tqdm
 
 from .config import Config
 from .errors import ConfigError
 from .prbf import PRBF
+from .progress import bar
 from .sim import Simulation, sweep
 from .starts import FreeSpace
 from .world import World
@@ -409,7 +409,7 @@ def _judged(
             max_slow is not None and over > max_slow[1]
         )
 
-    for k in tqdm(range(n), desc="evaluating", unit="start", disable=not progress_bar):
+    for k in bar(range(n), desc="evaluating", unit="start", disable=not progress_bar):
         g = geo(*starts[k])
         cap = cut_ratio * g if cut_ratio is not None and g > 0 else math.inf
         if not run_one(k, cap):

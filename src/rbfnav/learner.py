@@ -13,10 +13,10 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from .config import Config, validate
 from .prbf import PRBF
+from .progress import bar as progress
 from .sim import Simulation
 from .starts import FreeSpace, Novelty, sampler
 from .world import World
@@ -156,7 +156,7 @@ class TDLearner:
     ) -> list[Episode]:
         """Train for ``episodes`` more episodes; ``callback(record, path)`` returning False stops early."""
         records = []
-        bar = tqdm(range(episodes), desc="training", unit="ep", disable=not progress_bar)
+        bar = progress(range(episodes), desc="training", unit="ep", disable=not progress_bar)
         wins = 0
         for _ in bar:
             record, path = self.episode()

@@ -393,7 +393,8 @@ def learning_animation(
     moves), one colour bar for V on a scale fixed over the whole replay, and the map's name.
     """
     from PIL import Image
-    from tqdm.auto import tqdm
+
+    from .progress import bar
 
     values = np.stack([f.value for f in frames])
     norm = _value_norm(values) or matplotlib.colors.Normalize(
@@ -403,11 +404,11 @@ def learning_animation(
     fig = plt.figure(figsize=(10.4, 4.8), dpi=80)
     left = fig.add_axes((0.06, 0.1, 0.38, 0.78))
     right = fig.add_axes((0.52, 0.1, 0.38, 0.78))
-    bar = fig.add_axes((0.92, 0.15, 0.015, 0.68))
-    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=bar, label="V(x)")
+    cbar_ax = fig.add_axes((0.92, 0.15, 0.015, 0.68))
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=cbar_ax, label="V(x)")
     fig.suptitle(world.name or "map", fontsize=11)
     images = []
-    for f in tqdm(frames, desc="drawing", unit="frame", disable=not progress_bar):
+    for f in bar(frames, desc="drawing", unit="frame", disable=not progress_bar):
         for ax in (left, right):
             ax.clear()
         draw_world(left, world)

@@ -19,7 +19,7 @@ from typing import Any
 
 from tqdm.auto import tqdm
 
-from .. import interrupts
+from .. import interrupts, progress
 from ..errors import ConfigError
 
 BACKENDS = ("local", "ray")
@@ -54,7 +54,7 @@ def run_jobs(
         )
     if n_jobs is not None and n_jobs < 1:
         raise ConfigError(f"must be >= 1, got {n_jobs}", field="jobs")
-    bar = tqdm(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
+    bar = progress.bar(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
     try:
         if backend == "ray":
             with interrupts.once():

@@ -37,7 +37,6 @@ import importlib.util
 import json
 import math
 import re
-import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -47,7 +46,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 from tqdm.auto import tqdm
 
-from .. import replanner
+from .. import progress, replanner
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
 from ..evaluation import (
@@ -401,9 +400,8 @@ class EnvEvaluator:
 
 
 def _bar(settings: PeerSettings, **kwargs: Any) -> tqdm:
-    """A progress bar that writes rarely when stderr is not a terminal (a log file)."""
-    tty = sys.stderr.isatty()
-    return tqdm(disable=not settings.progress_bar, mininterval=0.5 if tty else 60.0, **kwargs)
+    """A progress bar: live on a terminal, a line every few seconds on a log file."""
+    return progress.bar(disable=not settings.progress_bar, **kwargs)
 
 
 @dataclass(frozen=True)

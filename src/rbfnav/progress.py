@@ -1,0 +1,64 @@
+"""Progress bars that suit where they are read: a live bar on a terminal, and on a log file or a
+pipe one plain line every few seconds.
+
+tqdm redraws its bar in place with carriage returns, which a log file keeps as one ever longer
+line, and shows nothing before the end when its updates are throttled for a file. :func:`bar`
+gives tqdm's bar on a terminal (and in a notebook), and elsewhere writes a line of the same text
+every :data:`LOG_INTERVAL` seconds, starting only once the work has lasted that long, so that a
+short command prints nothing extra.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any
+
+from tqdm import tqdm as _plain_tqdm
+from tqdm.auto import tqdm
+
+#: Seconds between two progress lines on a non-terminal.
+LOG_INTERVAL = 5.0
+
+
+class _Lines:
+    """A stream for tqdm that turns its redraws into whole lines, one per LOG_INTERVAL."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.start = time.monotonic()
+        self.last = ""
+
+    def write(self, text: str) -> None:
+        line = text.replace("\r", "").strip()
+        if line:
+            self.last = line
+        if line and time.monotonic() - self.start >= LOG_INTERVAL:
+            self.stream.write(line + "\n")
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+
+def _in_notebook() -> bool:
+    return tqdm is not _plain_tqdm and tqdm.__module__.startswith("tqdm.notebook")
+
+
+def bar(iterable: Any = None, *, disable: bool = False, **kwargs: Any) -> tqdm:
+    """``tqdm(iterable, **kwargs)`` on a terminal or in a notebook; a line every
+    :data:`LOG_INTERVAL` seconds on any other standard error (nothing for work shorter than
+    that); nothing at all with ``disable``."""
+    if disable:
+        return _plain_tqdm(iterable, disable=True, **kwargs)
+    stream = sys.stderr
+    if _in_notebook() or (hasattr(stream, "isatty") and stream.isatty()):
+        return tqdm(iterable, **kwargs)
+    return _plain_tqdm(
+        iterable,
+        file=_Lines(stream),
+        mininterval=LOG_INTERVAL,
+        ncols=110,
+        ascii=True,
+        dynamic_ncols=False,
+        **kwargs,
+    )
