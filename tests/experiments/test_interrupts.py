@@ -59,7 +59,7 @@ def _wait_for_workers(proc: subprocess.Popen, n: int = 2) -> None:
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() - t0 < 120, "the workers did not start"
         time.sleep(0.05)
-    time.sleep(1.0)  # the workers are inside their first job
+    time.sleep(0.5)  # the workers are inside their first job
 
 
 def _group_is_gone(pgid: int, within: float = 5.0) -> bool:

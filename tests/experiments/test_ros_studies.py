@@ -106,3 +106,15 @@ def test_a_map_file_edited_since_the_study_started_is_refused_on_resume(tmp_path
     path.write_text(path.read_text().replace("target: [19.5, 3.7]", "target: [19.5, 3.9]"))
     assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "1"]) == 2
     assert "another study" in capsys.readouterr().err
+
+
+def test_a_journal_holds_no_path_of_this_machine(tmp_path):
+    _ros_map_file(tmp_path / "maps")
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(
+        "maps: [maps/mine.yaml]\nseeds: 1\nepisodes: 1\nconfig: {max_steps: 300}\neval_starts: 2\n"
+    )
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--jobs", "1"]) == 0
+    text = (out / NAME).read_text()
+    assert str(tmp_path) not in text and '"sha256"' in text

@@ -102,7 +102,9 @@ class Journal:
         The result is kept as it reads back from JSON, so that a fresh and a resumed run
         assemble their tables from the same data.
         """
-        line = json.dumps({"job": self.jobs[k], "result": result})
+        # the job's identity only: where its map file lies (``_path``) stays off the disk, so
+        # that a journal holds no path of the machine that wrote it
+        line = json.dumps({"job": _identity(self.jobs[k]), "result": result})
         self._write_text(line)
         self.done[k] = json.loads(line)["result"]
 
