@@ -28,8 +28,15 @@ def test_target_initialisation_puts_the_maximum_at_the_target(empty_world):
 def test_a_scaled_target_initialisation_keeps_the_shape_and_the_target_at_r(empty_world):
     full = PRBF.for_world(empty_world, Config(), np.random.default_rng(0))
     low = PRBF.for_world(empty_world, Config(init_scale=1e-3), np.random.default_rng(0))
-    np.testing.assert_allclose(low.weights[:-1], 1e-3 * full.weights[:-1], rtol=1e-12)
-    assert low.weights[-1] == full.weights[-1] == 10.0
+    tx, ty = empty_world.target
+    inside = np.hypot(full.centers[:, 0] - tx, full.centers[:, 1] - ty) <= empty_world.target_radius
+    assert inside[:-1].any()  # a grid node in the disc (the target on the grid)
+    np.testing.assert_allclose(low.weights[~inside], 1e-3 * full.weights[~inside], rtol=1e-12)
+    assert np.all(low.weights[inside] == 10.0) and full.weights[-1] == 10.0
+    dip = PRBF.for_world(
+        empty_world, Config(init_scale=1e-3, disc_init="scaled"), np.random.default_rng(0)
+    )
+    np.testing.assert_allclose(dip.weights[:-1], 1e-3 * full.weights[:-1], rtol=1e-12)
     # the greedy direction is unchanged far from the target, V is small there, large at it
     assert np.argmax(low(np.array([1.0, 2.0, 3.0]), 2.0)) == 2
     assert low(1.0, 2.0) < 1e-3 * 10 and low(5.0, 2.0) > 1.0

@@ -54,6 +54,8 @@ class Config:
     """Initial weights: 'target' (a maximum at the target, falling as gamma per learning step of distance), 'constant' or 'random'."""
     init_scale: float = 1.0
     """init='target': factor on the grid neurons' weights, the target neuron held at r (1 = the obstacle-free world's values; 0.001 a pessimistic scale); init='constant': the weight value; init='random': upper bound of the uniform draw."""
+    disc_init: str = "reward"
+    """init='target': the grid neurons whose centres lie in the target disc start at r, like the target neuron, so that V's maximum is at the target ('reward'), or are scaled by init_scale like every other grid neuron ('scaled': with a small scale, a dip of V at the target that nothing inside the disc ever updates; the grid-dip reading)."""
 
     # --- TD learning (equation 6) -------------------------------------------
     reward: float = 10.0
@@ -64,6 +66,8 @@ class Config:
     """gamma: discount rate, in (0, 1]."""
     discount: str = "interval"
     """Eq. (6)'s gamma when a reflex or bypass made the last interval longer: 'interval' (one gamma per learning step, as before) or 'elapsed' (gamma^k for the k learning intervals of time that passed)."""
+    greedy_score: str = "value"
+    """The paper's greedy search (update='td' without the ring): a candidate point scores its V ('value', as section 3's step 1 reads) or the reward for a move into the target disc plus gamma V ('reward', section 2's greedy policy: 'an immediate reward and a discounted next state value')."""
     nearest_tie: str = "grid"
     """Eq. (6)'s neuron closest to x when the target neuron and a grid neuron are equally close (the target on a grid node): 'grid' (as before; the target neuron is then never updated) or 'target'."""
 

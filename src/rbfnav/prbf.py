@@ -140,7 +140,9 @@ def initial_weights(
     optimistic estimate, so that obstacles can only lower it. ``init_scale``
     scales the grid neurons' weights (the shape stays, the target neuron, the
     last, stays at r): with a small scale, V is pessimistic everywhere but at
-    the target, and learning raises it along the ways that reach it.
+    the target, and learning raises it along the ways that reach it. With
+    ``disc_init='reward'`` the grid neurons inside the target disc stay at r
+    too (docs/algorithm.md, "V's maximum at the target").
     """
     if config.init == "target":
         d = np.hypot(centers[:, 0] - world.target[0], centers[:, 1] - world.target[1])
@@ -149,6 +151,10 @@ def initial_weights(
         if config.init_scale != 1.0:
             weights = weights * config.init_scale
             weights[-1] = config.reward
+            if config.disc_init == "reward":
+                # the neurons in the target disc are never updated (an episode ends there): at
+                # init_scale * r they would hold V at the target below its surroundings for good
+                weights[d <= world.target_radius] = config.reward
         return weights
     if config.init == "constant":
         return np.full(len(centers), config.init_scale)

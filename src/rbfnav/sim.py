@@ -38,6 +38,7 @@ from .core.loop import (
     new_state,
     run_episode,
 )
+from .core.policy import SCORE_REWARD, SCORE_VALUE
 from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
 from .errors import MapError
 from .robot import step_cap
@@ -390,6 +391,7 @@ def _params(world: World, config: Config) -> Params:
         stall_window=c.stall_window,
         stall_block=int(c.stall_knowledge == "block"),
         greedy_planning=int(c.greedy_planning == "dyna"),
+        paper_score=SCORE_REWARD if c.greedy_score == "reward" else SCORE_VALUE,
     )
 
 

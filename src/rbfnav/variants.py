@@ -29,6 +29,8 @@ if TYPE_CHECKING:
 #: The values of each option that selects parts (the command line's choices).
 OPTIONS: dict[str, tuple[str, ...]] = {
     "init": ("target", "constant", "random"),
+    "disc_init": ("reward", "scaled"),
+    "greedy_score": ("value", "reward"),
     "bypass": ("off", "random", "fixed"),
     "candidate_filter": ("off", "ring"),
     "update": ("td", "lookahead"),

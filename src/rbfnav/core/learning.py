@@ -23,7 +23,7 @@ that passed since the last step (a reflex or a bypass makes an interval longer).
 from __future__ import annotations
 
 from . import inline, jit
-from .policy import SCORE_BACKUP, SCORE_VALUE, best_candidate
+from .policy import SCORE_BACKUP, best_candidate
 from .sensors import sense
 from .value import eq6, move_towards, nearest_neuron, value_into
 
@@ -80,7 +80,7 @@ def paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     if learn:
         td_previous(x, y, prev_k, reward, gamma_t, kit.weights, kit.net, kit.prm.eta, kit.scratch)
     a, _, _ = best_candidate(
-        x, y, psi, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE
+        x, y, psi, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, kit.prm.paper_score
     )
     return a, nearest_neuron(x, y, kit.net)
 

@@ -17,7 +17,7 @@ from .value import value_into
 TIE_TOLERANCE = 1e-12
 
 # What a candidate scores (see :func:`best_candidate`).
-SCORE_VALUE, SCORE_BACKUP = 0, 1
+SCORE_VALUE, SCORE_BACKUP, SCORE_REWARD = 0, 1, 2
 
 
 @jit
@@ -38,9 +38,10 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score):
     """The greedy search over the free candidates; returns (heading, score, found).
 
     Candidate k lies at heading psi + 2 pi k / K, one step length away.
-    ``SCORE_VALUE`` (the paper) scores it V(c); ``SCORE_BACKUP`` scores it r
-    when the move to it passes through the target disc and gamma V(c)
-    otherwise: the one-step Bellman backup. Candidates with ``free[k] == 0``
+    ``SCORE_VALUE`` (the paper's step 1) scores it V(c); ``SCORE_BACKUP`` scores
+    it r when the move to it passes through the target disc and gamma V(c)
+    otherwise: the one-step Bellman backup; ``SCORE_REWARD`` (section 2's greedy
+    policy) scores it gamma V(c), plus r when the move passes through the disc. Candidates with ``free[k] == 0``
     and those outside the world's outer rectangle are skipped. Candidates
     start at the current heading, and a later one wins only if it beats the
     best so far by more than ``TIE_TOLERANCE`` (relative), so ties keep the
@@ -61,6 +62,10 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score):
             continue
         if score == SCORE_VALUE:
             q = value_into(cx, cy, weights, net, scratch)
+        elif score == SCORE_REWARD:
+            q = prm.gamma * value_into(cx, cy, weights, net, scratch)
+            if _reaches_target(x, y, cx, cy, prm):
+                q += prm.reward
         elif _reaches_target(x, y, cx, cy, prm):
             q = prm.reward
         else:

@@ -58,6 +58,9 @@ class Params(NamedTuple):
     greedy_planning: int
     """1: greedy rollouts too record the ring's readings and run Dyna planning
     (``Config.greedy_planning``: 'dyna'); 0: they only read V."""
+    paper_score: int
+    """What a candidate of the paper's greedy search scores (core/policy.py): SCORE_VALUE, or
+    SCORE_REWARD (``Config.greedy_score``: 'reward')."""
 
 
 class Variant(NamedTuple):

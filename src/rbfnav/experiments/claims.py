@@ -8,7 +8,8 @@ holds (None when the runs it needs are missing), and the figures behind it.
 A claim's verdict over several readings is "reproduced" (it holds under
 every reading of the paper), "reproduced under readings ..." or "not
 reproduced under any reading"; the ``defaults`` reading, the library's own
-defaults, is reported but not counted, as it is not a reading of the paper.
+defaults, and ``grid-dip``, the paper reading before the correction of V at
+the target, are reported but not counted.
 """
 
 from __future__ import annotations
@@ -23,8 +24,9 @@ Experiments = dict[tuple[str, str], dict[str, Any]]
 Planners = dict[tuple[str, str], dict[str, Any]]
 """The map planners' full evaluations by (map, planner), as :meth:`Evaluation.summary` gives."""
 
-#: Readings reported but not counted in verdicts (not readings of the paper).
-NOT_A_READING = ("defaults",)
+#: Readings reported but not counted: the library's defaults, and the paper reading with the dip
+#: at the target that the correction removed (kept to make the published tables again).
+NOT_A_READING = ("defaults", "grid-dip")
 
 
 class Judgement(NamedTuple):

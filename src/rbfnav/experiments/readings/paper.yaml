@@ -8,6 +8,12 @@ config:
   # the obstacle-free world's values times 0.001, the target neuron held at r = 10.
   init: target
   init_scale: 0.001
+  # ... and that maximum is at the target itself: the grid neurons inside the target disc start at
+  # r, like the target neuron. Scaled by 0.001 like the others, they held V at the target below its
+  # surroundings for good, since an episode ends in the disc and nothing there is ever updated
+  # (docs/algorithm.md, "V's maximum at the target"; corrected after the claims had run on it, and
+  # kept as the grid-dip reading).
+  disc_init: reward
   # Width: equation (6) changes "the weight y_p of the RBF neuron ... instead of the exact V(x)
   # value", an approximation that holds where that neuron dominates V near its centre, i.e. a width
   # of half the spacing (the neuron's share of V at its centre is 0.62 here, 0.16 at sigma = spacing).
