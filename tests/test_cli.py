@@ -35,6 +35,7 @@ def test_maps_lists_the_builtins(capsys):
         "paper-fig4",
         "paper-fig5",
         "paper-fig6",
+        "paper-fig6-thick",
         "paper-fig6-traps",
         "tb3-world",
     ]

@@ -24,7 +24,7 @@ from .variants import OPTIONS
 
 #: The figures of ``rbfnav reproduce`` (reproduce.FIGURES; kept here so that parsing the command
 #: line does not import the experiments; a test holds the two equal).
-REPRODUCE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig6-traps")
+REPRODUCE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig6-thick", "fig6-traps")
 
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}

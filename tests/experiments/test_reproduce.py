@@ -60,6 +60,7 @@ def test_variants_cover_the_issue():
         "fig4": {"basic", "negative", "negative+stuck"},
         "fig5": {"basic", "bypass-random", "bypass-fixed"},
         "fig6": {"basic", "gradual"},
+        "fig6-thick": {"basic", "gradual"},
         "fig6-traps": {"basic", "gradual"},
     }
     assert {k: set(f.variants) for k, f in FIGURES.items()} == want

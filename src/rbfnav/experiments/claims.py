@@ -187,6 +187,13 @@ CLAIMS: tuple[Claim, ...] = (
         _gradual("fig6"),
     ),
     Claim(
+        "fig6-thick",
+        "the same, on paper-fig6 with walls 2 sigma thick, through which V cannot leak "
+        "(paper-fig6-thick)",
+        "as fig6",
+        _gradual("fig6-thick"),
+    ),
+    Claim(
         "fig6-traps",
         "the same, on the second complicated environment (paper-fig6-traps)",
         "as fig6",

@@ -86,7 +86,8 @@ class Figure:
 
 NEGATIVE = {"negative_reward": 1e-4}  # section 4.1: 0.0001, with r = 10 only at the end
 ROOMS = (0.0, 2.5, 6.5, 8.0)  # the bounded rooms of paper-fig4
-# section 4.3, judged on two complicated environments (paper-fig6 and paper-fig6-traps)
+# section 4.3, judged on three complicated environments (paper-fig6, its thick-walled twin and
+# paper-fig6-traps)
 GRADUAL = {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}}
 GRADUAL_CLAIM = (
     "gradual learning learns a complicated environment in about 500 episodes; "
@@ -131,6 +132,15 @@ FIGURES: dict[str, Figure] = {
     "fig6": Figure(
         "paper-fig6", GRADUAL, GRADUAL_CLAIM, GRADUAL_PAPER,
         Scene("gradual", "Fig. 6: after gradual learning", (
+            Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
+                  starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
+            Panel("heatmap", "V(x) after {episodes} episodes"),
+        ), (12, 5.6)),
+    ),
+    "fig6-thick": Figure(
+        "paper-fig6-thick", GRADUAL, "(paper-fig6 with walls 2 sigma thick) " + GRADUAL_CLAIM,
+        GRADUAL_PAPER,
+        Scene("gradual", "Fig. 6 with walls thicker than the RBF width: after gradual learning", (
             Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
                   starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
             Panel("heatmap", "V(x) after {episodes} episodes"),
@@ -636,5 +646,13 @@ def _expected_cost(item: tuple[str, dict]) -> float:
     kind, job = item
     if kind == "planners":
         return 0.5
-    heavy = {"fig6": 4.0, "fig6-traps": 4.0, "fig4": 3.0, "fig5": 2.0, "fig3": 1.0}[job["figure"]]
+    heavy = {
+        "fig6": 4.0,
+        "fig6-thick": 4.0,
+        "fig6-traps": 4.0,
+        "fig4": 3.0,
+        "fig5": 2.0,
+        "fig3": 1.0,
+    }
+    heavy = heavy[job["figure"]]
     return heavy * (0.5 if kind == "run" and job["variant"] == "gradual" else 1.0)
