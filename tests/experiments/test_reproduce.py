@@ -49,6 +49,10 @@ def test_reproduce_fig3_tiny(tmp_path):
         reached = [v for v in e["episodes_to_criterion"] if v is not None]
         assert e["reached_fraction"] == len(reached) / 2
     assert summary["experiments"] == exps
+    (claim,) = [c for c in on_disk["claims"] if c["claim"] == "fig3"]
+    (effect,) = claim["readings"]["paper"]["effects"]
+    assert effect["name"] == "speed-up of negative over basic" and len(effect["ci95"]) == 2
+    assert "How large the effect is" in (tmp_path / "summary.md").read_text()
     for name in ("summary.md", "fig3.png", "learning_curve.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert "| fig3 | basic |" in (tmp_path / "summary.md").read_text()

@@ -19,6 +19,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
+from .effects import effects_of
+
 Experiments = dict[tuple[str, str], dict[str, Any]]
 """One reading's experiments by (figure, variant)."""
 Planners = dict[tuple[str, str], dict[str, Any]]
@@ -234,7 +236,11 @@ def judge_claims(
         for reading in readings:
             exps = {(e["figure"], e["variant"]): e for e in experiments if e["reading"] == reading}
             j = claim.judge(exps, planners)
-            per[reading] = {"holds": j.holds, "evidence": j.evidence}
+            per[reading] = {
+                "holds": j.holds,
+                "evidence": j.evidence,
+                "effects": effects_of(claim.name, exps),
+            }
         if all(p["holds"] is None and p["evidence"].startswith("not run") for p in per.values()):
             continue
         out.append(

@@ -29,6 +29,7 @@ from ..prbf import PRBF
 from ..sim import Simulation
 from .backends import run_jobs
 from .claims import SAFE_RUNS, judge_claims
+from .effects import format_effect
 from .protocol import (
     CRITERIA,
     Criterion,
@@ -357,6 +358,7 @@ def summarise_runs(
                     "untrained": _untrained(rs),
                     "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
                     "final": _final_medians(rs),
+                    "final_success_rates": [(r.get("final") or {}).get("success_rate") for r in rs],
                 }
             )
     by_map = {(p["map"], name): ev for p in planners or [] for name, ev in p["planners"].items()}
@@ -534,6 +536,19 @@ def summary_markdown(summary: dict, command: str) -> str:
             holds = {True: "yes", False: "no", None: "n/a"}[j["holds"]]
             lines.append(f"| {reading} | {holds} | {j['evidence']} |")
         lines.append("")
+        effects = [(r, e) for r, j in claim["readings"].items() for e in j.get("effects", [])]
+        if effects:
+            lines += [
+                "How large the effect is (95% bootstrap interval over seeds):",
+                "",
+                "| reading | effect | here [95% CI] | the paper |",
+                "|---|---|---|---|",
+            ]
+            lines += [
+                f"| {r} | {e['name']} | {format_effect(e)} | {e['paper_text']} |"
+                for r, e in effects
+            ]
+            lines.append("")
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
