@@ -18,6 +18,7 @@ from multiprocessing import connection as mp_connection
 from typing import Any
 
 from tqdm.auto import tqdm
+from tqdm.std import tqdm as std_tqdm
 
 from .. import interrupts, progress
 from ..errors import ConfigError
@@ -168,12 +169,15 @@ def _worker(conn, fn) -> None:
 
     SIGINT is for the parent, which stops the workers. tqdm's default lock is a multiprocessing
     semaphore, which a terminated worker could not release (Python then warns of "leaked
-    semaphore objects" at exit): workers, which show no bars, take a thread lock instead.
+    semaphore objects" at exit): workers, which show no bars, take a thread lock instead, for
+    both classes of bar they may make (a disabled bar takes the lock too).
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, interrupts.SIGNALS)
-    tqdm.set_lock(threading.RLock())
+    lock = threading.RLock()
+    for kind in (std_tqdm, tqdm):  # rbfnav.progress's plain bars and tqdm.auto's
+        kind.set_lock(lock)
     while True:
         try:
             item = conn.recv()
