@@ -62,15 +62,17 @@ def test_sweep_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
     _ros_map_file(tmp_path / "maps")
     spec = tmp_path / "spec.yaml"
     spec.write_text(
-        "maps: [depot, maps/mine.yaml]\nseeds: 2\nepisodes: 2\n"
+        "maps: [depot, maps/mine.yaml]\nseeds: 1\nepisodes: 2\n"
         "config: {max_steps: 1500}\neval_starts: 3\n"
     )
     whole, part = tmp_path / "whole", tmp_path / "part"
     assert main(["sweep", str(spec), "--out", str(whole), "--jobs", "2"]) == 0
     rows = _rows(whole)
-    assert [r["map"] for r in rows] == ["depot", "depot", "maps/mine.yaml", "maps/mine.yaml"]
+    assert [r["map"] for r in rows] == ["depot", "maps/mine.yaml"]
     # the same map by name and by file: the same results
-    assert [r["success_rate"] for r in rows[:2]] == [r["success_rate"] for r in rows[2:]]
+    assert {k: v for k, v in rows[0].items() if k != "map"} == {
+        k: v for k, v in rows[1].items() if k != "map"
+    }
     shutil.copytree(whole, part)
     _cut(part, 1)
     assert main(["sweep", str(spec), "--resume", str(part), "--jobs", "2"]) == 0
