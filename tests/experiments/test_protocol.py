@@ -143,3 +143,27 @@ def test_learner_evaluation_judges_a_learner_with_its_own_obstacle_memory(small_
     assert ev.rollouts == by_hand.rollouts and len(ev.rollouts) == 6
     with pytest.raises(ConfigError, match="needs the robot's obstacle memory"):
         full_evaluation(small_world, learner.prbf, config, crit, starts, clearance=False)
+
+
+def test_the_lenient_criterion_is_checked_beside_without_changing_the_run():
+    from rbfnav import Config, load_map
+    from rbfnav.experiments.protocol import CRITERIA, LENIENT, lenient_of, run_to_criterion
+
+    crit = Criterion(eval_every=5, eval_starts=10, max_episodes=20)
+    lenient = lenient_of(crit)
+    assert (lenient.success_rate, lenient.path_ratio_median, lenient.path_ratio_p90) == (
+        LENIENT.success_rate,
+        LENIENT.path_ratio_median,
+        LENIENT.path_ratio_p90,
+    )
+    assert lenient.eval_starts == 10 and lenient_of(CRITERIA["v1"]) is None
+    world = load_map("paper-fig3")
+    config = Config(max_steps=1500)
+    plain = run_to_criterion(world, config, 1, crit)
+    both = run_to_criterion(world, config, 1, crit, lenient=lenient)
+    assert plain.curve == both.curve and plain.episodes_to_criterion == both.episodes_to_criterion
+    assert (plain.learner.prbf.weights == both.learner.prbf.weights).all()
+    assert plain.episodes_to_lenient is None
+    if both.episodes_to_criterion is not None:
+        assert both.episodes_to_lenient is not None
+        assert both.episodes_to_lenient <= both.episodes_to_criterion

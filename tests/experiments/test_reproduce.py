@@ -53,6 +53,8 @@ def test_reproduce_fig3_tiny(tmp_path):
     (effect,) = claim["readings"]["paper"]["effects"]
     assert effect["name"] == "speed-up of negative over basic" and len(effect["ci95"]) == 2
     assert "How large the effect is" in (tmp_path / "summary.md").read_text()
+    assert "verdict_lenient" in claim and "lenient" in claim["readings"]["paper"]
+    assert all(len(e["lenient"]["episodes_to_criterion"]) == 2 for e in exps)
     for name in ("summary.md", "fig3.png", "learning_curve.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert "| fig3 | basic |" in (tmp_path / "summary.md").read_text()

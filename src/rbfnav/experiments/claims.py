@@ -226,6 +226,24 @@ def verdict(holds: dict[str, bool | None]) -> str:
     return "not reproduced under any reading" if len(counted) > 1 else "not reproduced"
 
 
+def _under_lenient(exps: Experiments) -> Experiments | None:
+    """The experiments with their episodes to the criterion replaced by those to the lenient
+    criterion (protocol.LENIENT), for the same rules; None when it was not checked."""
+    if not exps or any(e.get("lenient") is None for e in exps.values()):
+        return None
+    out = {}
+    for key, e in exps.items():
+        lenient = e["lenient"]
+        out[key] = {
+            **e,
+            "episodes_to_criterion": lenient["episodes_to_criterion"],
+            "median_episodes": lenient["median_episodes"],
+            "reached_fraction": lenient["reached_fraction"],
+            "met_before_learning": lenient["met_before_learning"],
+        }
+    return out
+
+
 def judge_claims(
     experiments: list[dict], planners: Planners, readings: list[str]
 ) -> list[dict[str, Any]]:
@@ -241,6 +259,10 @@ def judge_claims(
                 "evidence": j.evidence,
                 "effects": effects_of(claim.name, exps),
             }
+            lenient = _under_lenient(exps)
+            if lenient is not None:
+                jl = claim.judge(lenient, planners)
+                per[reading]["lenient"] = {"holds": jl.holds, "evidence": jl.evidence}
         if all(p["holds"] is None and p["evidence"].startswith("not run") for p in per.values()):
             continue
         out.append(
@@ -250,6 +272,9 @@ def judge_claims(
                 "rule": claim.rule,
                 "readings": per,
                 "verdict": verdict({r: p["holds"] for r, p in per.items()}),
+                "verdict_lenient": verdict(
+                    {r: p["lenient"]["holds"] for r, p in per.items() if "lenient" in p}
+                ),
             }
         )
     return out

@@ -137,6 +137,28 @@ def median_none_as_inf(values: Sequence[float | None]) -> float | None:
     return finite_or_none(float(np.median(vals))) if vals else None
 
 
+#: The lenient criterion every claim is also judged by (reported beside v2, not counted): v2's
+#: starts and optimum with success >= 0.9, median <= 1.5 and 90th percentile <= 3.0, so that a
+#: reader sees which verdicts the strictness of v2 decides.
+LENIENT = Criterion(name="lenient", success_rate=0.9, path_ratio_median=1.5, path_ratio_p90=3.0)
+
+
+def lenient_of(criterion: Criterion) -> Criterion | None:
+    """:data:`LENIENT`'s thresholds on ``criterion``'s evaluations (its starts, schedule and
+    budget), or None when ``criterion`` is not of v2's kind (blocked starts, failures in the
+    quantiles) or is no stricter."""
+    if criterion.starts != "blocked" or not criterion.failures_in_quantiles:
+        return None
+    out = replace(
+        criterion,
+        name="lenient",
+        success_rate=LENIENT.success_rate,
+        path_ratio_median=LENIENT.path_ratio_median,
+        path_ratio_p90=LENIENT.path_ratio_p90,
+    )
+    return out if weaker(out, criterion) and out != criterion else None
+
+
 #: The project's criteria by name: 'v2' (the defaults: blocked starts, the body's optimum,
 #: failures as +inf in the quantiles, median <= 1.2 and 90th percentile <= 1.5, an evaluation
 #: before training) and 'v1' (the criterion until v2 landed, kept so that its tables can be
@@ -187,6 +209,9 @@ class RunResult:
     """The evaluation before training (criteria with ``untrained``)."""
     met_before_learning: bool = False
     """The untrained policy met the criterion already: nothing was learned to meet it."""
+    episodes_to_lenient: int | None = None
+    """Episodes until the ``lenient`` criterion of :func:`run_to_criterion` was met (0: before
+    learning; None: not met, or no lenient criterion)."""
 
     @property
     def reached(self) -> bool:
@@ -295,6 +320,21 @@ def check(learner: TDLearner, criterion: Criterion, starts) -> Check:
     return criterion.judge(check_evaluation(learner, criterion, starts))
 
 
+def weaker(lenient: Criterion, strict: Criterion) -> bool:
+    """True when every evaluation that meets ``strict`` meets ``lenient`` too: the same starts,
+    optimum and quantiles, and no threshold of ``lenient`` stricter."""
+    same = ("eval_starts", "eval_seed", "starts", "optimum", "failures_in_quantiles")
+    if any(getattr(lenient, k) != getattr(strict, k) for k in same):
+        return False
+    if lenient.success_rate > strict.success_rate:
+        return False
+    if lenient.path_ratio_median < strict.path_ratio_median:
+        return False
+    if lenient.path_ratio_p90 is None:
+        return True
+    return strict.path_ratio_p90 is not None and lenient.path_ratio_p90 >= strict.path_ratio_p90
+
+
 def run_to_criterion(
     world: World,
     config: Config,
@@ -302,16 +342,36 @@ def run_to_criterion(
     criterion: Criterion | None = None,
     *,
     stop_at_criterion: bool = True,
+    lenient: Criterion | None = None,
 ) -> RunResult:
-    """Train until the criterion is met (or ``max_episodes``), evaluating every ``eval_every`` episodes."""
+    """Train until the criterion is met (or ``max_episodes``), evaluating every ``eval_every`` episodes.
+
+    With ``lenient``, a second criterion is checked at the same points until it is met
+    (``RunResult.episodes_to_lenient``), by an evaluation of its own, so that the run and its
+    figures under ``criterion`` are exactly those without it; where ``criterion`` is met, a
+    :func:`weaker` ``lenient`` is met too, unevaluated.
+    """
     criterion = criterion or Criterion()
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
     starts = criterion_starts(world, config, criterion)
+    lenient_starts = None
+    if lenient is not None:
+        lenient_starts = (
+            starts if weaker(lenient, criterion) else criterion_starts(world, config, lenient)
+        )
     result = RunResult(None, None, 0, 0)
+
+    def check_lenient(met: bool) -> None:
+        if lenient is None or result.episodes_to_lenient is not None:
+            return
+        if (met and weaker(lenient, criterion)) or check(learner, lenient, lenient_starts).met:
+            result.episodes_to_lenient = learner.episodes_done
+
     steps = 0
     if criterion.untrained:
         result.untrained = check(learner, criterion, starts)
+        check_lenient(result.untrained.met)
         if result.untrained.met:
             result.met_before_learning = True
             result.episodes_to_criterion = result.steps_to_criterion = 0
@@ -331,6 +391,7 @@ def run_to_criterion(
         result.steps = steps
         c = check(learner, criterion, starts)
         met = c.met
+        check_lenient(met)
         result.curve.append(
             CurvePoint(result.episodes, steps, c.success_rate, c.path_ratio_median, c.complete, met)
         )

@@ -37,6 +37,7 @@ from .protocol import (
     criterion_starts,
     finite_or_none,
     learner_evaluation,
+    lenient_of,
     median_none_as_inf,
     run_to_criterion,
     summarise,
@@ -190,7 +191,8 @@ def _run_job(job: dict) -> dict:
     world = load_map(fig.map)
     config = variant_config(load_reading(job["reading"]), job["figure"], job["variant"])
     crit = criterion_from(job["criterion"])
-    r = run_to_criterion(world, config, job["seed"], crit)
+    lenient = lenient_of(crit)
+    r = run_to_criterion(world, config, job["seed"], crit, lenient=lenient)
     starts = criterion_starts(world, config, crit)
     final = _final_of(learner_evaluation(r.learner, crit, starts))
     untrained = None
@@ -208,6 +210,7 @@ def _run_job(job: dict) -> dict:
         "variant": job["variant"],
         "seed": job["seed"],
         "episodes_to_criterion": r.episodes_to_criterion,
+        **({} if lenient is None else {"episodes_to_lenient": r.episodes_to_lenient}),
         "steps_to_criterion": r.steps_to_criterion,
         "episodes": r.episodes,
         "steps": r.steps,
@@ -359,6 +362,7 @@ def summarise_runs(
                     "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
                     "final": _final_medians(rs),
                     "final_success_rates": [(r.get("final") or {}).get("success_rate") for r in rs],
+                    "lenient": _lenient(rs),
                 }
             )
     by_map = {(p["map"], name): ev for p in planners or [] for name, ev in p["planners"].items()}
@@ -377,6 +381,21 @@ def summarise_runs(
         "experiments": experiments,
         "planners": [{"map": m, "planner": name, **ev} for (m, name), ev in sorted(by_map.items())],
         "claims": judge_claims(experiments, by_map, [r.name for r in readings]),
+    }
+
+
+def _lenient(runs: list[dict]) -> dict | None:
+    """The runs under the lenient criterion (protocol.LENIENT): episodes to it per seed (0 when
+    met before learning), their median and reached fraction; None when it was not checked."""
+    if not all("episodes_to_lenient" in r for r in runs):
+        return None
+    eps = [r["episodes_to_lenient"] for r in runs]
+    stats = summarise(eps)
+    return {
+        "episodes_to_criterion": eps,
+        "median_episodes": stats["median"],
+        "reached_fraction": stats["reached_fraction"],
+        "met_before_learning": sum(e == 0 for e in eps),
     }
 
 
@@ -523,18 +542,25 @@ def summary_markdown(summary: dict, command: str) -> str:
         "## Claims of the paper",
         "",
     ]
+    yes_no = {True: "yes", False: "no", None: "n/a"}
     for claim in summary.get("claims", []):
+        lenient = claim.get("verdict_lenient", "not judged")
         lines += [
             f"### {claim['claim']}: {claim['verdict']}",
             "",
-            f"The paper: {claim['text']}. The rule: {claim['rule']}.",
+            f"The paper: {claim['text']}. The rule: {claim['rule']}. Under the lenient criterion "
+            f"(success >= 0.9, median <= 1.5, p90 <= 3.0, the same starts; reported, not "
+            f"counted): {lenient}.",
             "",
-            "| reading | holds | the figures |",
-            "|---|---|---|",
+            "| reading | holds | the figures | holds (lenient) | the figures (lenient) |",
+            "|---|---|---|---|---|",
         ]
         for reading, j in claim["readings"].items():
-            holds = {True: "yes", False: "no", None: "n/a"}[j["holds"]]
-            lines.append(f"| {reading} | {holds} | {j['evidence']} |")
+            jl = j.get("lenient") or {"holds": None, "evidence": "not checked"}
+            lines.append(
+                f"| {reading} | {yes_no[j['holds']]} | {j['evidence']} | {yes_no[jl['holds']]} | "
+                f"{jl['evidence']} |"
+            )
         lines.append("")
         effects = [(r, e) for r, j in claim["readings"].items() for e in j.get("effects", [])]
         if effects:
