@@ -35,3 +35,17 @@ def test_disabled_prints_nothing(monkeypatch):
     for _ in progress.bar(range(3), disable=True):
         pass
     assert log.getvalue() == ""
+
+
+def test_a_closed_pipe_ends_the_report_not_the_work(monkeypatch):
+    class Closed:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr(progress, "LOG_INTERVAL", 0.0)
+    monkeypatch.setattr(progress.sys, "stderr", Closed())
+    done = sum(1 for _ in progress.bar(range(50), desc="work"))
+    assert done == 50

@@ -70,11 +70,19 @@ def _episodes_done(out):
 
 
 @pytest.mark.slow
-def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path):
+@pytest.mark.parametrize(
+    "signals",
+    [(signal.SIGINT,), (signal.SIGTERM,), (signal.SIGINT, signal.SIGINT, signal.SIGTERM)],
+    ids=["ctrl-c", "sigterm", "three"],
+)
+def test_ctrl_c_writes_a_checkpoint_and_exits_130(tmp_path, signals):
+    """One Ctrl-C, a SIGTERM (a scheduler), or several at once: the episode ends, the checkpoint
+    is written, exit 130."""
     out = tmp_path / "int"
     proc = _start(out, 1_000_000)  # never done before the interrupt, however fast the machine
     _wait_for(out / "checkpoint.npz", proc)
-    proc.send_signal(signal.SIGINT)
+    for s in signals:
+        proc.send_signal(s)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130
     assert err.strip().count("\n") == 0 and "resume with" in err and "Traceback" not in err

@@ -500,8 +500,11 @@ def cmd_train(args) -> int:
         )
         write_episodes(out / "episodes.csv", learner.history)
 
+    # Ctrl-C or SIGTERM (any number of them) finish the episode, then the checkpoint is written
     stop: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: stop.append(signum))
+    previous = {
+        s: signal.signal(s, lambda signum, frame: stop.append(signum)) for s in interrupts.SIGNALS
+    }
 
     def after_episode(record, path) -> bool:
         if args.checkpoint_every and learner.episodes_done % args.checkpoint_every == 0:
@@ -522,9 +525,10 @@ def cmd_train(args) -> int:
             progress_bar=not args.quiet,
             callback=after_episode,
         )
+        checkpoint()  # still under the flag handlers: a signal now cannot cut it
     finally:
-        signal.signal(signal.SIGINT, previous)
-    checkpoint()
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     if stop:
         print(
             f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "

@@ -19,12 +19,18 @@ from contextlib import contextmanager
 #: The signals that end a command as Ctrl-C does.
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 _fired = False
+#: While True (within :func:`held`), a first signal is recorded instead of raised.
+_holding = False
+_held = False
 
 
 def _interrupt(signum, frame) -> None:
-    global _fired
+    global _fired, _held
     if _fired:
         return  # the clean-up of the first signal is running: let it finish
+    if _holding:
+        _held = True  # raised when the held block ends
+        return
     _fired = True
     raise KeyboardInterrupt
 
@@ -38,7 +44,8 @@ def fired() -> bool:
 def once(*, to_the_end: bool = False) -> Iterator[None]:
     """Within the block, the first SIGINT or SIGTERM raises ``KeyboardInterrupt``, later ones
     are ignored. Nested blocks share the outer block's state; outside the main thread (where
-    signals cannot be handled) this does nothing.
+    signals cannot be handled) this does nothing, and a SIGINT that the process inherited as
+    ignored (a job started in the background by a shell) stays ignored.
 
     The block restores the handlers it found, but with ``to_the_end`` (a command line program
     on its way out) a block that was interrupted keeps ignoring the signals after it, so that
@@ -54,7 +61,8 @@ def once(*, to_the_end: bool = False) -> Iterator[None]:
     previous = {s: signal.getsignal(s) for s in SIGNALS}
     _fired = False
     for s in SIGNALS:
-        signal.signal(s, _interrupt)
+        if previous[s] is not signal.SIG_IGN:
+            signal.signal(s, _interrupt)
     try:
         yield
     finally:
@@ -65,13 +73,31 @@ def once(*, to_the_end: bool = False) -> Iterator[None]:
 
 
 @contextmanager
-def deferred() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back within the block and deliver them after it.
+def held() -> Iterator[None]:
+    """Within a :func:`once` block: a signal that arrives in this block is held, and raised as
+    ``KeyboardInterrupt`` when the block ends, so that the block (starting or stopping worker
+    processes) is never cut in the middle. Any thread may receive a signal sent to the process
+    (numpy's BLAS and tqdm start threads), so a mask alone would not hold it."""
+    global _holding, _held, _fired
+    if _holding or signal.getsignal(signal.SIGINT) is not _interrupt:
+        yield
+        return
+    _holding, _held = True, False
+    try:
+        yield
+    finally:
+        _holding = False
+        if _held and not _fired:
+            _held = False
+            _fired = True
+            raise KeyboardInterrupt
 
-    Processes started within the block inherit SIGINT ignored (a disposition survives
-    ``exec``), so that a Ctrl-C to the whole group during their start-up reaches only this
-    process; a signal that arrives meanwhile stays pending and is delivered when the block ends.
-    """
+
+@contextmanager
+def deferred() -> Iterator[None]:
+    """:func:`held`, with SIGINT and SIGTERM blocked in this thread: processes started within the
+    block inherit the blocked mask (spawn's fork and exec keep it), so a Ctrl-C to the whole
+    group during their start-up stays pending in them until they choose to ignore it."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -79,10 +105,9 @@ def deferred() -> Iterator[None]:
     from multiprocessing import resource_tracker
 
     resource_tracker.ensure_running()
-    mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+    with held():
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+        try:
+            yield
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)

@@ -65,6 +65,11 @@ def save_model(model: Model, path: str | Path) -> None:
     atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
 
 
+#: Config fields added after files were written, with the value that gives such a file its old
+#: behaviour (the default may differ): the grid neurons in the target disc were scaled.
+PREDATED = {"disc_init": "scaled", "greedy_score": "value"}
+
+
 def load_model(path: str | Path) -> Model:
     """Read a model written by :func:`save_model`; any other file raises :class:`ModelError`."""
     path = Path(path)
@@ -86,7 +91,12 @@ def load_model(path: str | Path) -> Model:
                 f"(this rbfnav reads version {FORMAT_VERSION})",
                 source=src,
             )
-        config = from_mapping(json.loads(str(data["config_json"])), source=src)
+        fields = json.loads(str(data["config_json"]))
+        if isinstance(fields, dict):
+            # fields a file predates stand at the value that gave its behaviour then
+            for name, before in PREDATED.items():
+                fields.setdefault(name, before)
+        config = from_mapping(fields, source=src)
         world = World.from_dict(json.loads(str(data["map_json"])), data.get("map_grid"))
         g = data["grid"]
         grid = (float(g[0]), float(g[1]), float(g[2]), float(g[3]), int(g[4]), int(g[5]))

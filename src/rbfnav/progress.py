@@ -27,17 +27,22 @@ class _Lines:
     def __init__(self, stream):
         self.stream = stream
         self.start = time.monotonic()
-        self.last = ""
+        self.broken = False
 
     def write(self, text: str) -> None:
         line = text.replace("\r", "").strip()
-        if line:
-            self.last = line
-        if line and time.monotonic() - self.start >= LOG_INTERVAL:
-            self.stream.write(line + "\n")
+        if line and not self.broken and time.monotonic() - self.start >= LOG_INTERVAL:
+            try:
+                self.stream.write(line + "\n")
+            except (OSError, ValueError):  # a closed pipe (`... 2>&1 | head`) ends the report,
+                self.broken = True  # never the work
 
     def flush(self) -> None:
-        self.stream.flush()
+        if not self.broken:
+            try:
+                self.stream.flush()
+            except (OSError, ValueError):
+                self.broken = True
 
 
 def _in_notebook() -> bool:

@@ -157,13 +157,16 @@ def test_the_lenient_criterion_is_checked_beside_without_changing_the_run():
         LENIENT.path_ratio_p90,
     )
     assert lenient.eval_starts == 10 and lenient_of(CRITERIA["v1"]) is None
+    from rbfnav.config import load_preset
+
     world = load_map("paper-fig3")
-    config = Config(max_steps=1500)
-    plain = run_to_criterion(world, config, 1, crit)
-    both = run_to_criterion(world, config, 1, crit, lenient=lenient)
-    assert plain.curve == both.curve and plain.episodes_to_criterion == both.episodes_to_criterion
-    assert (plain.learner.prbf.weights == both.learner.prbf.weights).all()
-    assert plain.episodes_to_lenient is None
-    if both.episodes_to_criterion is not None:
-        assert both.episodes_to_lenient is not None
-        assert both.episodes_to_lenient <= both.episodes_to_criterion
+    for config in (Config(max_steps=1500), load_preset("fast")):
+        plain = run_to_criterion(world, config, 1, crit)
+        both = run_to_criterion(world, config, 1, crit, lenient=lenient)
+        assert plain.curve == both.curve
+        assert plain.episodes_to_criterion == both.episodes_to_criterion
+        assert (plain.learner.prbf.weights == both.learner.prbf.weights).all()
+        assert plain.episodes_to_lenient is None
+    # the fast preset meets v2 here, so the lenient criterion is met by then at the latest
+    assert both.episodes_to_criterion is not None and both.episodes_to_lenient is not None
+    assert both.episodes_to_lenient <= both.episodes_to_criterion

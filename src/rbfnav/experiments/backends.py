@@ -13,6 +13,7 @@ import os
 import signal
 import threading
 import time
+import traceback
 from collections.abc import Callable, Sequence
 from multiprocessing import connection as mp_connection
 from typing import Any
@@ -103,8 +104,17 @@ def _run_local(fn, jobs, n_jobs: int, bar, on_result=None) -> list[Any]:
                     workers.append((proc, ours))
             _drive(workers, jobs, results, bar, on_result)
         finally:
-            _stop(workers)
+            with interrupts.held():  # a Ctrl-C now waits until every worker is stopped
+                _stop(workers)
     return results
+
+
+class RemoteTraceback(Exception):
+    """The traceback of an exception raised in a worker process (the cause of the one raised
+    here), so that a crash log shows where in the job it happened."""
+
+    def __str__(self) -> str:
+        return "\n" + str(self.args[0])
 
 
 def _drive(workers, jobs, results, bar, on_result) -> None:
@@ -127,12 +137,16 @@ def _drive(workers, jobs, results, bar, on_result) -> None:
             if r not in busy:
                 continue
             try:
-                status, k, payload = r.recv()
+                status, k, payload, text = r.recv()
             except EOFError:
                 continue  # the worker died: its sentinel says so below
+            except Exception as exc:  # a result or an error that pickles but does not unpickle
+                raise RuntimeError(
+                    f"job {busy[r]}: its result could not be read back: {type(exc).__name__}: {exc}"
+                ) from None
             del busy[r]
             if status == "error":
-                raise payload
+                raise payload from RemoteTraceback(text)
             _landed(results, k, payload, bar, on_result)
             hand_out(r)
         for r in ready:
@@ -187,13 +201,14 @@ def _worker(conn, fn) -> None:
             return
         k, job = item
         try:
-            reply = ("ok", k, fn(job))
+            reply = ("ok", k, fn(job), "")
         except Exception as exc:
-            reply = ("error", k, exc)
+            reply = ("error", k, exc, traceback.format_exc())
         try:
             conn.send(reply)
         except Exception as exc:  # a result or an error that does not pickle
-            conn.send(("error", k, RuntimeError(f"job {k}: {type(exc).__name__}: {exc}")))
+            text = reply[3] or traceback.format_exc()
+            conn.send(("error", k, RuntimeError(f"{type(exc).__name__}: {exc}"), text))
 
 
 def _run_ray(fn, jobs, n_jobs: int | None, address: str | None, bar, on_result=None) -> list[Any]:

@@ -67,14 +67,17 @@ def bootstrap(
 ) -> tuple[float, float, float]:
     """``stat`` of the groups and its 95 % bootstrap percentile interval, each group's values
     resampled independently. ``stat`` maps 2-D arrays (resample x seed), one per group, to a
-    value per resample; undefined (NaN) resamples are left out of the interval."""
+    value per resample. Undefined (NaN) resamples are left out of the interval while they are
+    fewer than 2.5 %; with more, the interval is undefined too."""
     point = float(stat(*(g[None, :] for g in groups))[0])
     rng = np.random.default_rng(seed)
     picks = [g[rng.integers(0, len(g), size=(RESAMPLES, len(g)))] for g in groups]
     values = np.asarray(stat(*picks), dtype=float)
-    values = np.sort(values[~np.isnan(values)])
-    if values.size == 0:
+    defined = values[~np.isnan(values)]
+    # an interval over the defined resamples only if nearly all are: otherwise none
+    if defined.size < 0.975 * values.size:
         return point, math.nan, math.nan
+    values = np.sort(defined)
     lo = values[math.floor(0.025 * (values.size - 1))]
     hi = values[math.ceil(0.975 * (values.size - 1))]
     return point, float(lo), float(hi)
