@@ -125,7 +125,10 @@ def _drive(workers, jobs, results, bar, on_result) -> None:
     def hand_out(conn) -> None:
         item = next(todo, None)
         if item is not None:
-            conn.send(item)
+            try:
+                conn.send(item)
+            except OSError:  # the worker died after its last reply
+                raise RuntimeError("a worker process died between two jobs") from None
             busy[conn] = item[0]
 
     for _, conn in workers:
