@@ -17,17 +17,14 @@ from tests.fixtures import identity
 STORED = json.loads(identity.HERE.read_text())
 
 
-@pytest.fixture(scope="module")
-def current() -> dict:
-    return identity.snapshot()
-
-
 def test_the_snapshot_covers_every_entry():
     assert sorted(STORED) == sorted(identity.NAMES)
 
 
 @pytest.mark.parametrize("name", sorted(STORED))
-def test_same_results_as_before_the_seam(current, name):
+def test_same_results_as_before_the_seam(name):
+    # one entry per test, so that the test workers (pytest -n) share the snapshot's runs
+    current = identity.snapshot((name,))
     assert identity.mismatches(current[name], STORED[name], name) == []
 
 
