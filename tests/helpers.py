@@ -51,3 +51,24 @@ def beyond(world: World, **changes) -> tuple[Config, Simulation]:
     base = {"candidate_filter": "ring", "update": "lookahead", "eta": 1.0, "dyna": "sweep"}
     c = Config(**{**base, **changes})
     return c, TDLearner(world, c, seed=0).sim
+
+
+def cut_journal(out, keep: int) -> None:
+    """What a kill after ``keep`` finished jobs leaves of a study in ``out``: its journal's
+    header and first ``keep`` lines, and none of the tables written at the end."""
+    from rbfnav.experiments.journal import NAME
+
+    lines = (out / NAME).read_text().splitlines()
+    (out / NAME).write_text("\n".join(lines[: 1 + keep]) + "\n")
+    for name in ("results.csv", "summary.md", "summary.json"):
+        (out / name).unlink(missing_ok=True)
+
+
+def results_table(out) -> list[dict]:
+    """A study's results.csv without the seconds each job took (the one thing two runs of the
+    same jobs differ in)."""
+    import csv
+    import io
+
+    rows = list(csv.DictReader(io.StringIO((out / "results.csv").read_text())))
+    return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]

@@ -351,27 +351,11 @@ def _study_folder(args) -> tuple[Path, bool]:
     return args.out, False
 
 
-def _finished_jobs(out: Path) -> int:
-    """How many finished jobs the journal in ``out`` holds (lines after its header)."""
-    from .experiments.journal import NAME
-
-    path = out / NAME
-    if not path.is_file():
-        return 0
-    done = 0
-    for line in path.read_text().splitlines()[1:]:
-        try:
-            done += "result" in json.loads(line)
-        except (json.JSONDecodeError, TypeError):
-            pass  # a torn last line
-    return done
-
-
 def _interrupted_study(out: Path, what: str) -> int:
-    from .experiments.journal import NAME
+    from .experiments.journal import NAME, finished
 
     path = out / NAME
-    done = _finished_jobs(out)
+    done = finished(out)
     print(
         f"rbfnav: interrupted; {done} finished jobs are in {path}: resume with "
         f"rbfnav {what} --resume {out}",
@@ -731,7 +715,9 @@ def cmd_sweep(args) -> int:
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
     out, resume = _study_folder(args)
-    before = _finished_jobs(out) if resume else 0
+    from .experiments.journal import finished
+
+    before = finished(out) if resume else 0
     command = (
         "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
     )

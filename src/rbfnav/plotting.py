@@ -22,6 +22,8 @@ from .model import Model
 from .world import Circle, Polygon, Rectangle, World
 
 OBSTACLE_COLOR = "0.35"
+#: The lowest value a log scale of V shows, as a fraction of V's maximum.
+LOG_FLOOR = 1e-6
 
 
 def draw_world(ax, world: World, *, target: bool = True) -> None:
@@ -161,14 +163,14 @@ def draw_value(ax, model: Model, n: int = 200):
 
 
 def _value_norm(V: np.ndarray):
-    """A log colour scale from 1e-6 of V's maximum (V spans orders of magnitude, gamma per
+    """A log colour scale from LOG_FLOOR of V's maximum (V spans orders of magnitude, gamma per
     learning step, and a log scale shows its shape); values below it, zeros included, take the
     lowest colour. Linear when V has no positive value."""
     top = np.nanmax(V)
     if not top > 0:
         return None
     low = np.nanmin(np.where(V > 0, V, np.inf))
-    return matplotlib.colors.LogNorm(vmin=max(low, top * 1e-6), vmax=top, clip=True)
+    return matplotlib.colors.LogNorm(vmin=max(low, top * LOG_FLOOR), vmax=top, clip=True)
 
 
 def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
@@ -192,7 +194,7 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     if model.world.grid is not None and np.nanmax(Z) > 0:
         # a real map is tens of metres across and V falls by gamma per learning step: on a
         # linear scale it is a plane with one spike, on a log scale it shows its slopes
-        Z, zlabel = np.log10(np.clip(Z, np.nanmax(Z) * 1e-6, None)), "log10 V(x)"
+        Z, zlabel = np.log10(np.clip(Z, np.nanmax(Z) * LOG_FLOOR, None)), "log10 V(x)"
     ax3.plot_surface(
         X,
         Y,

@@ -11,6 +11,7 @@ short command prints nothing extra.
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from typing import Any
 
@@ -46,7 +47,17 @@ class _Lines:
 
 
 def _in_notebook() -> bool:
-    return tqdm is not _plain_tqdm and tqdm.__module__.startswith("tqdm.notebook")
+    return tqdm.__module__.startswith("tqdm.notebook")
+
+
+def thread_lock() -> None:
+    """Give both kinds of bar (tqdm's and tqdm.auto's) a thread lock in this process instead of
+    tqdm's default multiprocessing semaphore, which a worker process stopped by a signal could
+    not release (Python then warns of "leaked semaphore objects"); a disabled bar takes the lock
+    too."""
+    lock = threading.RLock()
+    for kind in (_plain_tqdm, tqdm):
+        kind.set_lock(lock)
 
 
 def bar(iterable: Any = None, *, disable: bool = False, **kwargs: Any) -> tqdm:

@@ -270,20 +270,34 @@ class World:
         """The part of the world worth drawing: for a map with an occupancy grid, the box of its
         free cells grown by ``margin`` metres (a ROS map's image is often mostly unknown space
         around the building); otherwise the whole world."""
-        if self.grid is None:
+        box = self._free_box
+        if box is None:
             return self.bounds
+        xmin, ymin, xmax, ymax = self.bounds
+        return (
+            max(xmin, box[0] - margin),
+            max(ymin, box[1] - margin),
+            min(xmax, box[2] + margin),
+            min(ymax, box[3] + margin),
+        )
+
+    @cached_property
+    def _free_box(self) -> tuple[float, float, float, float] | None:
+        """The box of the occupancy grid's free cells (None without a grid or free cell), found
+        once: every panel and every frame of a picture asks for it."""
+        if self.grid is None:
+            return None
         g = self.grid
         rows = np.flatnonzero((~g.occupied).any(axis=1))
         cols = np.flatnonzero((~g.occupied).any(axis=0))
         if rows.size == 0:
-            return self.bounds
-        xmin, ymin, xmax, ymax = self.bounds
-        h = g.resolution
+            return None
+        h, (ox, oy) = g.resolution, g.origin
         return (
-            max(xmin, g.origin[0] + cols[0] * h - margin),
-            max(ymin, g.origin[1] + rows[0] * h - margin),
-            min(xmax, g.origin[0] + (cols[-1] + 1) * h + margin),
-            min(ymax, g.origin[1] + (rows[-1] + 1) * h + margin),
+            ox + cols[0] * h,
+            oy + rows[0] * h,
+            ox + (cols[-1] + 1) * h,
+            oy + (rows[-1] + 1) * h,
         )
 
     # --- rasters --------------------------------------------------------------

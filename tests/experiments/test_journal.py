@@ -1,7 +1,5 @@
 """Studies survive Ctrl-C and kill -9: each finished job is written down, and --resume runs the rest."""
 
-import csv
-import io
 import json
 import os
 import signal
@@ -14,6 +12,7 @@ import pytest
 from rbfnav import ConfigError
 from rbfnav.cli import main
 from rbfnav.experiments.journal import NAME, Journal
+from tests.helpers import cut_journal, results_table
 
 #: Jobs of SPEC.
 JOBS = 12
@@ -41,12 +40,6 @@ def test_the_journal_keeps_finished_jobs_and_ignores_a_torn_line(tmp_path):
         Journal(tmp_path, "sweep", jobs[:3], resume=True)
     with pytest.raises(ConfigError, match="no journal"):
         Journal(tmp_path / "elsewhere", "sweep", jobs, resume=True)
-
-
-def _table(out):
-    """results.csv without the seconds each job took (the one thing two runs differ in)."""
-    rows = list(csv.DictReader(io.StringIO((out / "results.csv").read_text())))
-    return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]
 
 
 def _lines(path):
@@ -85,7 +78,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
         assert f"resume with rbfnav sweep {spec} --resume {out}" in err
         assert "Traceback" not in err and "leaked" not in err and "Warning" not in err
     assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "2"]) == 0
-    assert _table(out) == _table(whole)
+    assert results_table(out) == results_table(whole)
     finished = [json.loads(x) for x in (out / NAME).read_text().splitlines()[1:]]
     assert len(finished) == JOBS
 
@@ -99,11 +92,9 @@ def test_ablate_resumes_too(tmp_path):
     )
     whole, out = tmp_path / "whole", tmp_path / "part"
     assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "1"]) == 0
-    # a study that stopped after its first job: keep the header and one line of the journal
+    # a study that stopped after its first job
     assert main(["ablate", str(spec), "--out", str(out), "--jobs", "1"]) == 0
-    lines = (out / NAME).read_text().splitlines()
-    (out / NAME).write_text("\n".join(lines[:2]) + "\n")
-    (out / "results.csv").unlink()
+    cut_journal(out, 1)
     assert main(["ablate", str(spec), "--resume", str(out), "--jobs", "1"]) == 0
-    assert _table(out) == _table(whole)
+    assert results_table(out) == results_table(whole)
     assert len((out / NAME).read_text().splitlines()) == 1 + 4

@@ -1,8 +1,6 @@
 """Sweeps and ablations on ROS maps: jobs name their map by reference, never carry its cells,
 and a study resumes, on the built-in depot and on a ROS map file beside the spec."""
 
-import csv
-import io
 import json
 import shutil
 
@@ -11,6 +9,7 @@ import pytest
 from rbfnav.cli import main
 from rbfnav.experiments.journal import NAME, Journal
 from rbfnav.maps import builtin_path, load_map, load_ref, map_ref
+from tests.helpers import cut_journal, results_table
 
 pytestmark = pytest.mark.slow
 
@@ -22,19 +21,6 @@ def _ros_map_file(folder):
     shutil.copy(src, folder / "mine.yaml")
     shutil.copy(src.with_name("depot.pgm"), folder / "depot.pgm")
     return folder / "mine.yaml"
-
-
-def _rows(out):
-    rows = list(csv.DictReader(io.StringIO((out / "results.csv").read_text())))
-    return [{k: v for k, v in r.items() if not k.endswith("_seconds")} for r in rows]
-
-
-def _cut(out, keep: int) -> None:
-    """What a kill after ``keep`` finished jobs leaves: the header and ``keep`` lines."""
-    lines = (out / NAME).read_text().splitlines()
-    (out / NAME).write_text("\n".join(lines[: 1 + keep]) + "\n")
-    for name in ("results.csv", "summary.md", "summary.json"):
-        (out / name).unlink(missing_ok=True)
 
 
 def test_a_map_reference_is_json_and_loads_the_same_world(tmp_path):
@@ -67,16 +53,16 @@ def test_sweep_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
     )
     whole, part = tmp_path / "whole", tmp_path / "part"
     assert main(["sweep", str(spec), "--out", str(whole), "--jobs", "2"]) == 0
-    rows = _rows(whole)
+    rows = results_table(whole)
     assert [r["map"] for r in rows] == ["depot", "maps/mine.yaml"]
     # the same map by name and by file: the same results
     assert {k: v for k, v in rows[0].items() if k != "map"} == {
         k: v for k, v in rows[1].items() if k != "map"
     }
     shutil.copytree(whole, part)
-    _cut(part, 1)
+    cut_journal(part, 1)
     assert main(["sweep", str(spec), "--resume", str(part), "--jobs", "2"]) == 0
-    assert _rows(part) == rows
+    assert results_table(part) == rows
 
 
 def test_ablate_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
@@ -90,10 +76,10 @@ def test_ablate_runs_and_resumes_on_depot_and_a_ros_map_file(tmp_path):
     whole, part = tmp_path / "whole", tmp_path / "part"
     assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "2"]) == 0
     shutil.copytree(whole, part)
-    _cut(part, 1)
+    cut_journal(part, 1)
     assert main(["ablate", str(spec), "--resume", str(part), "--jobs", "1"]) == 0
-    assert _rows(part) == _rows(whole)
-    assert len(_rows(whole)) == 2
+    assert results_table(part) == results_table(whole)
+    assert len(results_table(whole)) == 2
 
 
 def test_a_map_file_edited_since_the_study_started_is_refused_on_resume(tmp_path, capsys):
@@ -104,7 +90,7 @@ def test_a_map_file_edited_since_the_study_started_is_refused_on_resume(tmp_path
     )
     out = tmp_path / "out"
     assert main(["sweep", str(spec), "--out", str(out), "--jobs", "1"]) == 0
-    _cut(out, 1)
+    cut_journal(out, 1)
     path.write_text(path.read_text().replace("target: [19.5, 3.7]", "target: [19.5, 3.9]"))
     assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "1"]) == 2
     assert "another study" in capsys.readouterr().err

@@ -11,15 +11,11 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
-import threading
 import time
 import traceback
 from collections.abc import Callable, Sequence
 from multiprocessing import connection as mp_connection
 from typing import Any
-
-from tqdm.auto import tqdm
-from tqdm.std import tqdm as std_tqdm
 
 from .. import interrupts, progress
 from ..errors import ConfigError
@@ -58,10 +54,10 @@ def run_jobs(
         raise ConfigError(f"must be >= 1, got {n_jobs}", field="jobs")
     bar = progress.bar(total=len(jobs), desc=desc, unit="job", disable=not progress_bar)
     try:
-        if backend == "ray":
-            with interrupts.once():
+        with interrupts.once():
+            if backend == "ray":
                 return _run_ray(fn, jobs, n_jobs, address, bar, on_result)
-        return _run_local(fn, jobs, n_jobs or default_jobs(), bar, on_result)
+            return _run_local(fn, jobs, n_jobs or default_jobs(), bar, on_result)
     finally:
         bar.close()
 
@@ -86,26 +82,25 @@ def _run_local(fn, jobs, n_jobs: int, bar, on_result=None) -> list[Any]:
     alive after :data:`STOP_GRACE` seconds, and it always ends.
     """
     results: list[Any] = [None] * len(jobs)
-    with interrupts.once():
-        if n_jobs == 1 or len(jobs) <= 1:
-            for k, job in enumerate(jobs):
-                _landed(results, k, fn(job), bar, on_result)
-            return results
-        # spawn: workers start clean (no inherited threads or locks) and load the numba cache
-        ctx = multiprocessing.get_context("spawn")
-        workers: list[tuple[Any, Any]] = []
-        try:
-            with interrupts.deferred():  # workers start with Ctrl-C ignored: it is for us
-                for _ in range(min(n_jobs, len(jobs))):
-                    ours, theirs = ctx.Pipe()
-                    proc = ctx.Process(target=_worker, args=(theirs, fn), daemon=True)
-                    proc.start()
-                    theirs.close()
-                    workers.append((proc, ours))
-            _drive(workers, jobs, results, bar, on_result)
-        finally:
-            with interrupts.held():  # a Ctrl-C now waits until every worker is stopped
-                _stop(workers)
+    if n_jobs == 1 or len(jobs) <= 1:
+        for k, job in enumerate(jobs):
+            _landed(results, k, fn(job), bar, on_result)
+        return results
+    # spawn: workers start clean (no inherited threads or locks) and load the numba cache
+    ctx = multiprocessing.get_context("spawn")
+    workers: list[tuple[Any, Any]] = []
+    try:
+        with interrupts.deferred():  # a Ctrl-C while they start waits: it is for us
+            for _ in range(min(n_jobs, len(jobs))):
+                ours, theirs = ctx.Pipe()
+                proc = ctx.Process(target=_worker, args=(theirs, fn), daemon=True)
+                proc.start()
+                theirs.close()
+                workers.append((proc, ours))
+        _drive(workers, jobs, results, bar, on_result)
+    finally:
+        with interrupts.held():  # a Ctrl-C now waits until every worker is stopped
+            _stop(workers)
     return results
 
 
@@ -184,17 +179,13 @@ def _stop(workers) -> None:
 def _worker(conn, fn) -> None:
     """A worker's life: run the jobs that come down the pipe until ``None`` or the pipe closes.
 
-    SIGINT is for the parent, which stops the workers. tqdm's default lock is a multiprocessing
-    semaphore, which a terminated worker could not release (Python then warns of "leaked
-    semaphore objects" at exit): workers, which show no bars, take a thread lock instead, for
-    both classes of bar they may make (a disabled bar takes the lock too).
+    SIGINT is for the parent, which stops the workers; the bars a job makes take a thread lock
+    (:func:`rbfnav.progress.thread_lock`), which a stopped worker cannot leak.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, interrupts.SIGNALS)
-    lock = threading.RLock()
-    for kind in (std_tqdm, tqdm):  # rbfnav.progress's plain bars and tqdm.auto's
-        kind.set_lock(lock)
+    progress.thread_lock()
     while True:
         try:
             item = conn.recv()

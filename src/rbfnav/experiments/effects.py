@@ -84,20 +84,14 @@ def bootstrap(
 
 
 def _effect(name: str, measures: str, paper: float | None, paper_text: str, stat, groups) -> dict:
-    if any(len(g) == 0 for g in groups):
-        return {"name": name, "measures": measures, "paper": paper, "paper_text": paper_text}
+    """One effect: its description and, when every group has a defined value, the statistic
+    with its interval."""
+    out = {"name": name, "measures": measures, "paper": paper, "paper_text": paper_text}
     clean = [g[~np.isnan(g)] for g in groups]
-    if any(len(g) == 0 for g in clean):
-        return {"name": name, "measures": measures, "paper": paper, "paper_text": paper_text}
-    value, lo, hi = bootstrap(stat, clean)
-    return {
-        "name": name,
-        "measures": measures,
-        "paper": paper,
-        "paper_text": paper_text,
-        "value": _json(value),
-        "ci95": [_json(lo), _json(hi)],
-    }
+    if all(len(g) for g in clean):
+        value, lo, hi = bootstrap(stat, clean)
+        out.update(value=_json(value), ci95=[_json(lo), _json(hi)])
+    return out
 
 
 def _speed_up(basic: np.ndarray, other: np.ndarray) -> np.ndarray:
@@ -116,8 +110,8 @@ def effects_of(claim: str, exps: dict[tuple[str, str], dict]) -> list[dict[str, 
     """The effect sizes of ``claim`` from one reading's experiments, keyed (figure, variant);
     an empty list when the experiments it needs were not run."""
 
-    def get(variant: str, figure: str | None = None) -> dict | None:
-        return exps.get((figure or claim, variant))
+    def get(variant: str) -> dict | None:
+        return exps.get((claim, variant))
 
     if claim == "fig3":
         b, n = get("basic"), get("negative")

@@ -44,6 +44,21 @@ def _key(job: Any) -> str:
         raise TypeError(f"a study's job must be plain JSON data: {exc}") from None
 
 
+def finished(folder: Path) -> int:
+    """How many finished jobs the journal in ``folder`` holds (0 without one); a torn last line
+    does not count."""
+    path = Path(folder) / NAME
+    if not path.is_file():
+        return 0
+    done = 0
+    for line in path.read_text().splitlines()[1:]:
+        try:
+            done += "result" in json.loads(line)
+        except (json.JSONDecodeError, TypeError):
+            pass  # the torn last line of a killed run
+    return done
+
+
 class Journal:
     """The finished jobs of one study in ``folder``; ``resume`` keeps what an earlier run wrote."""
 

@@ -355,17 +355,16 @@ def run_to_criterion(
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
     starts = criterion_starts(world, config, criterion)
+    implied = lenient is not None and weaker(lenient, criterion)  # met wherever criterion is
     lenient_starts = None
     if lenient is not None:
-        lenient_starts = (
-            starts if weaker(lenient, criterion) else criterion_starts(world, config, lenient)
-        )
+        lenient_starts = starts if implied else criterion_starts(world, config, lenient)
     result = RunResult(None, None, 0, 0)
 
     def check_lenient(met: bool) -> None:
         if lenient is None or result.episodes_to_lenient is not None:
             return
-        if (met and weaker(lenient, criterion)) or check(learner, lenient, lenient_starts).met:
+        if (met and implied) or check(learner, lenient, lenient_starts).met:
             result.episodes_to_lenient = learner.episodes_done
 
     steps = 0

@@ -682,18 +682,14 @@ def reproduce(
     return summary
 
 
+#: How long a figure's runs take, roughly (paper-fig3's = 1).
+_COST = {"fig3": 1.0, "fig4": 3.0, "fig5": 2.0, "fig6": 4.0, "fig6-thick": 4.0, "fig6-traps": 4.0}
+
+
 def _expected_cost(item: tuple[str, dict]) -> float:
     """A rough guess of a job's length, to start the longest first."""
     kind, job = item
     if kind == "planners":
         return 0.5
-    heavy = {
-        "fig6": 4.0,
-        "fig6-thick": 4.0,
-        "fig6-traps": 4.0,
-        "fig4": 3.0,
-        "fig5": 2.0,
-        "fig3": 1.0,
-    }
-    heavy = heavy[job["figure"]]
+    heavy = _COST[job["figure"]]
     return heavy * (0.5 if kind == "run" and job["variant"] == "gradual" else 1.0)
