@@ -476,13 +476,15 @@ def cmd_train(args) -> int:
         (out / "model.npz").unlink(missing_ok=True)  # the earlier run's result goes first
 
     def checkpoint() -> None:
+        # the table first: a checkpoint on disk always has its episodes.csv beside it (a kill
+        # between the two leaves the table ahead, and the resumed run rewrites it whole)
+        write_episodes(out / "episodes.csv", learner.history)
         save_checkpoint(
             learner,
             out / "checkpoint.npz",
             planned=planned,
             meta={"map": map_name, "rbfnav": __version__},
         )
-        write_episodes(out / "episodes.csv", learner.history)
 
     # Ctrl-C or SIGTERM (any number of them) finish the episode, then the checkpoint is written
     stop: list[int] = []
