@@ -1,4 +1,9 @@
-"""The episode loop's stall rule: no progress over a window drops the ring's margin for as long."""
+"""The episode loop: the stall rule (no progress over a window drops the ring's margin for as
+long), and the forward sensor's lookahead, which changes no episode."""
+
+import math
+
+import pytest
 
 from rbfnav import Config, load_map
 from rbfnav.core import loop
@@ -53,3 +58,54 @@ def test_the_stall_rule_tells_a_second_stall_running_and_forgets_it_on_progress(
     # stays at 3.0 (0.4 m back from the last check): moved at the first check, then stalled twice
     again = [loop.stall_rule(3.0, 1.0, st, kit) for _ in range(9)]
     assert again == [False] * 8 + [True]
+
+
+def _reading_every_step():
+    """``run_episode`` compiled anew with the forward lookahead off: no look beyond the index's
+    reach (``LOOKAHEAD_STEPS`` 0) and no step that skips its reading (``SKIP_MARGIN`` inf)."""
+    import types
+
+    from numba import njit
+
+    def rebuilt(fn, **names):
+        py = fn.py_func
+        scope = {**py.__globals__, **names}
+        return njit(error_model="numpy")(types.FunctionType(py.__code__, scope, py.__name__))
+
+    advance = rebuilt(loop.advance, LOOKAHEAD_STEPS=0, SKIP_MARGIN=math.inf)
+    return rebuilt(loop.run_episode, advance=advance)
+
+
+@pytest.mark.slow
+def test_the_forward_lookahead_changes_no_episode():
+    import numpy as np
+
+    from rbfnav.experiments.readings import load_reading
+    from rbfnav.starts import FreeSpace
+
+    reference = _reading_every_step()
+    paper = load_reading("paper").config()
+    cases = [
+        ("paper-fig6", paper, True),  # reflexes, many episodes at the step cap
+        ("paper-fig5", paper.replace(bypass="random"), True),  # the bypass
+        ("paper-fig4", paper.replace(negative_reward=1e-4, stuck_check=500), True),  # escapes
+        ("paper-fig3", Config(), False),  # greedy, the default configuration
+    ]
+    for name, config, learn in cases:
+        world = load_map(name)
+        sims = [Simulation(world, config), Simulation(world, config)]
+        free = FreeSpace(world, config.robot_radius)
+        for k in range(6):
+            start = free.sample(np.random.default_rng(k))
+            out = []
+            for sim, fn in zip(sims, (loop.run_episode, reference), strict=True):
+                rng = np.random.default_rng([7, k])
+                steps, length, success = fn(
+                    start[0], start[1], 0.3 * k, sim.kit, learn, rng, sim.path, sim.counters,
+                    math.inf,
+                )  # fmt: skip
+                out.append((steps, length, success, sim.counters.tolist(), sim.path[: steps + 1]))
+            (a, b) = out
+            assert a[:4] == b[:4], (name, k)
+            assert np.array_equal(a[4], b[4]), (name, k)
+        assert (sims[0].kit.weights == sims[1].kit.weights).all()

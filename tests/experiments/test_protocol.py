@@ -163,10 +163,39 @@ def test_the_lenient_criterion_is_checked_beside_without_changing_the_run():
     for config in (Config(max_steps=1500), load_preset("fast")):
         plain = run_to_criterion(world, config, 1, crit)
         both = run_to_criterion(world, config, 1, crit, lenient=lenient)
-        assert plain.curve == both.curve
+        # the shared evaluation gives the same verdicts; a check that ran to the end has the
+        # same figures, and only the figures of one that stopped early may differ
+        assert [c.met for c in plain.curve] == [c.met for c in both.curve]
+        assert [c for c in plain.curve if c.complete] == [c for c in both.curve if c.complete]
         assert plain.episodes_to_criterion == both.episodes_to_criterion
         assert (plain.learner.prbf.weights == both.learner.prbf.weights).all()
         assert plain.episodes_to_lenient is None
     # the fast preset meets v2 here, so the lenient criterion is met by then at the latest
     assert both.episodes_to_criterion is not None and both.episodes_to_lenient is not None
     assert both.episodes_to_lenient <= both.episodes_to_criterion
+
+
+def test_one_evaluation_judges_both_criteria_as_their_own_checks_do():
+    from rbfnav import load_map
+    from rbfnav.experiments.protocol import check, criterion_starts, judge_both, lenient_of
+    from rbfnav.experiments.readings import load_reading
+    from rbfnav.learner import TDLearner
+
+    crit = Criterion(eval_starts=30)
+    lenient = lenient_of(crit)
+    world = load_map("paper-fig3")
+    config = load_reading("paper").config()
+    learner = TDLearner(world, config, seed=2)
+    starts = criterion_starts(world, config, crit)
+    seen = set()
+    for _ in range(12):
+        c, met_lenient = judge_both(learner, crit, lenient, starts)
+        own = check(learner, crit, starts)
+        assert (c.met, met_lenient) == (own.met, check(learner, lenient, starts).met)
+        if own.complete:
+            assert c == own
+        seen.add((c.met, met_lenient))
+        learner.learn(40)
+    # the policies judged include one that meets the lenient criterion but not v2, and one that
+    # meets neither, so that both ways the verdicts could part were tried
+    assert {(False, True), (False, False)} <= seen

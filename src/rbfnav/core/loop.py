@@ -24,6 +24,12 @@ from .value import eq6
 
 #: Gap (metres) kept between the robot's body and an obstacle after a clipped move.
 CONTACT_GAP = 1e-9
+#: Simulation steps of straight motion the forward sensor looks ahead when it gathers obstacles
+#: (see :func:`advance`): a longer look gathers more, and is re-read less often.
+LOOKAHEAD_STEPS = 12
+#: Metres by which a free distance known from an earlier reading must exceed what a step's
+#: decisions compare it with before the step may skip its own reading (see :func:`advance`).
+SKIP_MARGIN = 1e-5
 
 # Slots of the episode state array used by :func:`advance`.
 S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4, 5, 6, 7
@@ -98,6 +104,22 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     ``path`` receives the position after every simulation step (row = step
     count). ``st`` and ``counters`` ([learning steps, reflexes, bypasses,
     stuck escapes]) are updated in place, so a caller can stop and go on.
+
+    The forward sensor is read only when its reading can matter. Outside a
+    bypass a reading gathers the obstacles ``LOOKAHEAD_STEPS`` steps beyond
+    the index's reach, and the free distance it finds, less the metres moved
+    since, bounds the free distance from below while the heading stays the
+    same bits. A step whose bound exceeds both the sensor range and a step
+    length by ``SKIP_MARGIN`` skips its reading: a reading would find more
+    than either, so the step stops for nothing and moves a full step, as it
+    does after a reading. Where a reading finds less than the index's own
+    reach (less the body's radius), the obstacle it hits lies within that
+    reach and the farther gather finds the same distance, bit for bit; so
+    every episode is the one that reads the sensor every step
+    (``tests/test_identity.py``). The margin covers the rounding of the
+    positions along the way (about 1e-15 m a step, which near a grazing
+    contact shifts a free distance by up to its square root times the body's
+    diameter, about 1e-7 m).
     """
     prm = kit.prm
     geo = kit.geo
@@ -119,6 +141,12 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     max_length = st[S_MAX_LENGTH]
     rho = prm.robot_radius
     _, reach = follow_reach(prm)
+    far = reach + LOOKAHEAD_STEPS * prm.speed
+    clear_at = max(prm.sensor_range, prm.speed + CONTACT_GAP) + SKIP_MARGIN
+    sensed_psi = math.nan  # the heading of the last forward reading (NaN: none to go on from)
+    ahead = -math.inf  # a lower bound of the free distance along sensed_psi from (x, y)
+    ux = math.cos(psi)
+    uy = math.sin(psi)
     tr2 = prm.target_radius * prm.target_radius
     outcome = CAPPED
     while step < prm.max_steps and length <= max_length:
@@ -150,21 +178,36 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
 
         step += 1
         elapsed += 1
-        ns, nc = gather(x, y, reach, geo, near)
         if mode == BYPASS:
+            ns, nc = gather(x, y, reach, geo, near)
             psi = follow_heading(x, y, psi, side, geo, prm, near, ns, nc)
-        ux = math.cos(psi)
-        uy = math.sin(psi)
-        free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+            ux = math.cos(psi)
+            uy = math.sin(psi)
+            free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+            sensed_psi = math.nan
+        elif psi == sensed_psi and ahead > clear_at:
+            # still straight on, and the last reading showed the way free well beyond what this
+            # step compares it with: the reading would decide as that bound does (the decisions
+            # below only test free <= sensor_range and free - CONTACT_GAP < speed)
+            free = ahead
+        else:
+            ux = math.cos(psi)
+            uy = math.sin(psi)
+            ns, nc = gather(x, y, far, geo, near)
+            free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+            sensed_psi = psi
+            ahead = min(free, far - rho)
         if mode != BYPASS and free <= prm.sensor_range:
             # an obstacle on the way: stop, then the contact behaviour
             penalised = penalised or prm.negative_reward > 0.0
             mode, psi, remaining, side = on_obstacle(mode, psi, remaining, side, rng, kit, counters)
+            sensed_psi = math.nan
         else:
             d = min(prm.speed, max(0.0, free - CONTACT_GAP))
             x += d * ux
             y += d * uy
             length += d
+            ahead -= d
             if mode == NORMAL:
                 since += 1
             else:

@@ -347,30 +347,40 @@ def run_to_criterion(
     """Train until the criterion is met (or ``max_episodes``), evaluating every ``eval_every`` episodes.
 
     With ``lenient``, a second criterion is checked at the same points until it is met
-    (``RunResult.episodes_to_lenient``), by an evaluation of its own, so that the run and its
-    figures under ``criterion`` are exactly those without it; where ``criterion`` is met, a
-    :func:`weaker` ``lenient`` is met too, unevaluated.
+    (``RunResult.episodes_to_lenient``). A :func:`weaker` ``lenient`` is met wherever
+    ``criterion`` is, and shares its evaluation until it is met: that evaluation stops only once
+    ``lenient`` is out of reach, which puts ``criterion`` out of reach too, and when it runs every
+    rollout it is the full evaluation that judges both (:func:`judge_both`). The verdicts, and so
+    the episodes to each criterion, are those of two evaluations of their own; only the figures
+    of a check that stopped early (the curve's success rate and median) come from the rollouts
+    the shared evaluation ran. Any other ``lenient`` has an evaluation of its own.
     """
     criterion = criterion or Criterion()
     t0 = time.perf_counter()
     learner = TDLearner(world, config, seed=seed)
     starts = criterion_starts(world, config, criterion)
-    implied = lenient is not None and weaker(lenient, criterion)  # met wherever criterion is
+    shared = lenient is not None and weaker(lenient, criterion)  # met wherever criterion is
     lenient_starts = None
     if lenient is not None:
-        lenient_starts = starts if implied else criterion_starts(world, config, lenient)
+        lenient_starts = starts if shared else criterion_starts(world, config, lenient)
     result = RunResult(None, None, 0, 0)
 
-    def check_lenient(met: bool) -> None:
+    def check_both() -> Check:
+        """The check of ``criterion``, and of ``lenient`` while it is not met."""
         if lenient is None or result.episodes_to_lenient is not None:
-            return
-        if (met and implied) or check(learner, lenient, lenient_starts).met:
+            return check(learner, criterion, starts)
+        if shared:
+            c, met_lenient = judge_both(learner, criterion, lenient, starts)
+        else:
+            c = check(learner, criterion, starts)
+            met_lenient = check(learner, lenient, lenient_starts).met
+        if met_lenient:
             result.episodes_to_lenient = learner.episodes_done
+        return c
 
     steps = 0
     if criterion.untrained:
-        result.untrained = check(learner, criterion, starts)
-        check_lenient(result.untrained.met)
+        result.untrained = check_both()
         if result.untrained.met:
             result.met_before_learning = True
             result.episodes_to_criterion = result.steps_to_criterion = 0
@@ -388,9 +398,8 @@ def run_to_criterion(
             result.train_success.append(record.success)
         result.episodes = learner.episodes_done
         result.steps = steps
-        c = check(learner, criterion, starts)
+        c = check_both()
         met = c.met
-        check_lenient(met)
         result.curve.append(
             CurvePoint(result.episodes, steps, c.success_rate, c.path_ratio_median, c.complete, met)
         )
@@ -403,6 +412,21 @@ def run_to_criterion(
     result.seconds = time.perf_counter() - t0
     result.learner = learner
     return result
+
+
+def judge_both(
+    learner: TDLearner, criterion: Criterion, lenient: Criterion, starts
+) -> tuple[Check, bool]:
+    """``criterion``'s check and whether ``lenient`` (:func:`weaker`) is met, from one evaluation
+    that stops as ``lenient``'s check does.
+
+    Stopped early, it has put ``lenient`` out of reach, and so ``criterion``, which is met only
+    where ``lenient`` is; complete, it is the full evaluation, rollout for rollout, which is what
+    either check judges when it runs to the end, and either check that stops early would have
+    judged it unmet too. So both verdicts are those of the two checks of their own.
+    """
+    ev = check_evaluation(learner, lenient, starts)
+    return criterion.judge(ev), lenient.judge(ev).met
 
 
 def finite_median(values: Sequence[float | None]) -> float | None:
