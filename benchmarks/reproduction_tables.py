@@ -2,10 +2,11 @@
 
     python benchmarks/reproduction_tables.py [docs/reproduction/summary.json]
 
-Prints three markdown tables, readings as columns: the claims' verdicts, the median episodes to
-criterion (and the reached fraction) of every experiment, and the full greedy evaluation where
-every run stopped (success / median / 90th-percentile path ratio, failures as inf; medians over
-seeds).
+Prints five markdown tables, readings as columns: the claims' verdicts under criterion v2 and
+under the lenient criterion, each claim's effect sizes with their 95% bootstrap intervals beside
+the paper's figure, the median episodes to criterion (and the reached fraction) of every
+experiment, and the full greedy evaluation where every run stopped (success / median /
+90th-percentile path ratio, failures as inf; medians over seeds).
 """
 
 from __future__ import annotations
@@ -13,9 +14,15 @@ from __future__ import annotations
 import json
 import sys
 
+from rbfnav.experiments.effects import format_effect
+
 
 def _f(v: float | None) -> str:
     return "inf" if v is None else f"{v:.2f}"
+
+
+def _holds(v: bool | None) -> str:
+    return {True: "yes", False: "no", None: "n/a"}[v]
 
 
 def main() -> None:
@@ -29,10 +36,25 @@ def main() -> None:
     print(f"| claim | {head} | verdict |")
     print("|---|" + "---|" * len(readings) + "---|")
     for c in d["claims"]:
-        cells = [
-            {True: "yes", False: "no", None: "n/a"}[c["readings"][r]["holds"]] for r in readings
-        ]
+        cells = [_holds(c["readings"][r]["holds"]) for r in readings]
         print(f"| {c['claim']} | " + " | ".join(cells) + f" | {c['verdict']} |")
+    print(f"\n| claim (lenient) | {head} | verdict |")
+    print("|---|" + "---|" * len(readings) + "---|")
+    for c in d["claims"]:
+        cells = [_holds((c["readings"][r].get("lenient") or {}).get("holds")) for r in readings]
+        print(f"| {c['claim']} | " + " | ".join(cells) + f" | {c.get('verdict_lenient', 'n/a')} |")
+    print(f"\n| claim | effect | the paper | {head} |")
+    print("|---|---|---|" + "---|" * len(readings))
+    for c in d["claims"]:
+        names = dict.fromkeys(
+            (e["name"], e["paper_text"]) for r in readings for e in c["readings"][r]["effects"]
+        )
+        for name, paper in names:
+            cells = []
+            for r in readings:
+                found = [e for e in c["readings"][r]["effects"] if e["name"] == name]
+                cells.append(format_effect(found[0]) if found else "n/a")
+            print(f"| {c['claim']} | {name} | {paper} | " + " | ".join(cells) + " |")
     print(f"\n| figure | variant | {head} |")
     print("|---|---|" + "---|" * len(readings))
     for fig, var in exps:

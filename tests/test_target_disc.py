@@ -72,3 +72,20 @@ def test_v_is_largest_in_the_target_disc_before_and_after_learning_on_paper_fig3
     dip = TDLearner(world, load_reading("grid-dip").config(), seed=0)
     dip.learn(300)
     assert _argmax_distance(dip) > world.target_radius  # the dip this reading keeps
+
+
+@pytest.mark.parametrize("preset", [None, "fast", "fast-online"])
+def test_the_correction_leaves_the_defaults_and_the_presets_as_they_were(preset):
+    # they start at the obstacle-free world's values at scale 1, r inside the disc already: the
+    # rows of docs/beyond.md and docs/peers.md that use them stand unchanged
+    from rbfnav import Config
+    from rbfnav.config import load_preset
+
+    config = Config() if preset is None else load_preset(preset)
+    for name in builtin_names():
+        world = load_map(name)
+        weights = [
+            PRBF.for_world(world, config.replace(disc_init=d), np.random.default_rng(0)).weights
+            for d in ("reward", "scaled")
+        ]
+        assert np.array_equal(weights[0], weights[1]), name
