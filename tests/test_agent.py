@@ -1,5 +1,7 @@
 """The SB3-shaped agent: learn in timesteps, predict in the environment, save and load, env handling."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -101,3 +103,65 @@ def test_agent_from_a_map_name_uses_continuous_actions():
 
 def test_the_agent_cites_the_paper():
     assert "Pluciński" in PRBFAgent.__doc__ and "eq. 6" in PRBFAgent.__doc__
+
+
+def test_sb3_callbacks_see_every_learning_step_and_can_stop_training():
+    from stable_baselines3.common.callbacks import BaseCallback, StopTrainingOnMaxEpisodes
+
+    class Count(BaseCallback):
+        def _init_callback(self):
+            self.calls, self.rollouts, self.ends = [], 0, 0
+
+        def _on_rollout_start(self):
+            self.rollouts += 1
+
+        def _on_step(self):
+            self.calls.append(self.num_timesteps)
+            return True
+
+        def _on_training_end(self):
+            self.ends += 1
+
+    agent = PRBFAgent("paper-fig3", seed=0)  # made from a map: the callbacks get an environment
+    count = Count()
+    agent.learn(400, callback=[count, StopTrainingOnMaxEpisodes(max_episodes=3)])
+    assert agent.get_env() is not None and agent.learner.episodes_done == 3
+    steps = sum(r.learning_steps for r in agent.learner.history)
+    # one call per learning step, the count rising one by one, until the third episode's end
+    assert count.calls == list(range(1, steps + 1)) and agent.num_timesteps == steps
+    assert count.rollouts == 3 and count.ends == 1
+
+
+def test_sb3_eval_and_checkpoint_callbacks_work_unchanged(tmp_path):
+    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.monitor import Monitor
+
+    env = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=16)
+    evaluator = EvalCallback(
+        Monitor(gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", n_headings=16)),
+        eval_freq=150,
+        n_eval_episodes=3,
+        best_model_save_path=str(tmp_path / "best"),
+        log_path=str(tmp_path / "eval"),
+    )
+    saver = CheckpointCallback(save_freq=200, save_path=str(tmp_path / "ckpt"))
+    agent = PRBFAgent(env, seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # SB3 warns when the environments are of different types
+        agent.learn(600, callback=[evaluator, saver])
+    assert evaluator.n_calls == agent.num_timesteps >= 600
+    results = np.load(tmp_path / "eval" / "evaluations.npz")
+    assert list(results["timesteps"]) == [150 * k for k in range(1, len(results["timesteps"]) + 1)]
+    assert results["results"].shape == (len(results["timesteps"]), 3)
+    assert (tmp_path / "best" / "best_model.npz").is_file()
+    saved = sorted(tmp_path.joinpath("ckpt").glob("*.zip"))
+    assert [p.name for p in saved][:2] == ["rl_model_200_steps.zip", "rl_model_400_steps.zip"]
+    again = PRBFAgent.load(saved[0], env=env)
+    assert again.num_timesteps == 200
+    best = PRBFAgent.load(tmp_path / "best" / "best_model")  # the suffix found, as SB3 does
+    assert best.learner.episodes_done >= 1
+
+
+def test_a_callback_of_another_kind_is_refused():
+    with pytest.raises(ConfigError, match="callback"):
+        PRBFAgent("paper-fig3", seed=0).learn(10, callback=42)

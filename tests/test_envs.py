@@ -109,3 +109,26 @@ def test_a_ros_map_takes_its_target_from_the_keyword(tmp_path):
     assert env.unwrapped.world.target == (2.0, 1.0)
     with pytest.raises(ValueError, match="target= must be two numbers"):
         gym.make("rbfnav/Navigation-v0", map=str(path), target="2,1")
+
+
+def test_the_envs_are_registered_with_a_time_limit_above_every_built_in_maps_step_cap():
+    import math
+
+    from rbfnav import Config, load_map
+    from rbfnav.envs import MAX_EPISODE_STEPS
+    from rbfnav.maps import builtin_names
+    from rbfnav.sim import Simulation
+
+    for env_id in ("rbfnav/Navigation-v0", "rbfnav/NavigationDiscrete-v0"):
+        assert gym.spec(env_id).max_episode_steps == MAX_EPISODE_STEPS
+        env = gym.make(env_id, map="paper-fig3")
+        assert env.spec.max_episode_steps == MAX_EPISODE_STEPS
+        short = gym.make(env_id, map="paper-fig3", max_episode_steps=3)
+        short.reset(seed=0)
+        done = [short.step(short.action_space.sample())[3:5] for _ in range(3)]
+        assert done[-1] == (False, True) or done[-1][0]  # truncated at 3, unless it arrived
+    # an environment step is at least one learning interval of simulation steps, so on the
+    # built-in maps the environment's own step cap ends an episode before the time limit
+    for name in builtin_names():
+        prm = Simulation(load_map(name), Config()).prm
+        assert math.ceil(prm.max_steps / prm.learning_interval) < MAX_EPISODE_STEPS, name

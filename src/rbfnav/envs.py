@@ -80,7 +80,11 @@ class NavigationEnv(gym.Env):
     ## Episode End
     ``terminated`` when the robot's centre is within the target radius;
     ``truncated`` when the episode's simulation steps reach the step cap
-    (``max_steps``, by default ten world diagonals of travel).
+    (``max_steps``, by default ten world diagonals of travel). ``gymnasium.make``
+    also wraps the environment in a TimeLimit of ``max_episode_steps``
+    environment steps, registered as :data:`MAX_EPISODE_STEPS` (2,000): above
+    the step cap of every built-in map, so that there it never ends an
+    episode first; ``gymnasium.make(..., max_episode_steps=N)`` sets another.
 
     ## Arguments
     ``gymnasium.make(id, map="paper-fig3", render_mode=None, n_headings=8,
@@ -229,11 +233,25 @@ class NavigationEnv(gym.Env):
             self._figure = None
 
 
+#: The registered environments' ``max_episode_steps`` (Gymnasium's TimeLimit): above the step cap
+#: of every built-in map (at most 1,694 environment steps, on depot), so that there the
+#: environment's own cap ends an episode first; on larger maps it ends one after 2,000
+#: environment steps (20,000 simulation steps, 400 m at the default speed).
+MAX_EPISODE_STEPS = 2_000
+
+
 def register() -> None:
-    """Register the environments with Gymnasium (done on ``import rbfnav``)."""
+    """Register the environments with Gymnasium (done on ``import rbfnav``), with
+    ``max_episode_steps`` :data:`MAX_EPISODE_STEPS` (``gym.make(..., max_episode_steps=N)`` sets
+    another)."""
     for env_id, kwargs in (
         ("rbfnav/Navigation-v0", {}),
         ("rbfnav/NavigationDiscrete-v0", {"discrete": True}),
     ):
         if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point="rbfnav.envs:NavigationEnv", kwargs=kwargs)
+            gym.register(
+                id=env_id,
+                entry_point="rbfnav.envs:NavigationEnv",
+                kwargs=kwargs,
+                max_episode_steps=MAX_EPISODE_STEPS,
+            )
