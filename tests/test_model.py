@@ -59,6 +59,30 @@ def test_wrong_version_is_refused(tmp_path, wall_world):
         load_model(tmp_path / "v99.npz")
 
 
+def test_each_parameter_is_stored_once_and_two_copies_that_disagree_are_refused(
+    tmp_path, wall_world
+):
+    m = trained(wall_world, sigma=0.3)
+    save_model(m, tmp_path / "m.npz")
+    with np.load(tmp_path / "m.npz") as z:
+        arrays = {k: z[k] for k in z.files}
+    assert "sigma" not in arrays and json.loads(str(arrays["config_json"]))["sigma"] == 0.3
+    assert load_model(tmp_path / "m.npz").prbf.sigma == 0.3
+
+    def version_1(sigma: float):
+        # a file as version 1 wrote it: sigma in the configuration and again as an array
+        header = json.loads(str(arrays["header_json"]))
+        header["version"] = 1
+        old = {**arrays, "header_json": np.array(json.dumps(header)), "sigma": np.array(sigma)}
+        np.savez(tmp_path / "v1.npz", **old)
+        return tmp_path / "v1.npz"
+
+    again = load_model(version_1(0.3))
+    assert again.prbf.sigma == 0.3 and (again.prbf.weights == m.prbf.weights).all()
+    with pytest.raises(ModelError, match=r"two copies of sigma disagree: 0\.25 .* 0\.3"):
+        load_model(version_1(0.25))
+
+
 class Boom:
     def __reduce__(self):
         return (exec, ("raise SystemExit('pickle ran')",))

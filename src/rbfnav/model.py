@@ -1,7 +1,11 @@
 """Model files: the learned weights with the configuration and the map, as one ``.npz`` of plain data.
 
 A model file holds only arrays and JSON text (no pickle), so loading one
-never runs code. It carries a format version.
+never runs code. It carries a format version. Each parameter is stored once: the
+configuration (``config_json``) holds sigma and the grid spacing, the arrays hold
+what is learned or laid out (weights, centres, the grid's frame). Files of
+version 1 stored sigma a second time, as an array; :func:`load_model` reads them
+and refuses one whose two copies disagree.
 """
 
 from __future__ import annotations
@@ -21,7 +25,9 @@ from .prbf import PRBF
 from .world import World
 
 FORMAT = "rbfnav-model"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: The versions :func:`load_model` reads (1: sigma also stored as an array).
+READABLE_VERSIONS = (1, 2)
 
 
 @dataclass
@@ -55,8 +61,11 @@ def save_model(model: Model, path: str | Path) -> None:
         "weights": model.prbf.weights,
         "centers": model.prbf.centers,
         "grid": np.array(model.prbf.grid, dtype=np.float64),
-        "sigma": np.array(model.prbf.sigma),
     }
+    if model.prbf.sigma != model.config.sigma:
+        raise ValueError(
+            f"the network's sigma {model.prbf.sigma} is not its configuration's {model.config.sigma}"
+        )
     grid = model.world.grid_array()
     if grid is not None:
         arrays["map_grid"] = grid
@@ -85,10 +94,11 @@ def load_model(path: str | Path) -> Model:
         header = json.loads(str(data["header_json"]))
         if header.get("format") != FORMAT:
             raise ModelError("not an rbfnav model file", source=src)
-        if header.get("version") != FORMAT_VERSION:
+        version = header.get("version")
+        if version not in READABLE_VERSIONS:
             raise ModelError(
-                f"model format version {header.get('version')} is not supported "
-                f"(this rbfnav reads version {FORMAT_VERSION})",
+                f"model format version {version} is not supported "
+                f"(this rbfnav reads versions {', '.join(map(str, READABLE_VERSIONS))})",
                 source=src,
             )
         fields = json.loads(str(data["config_json"]))
@@ -109,8 +119,14 @@ def load_model(path: str | Path) -> Model:
             raise ModelError("weights and centres do not match", source=src)
         if not np.isfinite(weights).all():
             raise ModelError("weights are not finite", source=src)
+        if version == 1 and float(data["sigma"]) != config.sigma:
+            raise ModelError(
+                f"the file's two copies of sigma disagree: {float(data['sigma'])} in its arrays, "
+                f"{config.sigma} in its configuration",
+                source=src,
+            )
         prbf = PRBF(
-            centers, weights, float(data["sigma"]), grid, target_ties=config.nearest_tie == "target"
+            centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target"
         )
         memory = data.get("obstacle_memory")
         if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):

@@ -40,12 +40,17 @@ def truncation_bound(h: float, sigma: float, m: int) -> float:
 
     for x inside the grid, with h the smaller grid spacing.
     """
-    a = 1.0 / (2.0 * sigma**2)
+    a = gaussian_rate(sigma)
     k = np.arange(1, m + 400)
     terms = np.exp(-k * (k - 1) * h * h * a)
     tail = 2.0 * terms[k > m].sum()
     total = 1.0 + 2.0 * terms.sum()
     return float(2.0 * tail * total)
+
+
+def gaussian_rate(sigma: float) -> float:
+    """a = 1 / (2 sigma^2), the rate of every neuron's Gaussian: phi(x) = exp(-a |x - c|^2)."""
+    return 1.0 / (2.0 * sigma**2)
 
 
 def window_for(h: float, sigma: float, tolerance: float = TRUNCATION_TOLERANCE) -> int:
@@ -79,6 +84,11 @@ class PRBF:
         self.window = window_for(min(hx, hy), self.sigma) if window is None else int(window)
         #: Whether the target neuron is the nearest when as near as a grid neuron (``nearest_tie``).
         self.target_ties = bool(target_ties)
+
+    @property
+    def rate(self) -> float:
+        """:func:`gaussian_rate` of the network's sigma."""
+        return gaussian_rate(self.sigma)
 
     def copy(self) -> PRBF:
         """The same network with its own copy of the weights (the centres are shared: fixed)."""

@@ -69,7 +69,7 @@ def cast(world: World, p: np.ndarray, u: np.ndarray, rho: float) -> float:
 def value(prbf: PRBF, x: float, y: float) -> float:
     """V(x, y) summed over the window of grid neurons around the nearest, plus the target neuron."""
     x0, y0, hx, hy, nx, ny = prbf.grid
-    a = 1.0 / (2.0 * prbf.sigma**2)
+    a = prbf.rate
     m = prbf.window
 
     def axis(v, v0, h, n):

@@ -398,7 +398,7 @@ def _params(world: World, config: Config) -> Params:
 def network(prbf: PRBF) -> Net:
     """The PRBF network's fixed part, as the kernels take it."""
     x0, y0, hx, hy, nx, ny = prbf.grid
-    inv = 1.0 / (2.0 * prbf.sigma**2)
+    inv = prbf.rate
     j = np.arange(-prbf.window, prbf.window + 1, dtype=np.float64)
     return Net(
         prbf.centers,
@@ -431,7 +431,7 @@ def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
 
 def value_full(prbf: PRBF, x: float, y: float) -> float:
     """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
-    return float(value.value_full(x, y, prbf.weights, prbf.centers, 1.0 / (2.0 * prbf.sigma**2)))
+    return float(value.value_full(x, y, prbf.weights, prbf.centers, prbf.rate))
 
 
 def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
