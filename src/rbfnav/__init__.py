@@ -6,6 +6,8 @@ learning of a mobile robot": a normalised RBF network V(x) learned by TD
 improvements (negative reinforcement, heuristic bypass, gradual learning).
 """
 
+__version__ = "0.1.0"
+
 from .agent import PRBFAgent
 from .config import Config, load_config
 from .envs import NavigationEnv, register
@@ -15,9 +17,9 @@ from .learner import Episode, TDLearner
 from .maps import builtin_names, load_map
 from .model import Model, load_model, save_model
 from .prbf import PRBF
+from .trainer import Trainer
 from .world import Circle, OccupancyGrid, Polygon, Rectangle, World
 
-__version__ = "0.1.0"
 register()
 
 __all__ = [
@@ -37,6 +39,7 @@ __all__ = [
     "RbfnavError",
     "Rectangle",
     "TDLearner",
+    "Trainer",
     "World",
     "builtin_names",
     "evaluate",

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import signal
 import sys
 import tempfile
 import traceback
@@ -424,11 +423,12 @@ def cmd_maps(args) -> int:
     return 0
 
 
-def _start_or_resume(args):
-    """The learner to train, its output folder, the total episodes planned, and the map's name."""
+def _trainer(args):
+    """The run to train: a new one from MAP and the parameters, or the one in ``--resume``."""
     from .learner import TDLearner
-    from .training import load_checkpoint
+    from .trainer import Trainer
 
+    every = args.checkpoint_every
     if args.resume is not None:
         given = [
             f"--{f.name.replace('_', '-')}"
@@ -443,60 +443,33 @@ def _start_or_resume(args):
         out = args.out or args.resume
         if out.resolve() != args.resume.resolve():
             _fresh_folder(out, args.force)
-        learner, planned, meta = load_checkpoint(args.resume / "checkpoint.npz")
-        if args.episodes is not None:
-            planned = learner.episodes_done + args.episodes
-        return learner, out, planned, meta.get("map", learner.world.name)
+        return Trainer.resume(args.resume, out=out, episodes=args.episodes, checkpoint_every=every)
     if args.map is None or args.out is None:
         raise ConfigError("give a MAP and --out (or --resume DIR)", source="command line")
     config = _config_from_args(args)
     _fresh_folder(args.out, args.force, hint=f"continue it with --resume {args.out}, ")
     world = _load_map(args.map, args.target)
     planned = args.episodes if args.episodes is not None else 100
-    return TDLearner(world, config, seed=args.seed), args.out, planned, str(args.map)
+    learner = TDLearner(world, config, seed=args.seed)
+    return Trainer(learner, args.out, planned, checkpoint_every=every, map_name=str(args.map))
 
 
 def cmd_train(args) -> int:
-    from .model import Model, planning_memory, save_model
-    from .training import save_checkpoint, write_episodes
-
     if args.episodes is not None:
         _positive(args.episodes, "--episodes")
     if args.checkpoint_every < 0:
         raise ConfigError("must be >= 0", source="command line", field="--checkpoint-every")
-    learner, out, planned, map_name = _start_or_resume(args)
-    if args.resume is not None and learner.episodes_done >= planned:
+    trainer = _trainer(args)
+    learner, out = trainer.learner, trainer.out
+    if args.resume is not None and trainer.complete:
         print(
-            f"the run in {args.resume} is complete ({learner.episodes_done} of {planned} episodes "
-            f"planned); nothing to do: --episodes N trains N more"
+            f"the run in {args.resume} is complete ({learner.episodes_done} of "
+            f"{trainer.planned} episodes planned); nothing to do: --episodes N trains N more"
         )
         return 0
     out.mkdir(parents=True, exist_ok=True)
     if args.force and args.resume is None:
         (out / "model.npz").unlink(missing_ok=True)  # the earlier run's result goes first
-
-    def checkpoint() -> None:
-        # the table first: a checkpoint on disk always has its episodes.csv beside it (a kill
-        # between the two leaves the table ahead, and the resumed run rewrites it whole)
-        write_episodes(out / "episodes.csv", learner.history)
-        save_checkpoint(
-            learner,
-            out / "checkpoint.npz",
-            planned=planned,
-            meta={"map": map_name, "rbfnav": __version__},
-        )
-
-    # Ctrl-C or SIGTERM (any number of them) finish the episode, then the checkpoint is written
-    stop: list[int] = []
-    previous = {
-        s: signal.signal(s, lambda signum, frame: stop.append(signum)) for s in interrupts.SIGNALS
-    }
-
-    def after_episode(record, path) -> bool:
-        if args.checkpoint_every and learner.episodes_done % args.checkpoint_every == 0:
-            checkpoint()
-        return not stop
-
     from .sim import core_is_cached, warm_up
 
     if not args.quiet and not core_is_cached():
@@ -504,36 +477,16 @@ def cmd_train(args) -> int:
             "rbfnav: building the compiled core: once per installation, about 20 s", file=sys.stderr
         )
     warm_up(learner.world, learner.config, learner.prbf)
-    first = learner.episodes_done
-    try:
-        learner.learn(
-            planned - first,
-            progress_bar=not args.quiet,
-            callback=after_episode,
-        )
-        checkpoint()  # still under the flag handlers: a signal now cannot cut it
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
-    if stop:
+    outcome = trainer.run(progress_bar=not args.quiet)
+    if outcome.interrupted:
         print(
-            f"rbfnav: interrupted after episode {learner.episodes_done} of {planned}; "
+            f"rbfnav: interrupted after episode {learner.episodes_done} of {trainer.planned}; "
             f"resume with: rbfnav train --resume {out}",
             file=sys.stderr,
         )
         return 130
-    meta = {
-        "episodes": learner.episodes_done,
-        "seed": learner.seed,
-        "map": map_name,
-        "rbfnav": __version__,
-    }
-    save_model(
-        Model(learner.world, learner.config, learner.prbf, meta, planning_memory(learner)),
-        out / "model.npz",
-    )
     if not args.quiet:
-        records = learner.history[first:]
+        records = outcome.records
         wins = sum(r.success for r in records)
         last = records[-min(20, len(records)) :]
         print(
