@@ -1,12 +1,15 @@
-"""Why the paper reading unlearns paper-fig3: one choice of the reading at a time, seed 0.
+"""Why the grid-dip reading unlearns paper-fig3: one choice of the reading at a time, seed 0.
 
-    python benchmarks/reading_diagnosis.py [--map paper-fig3] [--episodes 200] [--seed 0]
+    python benchmarks/reading_diagnosis.py [--reading grid-dip] [--map paper-fig3]
+        [--episodes 200] [--seed 0]
 
-Trains the basic learner of the reading `paper` and of `paper` with one choice changed (the width
-of `wide-rbf`, the scale of `optimistic-init`, the old target-neuron tie), and prints the full
-greedy evaluation (criterion v2's 100 blocked starts, failures as inf) every quarter of the
-episodes: success rate / median path ratio / 90th percentile. Then, for `paper` after the last
-quarter, where its failed rollouts end and the weights of the neurons at and around the target.
+Trains the basic learner of a reading (`grid-dip` by default: the paper reading before the
+correction of V at the target) and of that reading with one choice changed (the disc at r, which
+makes it the `paper` reading; the width of `wide-rbf`; the scale of `optimistic-init`; the old
+target-neuron tie), and prints the full greedy evaluation (criterion v2's 100 blocked starts,
+failures as inf) every quarter of the episodes: success rate / median path ratio / 90th
+percentile. Then, for the reading itself after the last quarter, where its failed rollouts end
+and the weights of the neurons at and around the target.
 """
 
 from __future__ import annotations
@@ -21,22 +24,24 @@ from rbfnav.experiments.protocol import Criterion, criterion_starts, learner_eva
 from rbfnav.experiments.readings import load_reading
 
 CHANGES = {
-    "paper": {},
-    "paper, sigma 0.5 (wide-rbf)": {"sigma": 0.5},
-    "paper, scale 1 (optimistic-init)": {"init_scale": 1.0},
-    "paper, nearest_tie grid": {"nearest_tie": "grid"},
+    "": {},
+    ", the disc at r (paper)": {"disc_init": "reward"},
+    ", sigma 0.5 (wide-rbf)": {"sigma": 0.5},
+    ", scale 1 (optimistic-init)": {"init_scale": 1.0},
+    ", nearest_tie grid": {"nearest_tie": "grid"},
 }
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--reading", default="grid-dip")
     p.add_argument("--map", default="paper-fig3")
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args()
     world = load_map(args.map)
     crit = Criterion()
-    paper = load_reading("paper").config()
+    paper = load_reading(args.reading).config()
     quarter = max(1, args.episodes // 4)
     marks = list(range(0, args.episodes + 1, quarter))
     print("| learner | " + " | ".join(f"after {m} episodes" for m in marks) + " |")
@@ -53,19 +58,19 @@ def main() -> None:
                 f"{ev.success_rate:.2f} / {ev.path_ratio_quantile(0.5):.2f} / "
                 f"{ev.path_ratio_p90:.2f}"
             )
-        print(f"| {name} | " + " | ".join(cells) + " |")
+        print(f"| {args.reading}{name} | " + " | ".join(cells) + " |")
         if not change:
             paper_learner, paper_starts = learner, starts
-    _where_paper_fails(world, paper, crit, paper_learner, paper_starts)
+    _where_it_fails(args.reading, world, paper, crit, paper_learner, paper_starts)
 
 
-def _where_paper_fails(world, config, crit, learner, starts) -> None:
+def _where_it_fails(reading, world, config, crit, learner, starts) -> None:
     """Where the failed rollouts of ``learner`` end, and the weights at and around the target."""
     ev = learner_evaluation(learner, crit, starts, keep_paths=True)
     tx, ty = world.target
     fails = [p for r, p in zip(ev.rollouts, ev.paths, strict=True) if not r.success]
     if not fails:
-        print("\npaper: no rollout failed")
+        print(f"\n{reading}: no rollout failed")
         return
     ends = [math.hypot(p[-1, 0] - tx, p[-1, 1] - ty) for p in fails]
     spans = [float(np.ptp(p[-2000:], axis=0).max()) for p in fails]
@@ -76,7 +81,7 @@ def _where_paper_fails(world, config, crit, learner, starts) -> None:
     at = w[:-1][d < 1e-9]
     ring = w[:-1][np.abs(d - config.grid_spacing) < 1e-9]
     print(
-        f"\npaper after {learner.episodes_done} episodes: {len(fails)} failed rollouts end a median "
+        f"\n{reading} after {learner.episodes_done} episodes: {len(fails)} failed rollouts end a median "
         f"{np.median(ends):.2f} m from the target's centre (target radius {world.target_radius}), "
         f"within a median {np.median(spans):.2f} m over their last 2000 steps; weights: target "
         f"neuron {w[-1]:.3g}, grid neuron at the target "

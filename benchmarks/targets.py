@@ -4,14 +4,13 @@ episodes over 20 seeds, success >= 0.99 and median path ratio <= 1.08, on every 
     python benchmarks/targets.py [--seeds 20] [--jobs 2] [--out DIR] [--set FIELD=VALUE ...] [MAP ...]
 
 Maps (default): the built-in paper maps, paper-fig6-traps, the real maps depot and tb3-world,
-benchmarks/maps/narrow-door.yaml, and the fresh maps of tests/fresh_maps.py (layout 0, written
+benchmarks/maps/narrow-door.yaml, and the fresh maps of rbfnav.maps.generate (layout 0, written
 into DIR/maps). Per map and seed: `run_to_criterion` with the preset, evaluated after every
 episode (at most 30), then a full evaluation from the 100 blocked starts where it stopped and
 another after 10 training episodes in all (the same learner trained on).
 `--set` changes fields of the preset (YAML values: `--set stall_window=3`), to measure a change
 of the preset against the targets before it is made. Prints a markdown table and writes
-DIR/targets.json (every run) and DIR/targets.md. Run from the repository's root (it imports
-tests/fresh_maps.py).
+DIR/targets.json (every run) and DIR/targets.md.
 """
 
 from __future__ import annotations
@@ -27,19 +26,18 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-HERE = Path(__file__).parent
-sys.path.insert(0, str(HERE.parent))
-
-from rbfnav import load_map  # noqa: E402
-from rbfnav.config import Config, from_mapping, load_preset  # noqa: E402
-from rbfnav.errors import RbfnavError  # noqa: E402
-from rbfnav.experiments.protocol import (  # noqa: E402
+from rbfnav import load_map
+from rbfnav.config import Config, from_mapping, load_preset
+from rbfnav.errors import RbfnavError
+from rbfnav.experiments.protocol import (
     Criterion,
     learner_evaluation,
     median_none_as_inf,
     run_to_criterion,
 )
-from tests import fresh_maps  # noqa: E402
+from rbfnav.maps import generate as fresh_maps
+
+HERE = Path(__file__).parent
 
 BUILTIN = ["paper-fig3", "paper-fig4", "paper-fig5", "paper-fig6", "paper-fig6-traps"]
 REAL = ["depot", "tb3-world"]

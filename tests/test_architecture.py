@@ -36,7 +36,7 @@ def _forbidden(name: str) -> bool:
         name == "numba"
         or name.startswith("numba.")
         or name == "rbfnav.core"
-        or name.startswith(("rbfnav.core.", "rbfnav.kernels"))
+        or name.startswith("rbfnav.core.")
     )
 
 

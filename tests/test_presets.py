@@ -11,7 +11,7 @@ from rbfnav.experiments.protocol import (
     learner_evaluation,
     run_to_criterion,
 )
-from tests import fresh_maps
+from rbfnav.maps import generate as fresh_maps
 
 #: The targets of the fast preset (issue: learn faster than the paper): criterion v2 with stricter
 #: success and median thresholds, at most 30 episodes.

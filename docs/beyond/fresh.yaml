@@ -1,5 +1,5 @@
 # The fast preset on maps the project does not ship, made by the tests' generator
-# (`python -m tests.fresh_maps docs/beyond/maps`): rooms with doors (our YAML), a U-trap facing the
+# (`python -m rbfnav.maps.generate docs/beyond/maps`): rooms with doors (our YAML), a U-trap facing the
 # start side, a clutter of circles and polygons, and rooms with doors as a ROS map_server map.
 # Run with
 #   rbfnav ablate docs/beyond/fresh.yaml --out docs/beyond/fresh

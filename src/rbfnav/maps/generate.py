@@ -1,8 +1,9 @@
-"""Freshly made maps, of both formats, for the tests of the fast preset (docs/beyond.md).
+"""Generated maps, of both formats: the fresh maps of the fast preset's tests (docs/beyond.md).
 
 Each function writes one map into a folder and returns its path; ``seed``
-varies the layout. ``python -m tests.fresh_maps DIR`` writes the set the
-tests use (seed 0), so that the measurements in docs/beyond.md can be rerun.
+varies the layout. ``python -m rbfnav.maps.generate DIR [SEED]`` writes the
+set the tests use (seed 0 by default), so that the measurements in
+docs/beyond.md can be rerun.
 """
 
 from __future__ import annotations
