@@ -215,6 +215,98 @@ def door_trap_yaml(folder: Path, seed: int = 0) -> Path:
     return _write(folder / f"door-trap-{seed}.yaml", data)
 
 
+def circles_yaml(
+    folder: Path,
+    size: float,
+    seed: int = 0,
+    *,
+    density: float = 0.01,
+    radius: tuple[float, float] = (0.3, 1.5),
+    start: tuple[float, float] | None = None,
+    target: tuple[float, float] | None = None,
+    keep_clear: float = 2.0,
+) -> Path:
+    """A square world ``size`` metres on a side with round obstacles at ``density`` per m² (1 per
+    100 m² by default), radii uniform in ``radius``, none within ``keep_clear`` of ``start`` or
+    ``target`` (by default 10% of the side from the bottom-left corner, and the world's centre).
+    The large worlds of ``benchmarks/large_maps.py``."""
+    rng = np.random.default_rng([seed, 8])
+    side = float(size)
+    target = target if target is not None else (side / 2, side / 2)
+    start = start if start is not None else (0.1 * side, 0.1 * side)
+    n = round(density * side * side)
+    lo, hi = radius
+    xy = rng.uniform(0.0, side, (n, 2))
+    r = rng.uniform(lo, hi, n)
+    keep = np.ones(n, dtype=bool)
+    for px, py in (start, target):
+        keep &= np.hypot(xy[:, 0] - px, xy[:, 1] - py) > r + keep_clear
+    inside = (xy - r[:, None] > 0).all(axis=1) & (xy + r[:, None] < side).all(axis=1)
+    keep &= inside
+    obstacles = [
+        {"type": "circle", "center": [_r(x), _r(y)], "radius": _r(rr)}
+        for (x, y), rr in zip(xy[keep], r[keep], strict=True)
+    ]
+    data = {
+        "name": f"circles-{side:g}m-{seed}",
+        "size": [side, side],
+        "target": [_r(target[0]), _r(target[1])],
+        "target_radius": 0.3,
+        "obstacles": obstacles,
+    }
+    return _write(folder / f"circles-{side:g}m-{seed}.yaml", data)
+
+
+def corridors_ros(
+    folder: Path, pixels: int = 8000, seed: int = 0, *, resolution: float = 0.05
+) -> Path:
+    """A ROS map_server map (PGM) ``pixels`` square at ``resolution`` m per pixel: a grid of
+    corridors 3 m wide every 20 m, the blocks between them divided into rooms by walls 0.2 m
+    thick with a door 1.2 m wide into the corridor; the target in the middle of the map, at a
+    corridor crossing. The ROS case of ``benchmarks/large_maps.py`` (8000 pixels: 400 m)."""
+    rng = np.random.default_rng([seed, 9])
+    res = float(resolution)
+    n = int(pixels)
+    cell = round(20.0 / res)  # corridors every 20 m
+    corridor = round(3.0 / res)
+    wall = max(1, round(0.2 / res))
+    door = round(1.2 / res)
+    px = np.full((n, n), 254, dtype=np.uint8)
+    px[:, :wall] = px[:, -wall:] = 0
+    px[:wall, :] = px[-wall:, :] = 0
+    for b0 in range(0, n, cell):  # a block's walls, inside the corridors that frame it
+        lo, hi = b0 + corridor, min(b0 + cell, n)
+        if hi - lo <= 2 * wall + door:
+            continue
+        for c0 in range(0, n, cell):
+            clo, chi = c0 + corridor, min(c0 + cell, n)
+            if chi - clo <= 2 * wall + door:
+                continue
+            px[lo : lo + wall, clo:chi] = 0  # the block's four walls
+            px[hi - wall : hi, clo:chi] = 0
+            px[lo:hi, clo : clo + wall] = 0
+            px[lo:hi, chi - wall : chi] = 0
+            mid = (clo + chi) // 2  # a wall across the block: two rooms
+            px[lo:hi, mid : mid + wall] = 0
+            for a, b in ((clo + wall, mid), (mid + wall, chi - wall)):  # one door per room
+                if b - a > door:
+                    at = int(rng.integers(a, b - door))
+                    px[lo : lo + wall, at : at + door] = 254
+    centre = (n // cell // 2) * cell + corridor // 2  # a corridor crossing near the middle
+    name = f"corridors-{n}px-{seed}"
+    Image.fromarray(px).save(folder / f"{name}.pgm")
+    data = {
+        "image": f"{name}.pgm",
+        "resolution": res,
+        "origin": [0.0, 0.0, 0.0],
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+        "target": [_r(centre * res), _r((n - centre) * res)],
+    }
+    return _write(folder / f"{name}.yaml", data)
+
+
 MAKERS = (
     rooms_yaml,
     u_trap_yaml,
