@@ -59,3 +59,33 @@ def test_numba_appears_only_in_the_core():
         p for p in PACKAGE.rglob("*.py") if any(n.split(".")[0] == "numba" for n in _imports(p))
     ]
     assert users and all("core" in p.relative_to(PACKAGE).parts for p in users)
+
+
+@pytest.mark.parametrize(
+    "code",
+    [
+        "import rbfnav",
+        "import rbfnav.maps",
+        "import rbfnav; rbfnav.load_map('paper-fig5'); rbfnav.Config(); rbfnav.builtin_names()",
+        "import gymnasium, rbfnav; gymnasium.spec('rbfnav/Navigation-v0')",
+    ],
+)
+def test_importing_the_package_or_a_map_does_not_load_the_compiled_core(code):
+    import subprocess
+    import sys
+
+    check = f"{code}; import sys; print(sorted(m for m in sys.modules if m == 'numba'))"
+    out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_every_public_name_imports():
+    import subprocess
+    import sys
+
+    code = "import rbfnav; print(all(getattr(rbfnav, n) is not None for n in rbfnav.__all__))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "True"
+    assert set(rbfnav.__all__) <= set(dir(rbfnav))
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        rbfnav.nothing  # noqa: B018

@@ -199,3 +199,26 @@ def test_the_stall_knowledge_needs_the_stall_rule():
     with pytest.raises(ConfigError, match="stall_knowledge: needs the stall rule"):
         from_mapping({"candidate_filter": "ring", "dyna": "sweep", "stall_knowledge": "block"})
     assert load_preset("fast").replace(stall_knowledge="block").stall_knowledge == "block"
+
+
+def test_presets_and_readings_are_one_overlay_with_one_error_for_a_bad_base(tmp_path):
+    from rbfnav.config import overlay
+    from rbfnav.experiments.readings import READINGS_DIR, load_reading
+
+    (tmp_path / "a.yaml").write_text("extends: b\neta: 0.5\n")
+    (tmp_path / "b.yaml").write_text("extends: c\neta: 0.2\ngamma: 0.8\n")
+    (tmp_path / "c.yaml").write_text("gamma: 0.7\nspeed: 0.01\n")
+    fields, chain = overlay(tmp_path, "a", "preset")
+    assert fields == {"eta": 0.5, "gamma": 0.8, "speed": 0.01} and chain == ["a", "b", "c"]
+    (tmp_path / "c.yaml").write_text("extends: a\n")
+    with pytest.raises(ConfigError, match=r"preset 'a' extends itself: a -> b -> c -> a"):
+        overlay(tmp_path, "a", "preset")
+    (tmp_path / "c.yaml").write_text("extends: zz\n")
+    with pytest.raises(ConfigError, match=r"unknown preset 'zz' \(presets: a, b, c\)"):
+        overlay(tmp_path, "a", "preset")
+    # the readings are the same overlay: their base's fields under their own
+    wide = load_reading("wide-rbf")
+    paper = load_reading("paper")
+    assert wide.based_on == "paper" and wide.fields == {**paper.fields, **wide.own}
+    fields, chain = overlay(READINGS_DIR, "wide-rbf", "reading", lambda d, p: d["config"])
+    assert fields == wide.fields and chain == ["wide-rbf", "paper"]

@@ -14,6 +14,7 @@ import inspect
 import itertools
 import math
 import textwrap
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, fields, replace
 from functools import cache
 from pathlib import Path
@@ -292,7 +293,7 @@ def from_mapping(data: Any, base: Config | None = None, source: str = "config") 
     return validate(replace(base or Config(), **values), source)
 
 
-def _read_yaml(path: Path) -> Any:
+def read_yaml(path: Path) -> Any:
     """The data of a YAML file; ConfigError naming the file when it cannot be read or parsed."""
     try:
         text = path.read_text()
@@ -307,10 +308,48 @@ def _read_yaml(path: Path) -> Any:
 def load_config(path: str | Path, base: Config | None = None) -> Config:
     """Read a YAML file of parameters (flat keys named as the fields of :class:`Config`)."""
     path = Path(path)
-    return from_mapping(_read_yaml(path), base, source=str(path))
+    return from_mapping(read_yaml(path), base, source=str(path))
 
 
 PRESETS_DIR = Path(__file__).with_name("presets")
+
+
+def overlay(
+    folder: Path,
+    name: str,
+    kind: str,
+    fields_of: Callable[[Any, Path], dict[str, Any]] = lambda data, path: data,
+) -> tuple[dict[str, Any], list[str]]:
+    """The fields of the shipped file ``folder/NAME.yaml`` over those of the file its
+    ``extends:`` names, and so on down: presets and readings are such overlays.
+
+    ``fields_of(data, path)`` gives a file's own fields (the file's data without ``extends``
+    for a preset; its ``config:`` for a reading) and may refuse the file. Returns the merged
+    fields (a file's own win over its base's) and the names from ``name`` down to the first base.
+    An unknown name, here or as a base, and a file that extends itself (at any depth) are
+    ConfigErrors naming the ``kind``.
+    """
+    names = sorted(p.stem for p in folder.glob("*.yaml"))
+    merged: dict[str, Any] = {}
+    chain: list[str] = []
+    current: str | None = name
+    while current is not None:
+        if current not in names:
+            raise ConfigError(
+                f"unknown {kind} {current!r} ({kind}s: {', '.join(names)})", field=kind
+            )
+        if current in chain:
+            raise ConfigError(
+                f"{kind} {chain[0]!r} extends itself: {' -> '.join([*chain, current])}", field=kind
+            )
+        chain.append(current)
+        path = folder / f"{current}.yaml"
+        data = read_yaml(path)
+        base = data.get("extends") if isinstance(data, dict) else None
+        own = {k: v for k, v in data.items() if k != "extends"} if isinstance(data, dict) else data
+        merged = {**fields_of(own, path), **merged}
+        current = None if base is None else str(base)
+    return merged, chain
 
 
 def preset_names() -> list[str]:
@@ -321,18 +360,17 @@ def preset_names() -> list[str]:
 def load_preset(name: str, base: Config | None = None) -> Config:
     """A shipped preset by name (``fast``): a readable YAML file of parameters over ``base``.
 
-    A preset file whose ``extends`` names another preset holds only what it changes from that one.
+    A preset file whose ``extends`` names another preset holds only what it changes from that one
+    (:func:`overlay`).
     """
-    if name not in preset_names():
-        raise ConfigError(
-            f"unknown preset {name!r} (presets: {', '.join(preset_names())})", field="preset"
-        )
-    path = PRESETS_DIR / f"{name}.yaml"
-    data = _read_yaml(path)
-    if isinstance(data, dict) and "extends" in data:
-        data = dict(data)
-        base = load_preset(str(data.pop("extends")), base)
-    return from_mapping(data, base, source=str(path))
+
+    def own(data: Any, path: Path) -> dict[str, Any]:
+        if not isinstance(data, dict):
+            raise ConfigError("a preset is a mapping of Config fields", source=str(path))
+        return data
+
+    fields, _ = overlay(PRESETS_DIR, name, "preset", own)
+    return from_mapping(fields, base, source=str(PRESETS_DIR / f"{name}.yaml"))
 
 
 def _yaml_problem(exc: yaml.YAMLError) -> str:

@@ -15,7 +15,6 @@ from gymnasium import spaces
 
 from .config import Config, from_mapping
 from .maps import load_map
-from .sim import Simulation
 from .starts import FreeSpace
 from .world import World
 
@@ -138,6 +137,8 @@ class NavigationEnv(gym.Env):
         self.observation_space = spaces.Box(-1.0, 1.0, (4 + ring,), np.float32)
         self._free = FreeSpace(self.world, self.config.robot_radius)
         self._free.mask  # noqa: B018 - fail early if the target cannot be reached
+        from .sim import Simulation  # the compiled core loads when first used
+
         # The agent chooses every heading, so the simulation needs no value function.
         self._sim = Simulation(self.world, self.config)
         self._started = False

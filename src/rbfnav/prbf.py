@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 
-from . import sim
 from .config import Config
 from .errors import ConfigError
 from .world import World
@@ -123,14 +122,20 @@ class PRBF:
         shape = np.broadcast(x, y).shape
         xs = np.ascontiguousarray(np.broadcast_to(x, shape).ravel())
         ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
+        from . import sim  # the compiled core loads when first used
+
         return sim.values(self, xs, ys).reshape(shape)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the neuron closest to (x, y): the one equation (6) updates."""
+        from . import sim
+
         return sim.nearest_neuron(self, x, y)
 
     def value_full(self, x: float, y: float) -> float:
         """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
+        from . import sim
+
         return sim.value_full(self, x, y)
 
     @property

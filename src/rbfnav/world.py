@@ -20,7 +20,6 @@ import numpy as np
 import shapely
 from scipy import ndimage
 
-from . import sim
 from .errors import MapError
 
 #: Fine raster cell size (metres) used for start sampling and fast marching.
@@ -262,6 +261,8 @@ class World:
         """Distance from each point to the nearest obstacle surface or wall (0 inside obstacles)."""
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
+        from . import sim  # the compiled core loads when first used
+
         d = sim.clearance(self.segments, self.circles, x, y)
         d[self.occupied(x, y)] = 0.0
         return d

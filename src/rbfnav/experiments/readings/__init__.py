@@ -4,12 +4,13 @@ The paper leaves choices open (the scale of the initial V, the RBF width, which
 points of the greedy circle are candidates, the discount across a reflex, the
 bypass duration). A reading fixes them. ``paper`` is the one argued most
 faithful in ``docs/algorithm.md``; each other reading changes one choice of
-``paper`` (``based_on: paper``), so that a verdict can be checked against the
+``paper`` (``extends: paper``), so that a verdict can be checked against the
 readings that are as plausible as ours. ``defaults`` is the library's Config
 defaults, the reproduction before readings existed.
 
 A file has ``summary`` (one line), ``choice`` (what it reads differently),
-optionally ``based_on`` (another reading) and ``config`` (Config fields).
+optionally ``extends`` (another reading) and ``config`` (Config fields); the
+overlay is the presets' (:func:`rbfnav.config.overlay`).
 """
 
 from __future__ import annotations
@@ -18,15 +19,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from ...config import Config, from_mapping
+from ...config import Config, from_mapping, overlay, read_yaml
 from ...errors import ConfigError
 
 READINGS_DIR = Path(__file__).parent
 #: The reading a reproduction uses unless told otherwise.
 DEFAULT = "paper"
-_KEYS = {"summary", "choice", "based_on", "config"}
+_KEYS = {"summary", "choice", "extends", "config"}
 
 
 @dataclass(frozen=True)
@@ -39,7 +38,8 @@ class Reading:
     choice: str
     """The open choice it reads differently from the one it is based on."""
     based_on: str | None
-    """The reading whose fields it starts from (None: the library's Config defaults)."""
+    """The reading whose fields it starts from, its ``extends`` (None: the library's Config
+    defaults)."""
     fields: dict[str, Any]
     """Every Config field it sets, its base's included (its own win)."""
 
@@ -50,7 +50,8 @@ class Reading:
     @property
     def own(self) -> dict[str, Any]:
         """The fields this reading sets itself, not inherited from its base."""
-        return _raw(self.name)["config"] or {}
+        path = READINGS_DIR / f"{self.name}.yaml"
+        return _own(read_yaml(path), path)
 
 
 def reading_names() -> list[str]:
@@ -59,13 +60,8 @@ def reading_names() -> list[str]:
     return sorted(names, key=lambda n: (n != DEFAULT, n))
 
 
-def _raw(name: str) -> dict:
-    if name not in reading_names():
-        raise ConfigError(
-            f"unknown reading {name!r} (readings: {', '.join(reading_names())})", field="reading"
-        )
-    path = READINGS_DIR / f"{name}.yaml"
-    data = yaml.safe_load(path.read_text())
+def _checked(data: Any, path: Path) -> dict:
+    """A reading file's data (without ``extends``), refused unless it has the reading's keys."""
     if not isinstance(data, dict) or set(data) - _KEYS or not {"summary", "choice"} <= set(data):
         raise ConfigError(f"a reading has {sorted(_KEYS)} keys", source=str(path))
     if not isinstance(data.get("config") or {}, dict):
@@ -73,16 +69,18 @@ def _raw(name: str) -> dict:
     return data
 
 
+def _own(data: Any, path: Path) -> dict[str, Any]:
+    """The Config fields a reading file sets itself."""
+    return dict(
+        _checked({k: v for k, v in data.items() if k != "extends"}, path).get("config") or {}
+    )
+
+
 def load_reading(name: str) -> Reading:
     """A shipped reading by name, its base's fields merged under its own (validated)."""
-    data = _raw(name)
-    base = data.get("based_on")
-    fields: dict[str, Any] = {}
-    if base is not None:
-        if base == name:
-            raise ConfigError("a reading cannot be based on itself", field=name)
-        fields.update(load_reading(base).fields)
-    fields.update(data.get("config") or {})
+    fields, chain = overlay(READINGS_DIR, name, "reading", _own)
+    data = read_yaml(READINGS_DIR / f"{name}.yaml")
+    base = chain[1] if len(chain) > 1 else None
     reading = Reading(name, str(data["summary"]), str(data["choice"]), base, fields)
     reading.config()  # validate now, with the reading's name in the message
     return reading

@@ -2,6 +2,6 @@
 # one per candidate, drops the candidates whose way is blocked.
 summary: greedy candidates only where the ring of sensors reports the way free
 choice: greedy candidates
-based_on: paper
+extends: paper
 config:
   candidate_filter: ring

@@ -4,6 +4,6 @@
 # choice of section 2. Argued in docs/algorithm.md and committed before any run of the claims.
 summary: the greedy choice of section 2 (reward plus discounted V), not V alone
 choice: the greedy search's score
-based_on: paper
+extends: paper
 config:
   greedy_score: reward

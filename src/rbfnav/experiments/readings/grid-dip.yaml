@@ -4,6 +4,6 @@
 # ever updates it. Kept so that the published tables can be made again; reported, not counted.
 summary: the paper reading with a dip of V at the target (the reproduction before its correction)
 choice: the initial weights inside the target disc (scaled, not r)
-based_on: paper
+extends: paper
 config:
   disc_init: scaled

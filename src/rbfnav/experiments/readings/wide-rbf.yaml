@@ -2,6 +2,6 @@
 # neighbours' weights and equation (6)'s update moves V there by a sixth of eta * Delta (0.16).
 summary: RBF width equal to the spacing (sigma 0.5 m, spacing 0.5 m, 2.5 learning steps)
 choice: width and spacing
-based_on: paper
+extends: paper
 config:
   sigma: 0.5
