@@ -40,6 +40,12 @@ def fired() -> bool:
     return _fired
 
 
+def _in_charge() -> bool:
+    """Whether a :func:`once` block handles the signals now: either of them, since one inherited
+    as ignored (SIGINT, in a job a shell started in the background) stays ignored."""
+    return any(signal.getsignal(s) is _interrupt for s in SIGNALS)
+
+
 @contextmanager
 def once(*, to_the_end: bool = False) -> Iterator[None]:
     """Within the block, the first SIGINT or SIGTERM raises ``KeyboardInterrupt``, later ones
@@ -55,7 +61,7 @@ def once(*, to_the_end: bool = False) -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    if signal.getsignal(signal.SIGINT) is _interrupt:  # an outer block is in charge
+    if _in_charge():  # an outer block is
         yield
         return
     previous = {s: signal.getsignal(s) for s in SIGNALS}
@@ -79,7 +85,7 @@ def held() -> Iterator[None]:
     processes) is never cut in the middle. Any thread may receive a signal sent to the process
     (numpy's BLAS and tqdm start threads), so a mask alone would not hold it."""
     global _holding, _held, _fired
-    if _holding or signal.getsignal(signal.SIGINT) is not _interrupt:
+    if _holding or not _in_charge():
         yield
         return
     _holding, _held = True, False

@@ -43,6 +43,23 @@ def test_a_result_that_cannot_be_read_back_is_named():
         run_jobs(_odd_result, [0, 1], n_jobs=2, progress_bar=False)
 
 
+def test_held_holds_when_sigint_was_inherited_as_ignored():
+    # a suite started in the background by a shell inherits SIGINT ignored: once() then handles
+    # SIGTERM alone, and held() must still hold it (it once looked at SIGINT only)
+    before = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        reached = []
+        with pytest.raises(KeyboardInterrupt), interrupts.once():
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            with interrupts.held():
+                os.kill(os.getpid(), signal.SIGTERM)
+                reached.append("the block ran to its end")
+            reached.append("not here")
+        assert reached == ["the block ran to its end"]
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def test_a_signal_within_held_is_raised_at_its_end_and_only_once():
     # SIGTERM: a test run started in the background inherits SIGINT ignored, which once() keeps
     before = signal.getsignal(signal.SIGTERM)
