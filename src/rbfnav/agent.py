@@ -203,14 +203,14 @@ class PRBFAgent:
             }
         }
         save_checkpoint(
-            self.learner, _model_file(path), planned=self.learner.episodes_done, meta=meta
+            self.learner, _npz_name(path), planned=self.learner.episodes_done, meta=meta
         )
 
     @classmethod
     def load(cls, path: str | Path, env: Any = None) -> PRBFAgent:
         """Read an agent written by :meth:`save` (or any checkpoint; a name without a suffix is
         looked for with ``.npz``, as :meth:`save` writes it); ``env`` as in :meth:`set_env`."""
-        learner, _, meta = load_checkpoint(_model_file(path))
+        learner, _, meta = load_checkpoint(_npz_name(path))
         agent = cls.from_learner(learner)
         spec = meta.get("agent", {})
         agent.discrete, agent.n_headings = (
@@ -230,7 +230,7 @@ class PRBFAgent:
         return np.array([min(1.0, max(-1.0, a))], dtype=np.float32)
 
 
-def _model_file(path: str | Path) -> Path:
+def _npz_name(path: str | Path) -> Path:
     """``path``, with ``.npz`` when it has no suffix."""
     path = Path(path)
     return path if path.suffix else path.with_name(path.name + ".npz")

@@ -145,8 +145,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     clear_at = max(prm.sensor_range, prm.speed + CONTACT_GAP) + SKIP_MARGIN
     sensed_psi = math.nan  # the heading of the last forward reading (NaN: none to go on from)
     ahead = -math.inf  # a lower bound of the free distance along sensed_psi from (x, y)
-    ux = math.cos(psi)
-    uy = math.sin(psi)
+    ux = uy = 0.0  # the heading's unit vector, set by the first reading (sensed_psi is NaN)
     tr2 = prm.target_radius * prm.target_radius
     outcome = CAPPED
     while step < prm.max_steps and length <= max_length:

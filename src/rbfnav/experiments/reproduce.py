@@ -32,6 +32,7 @@ from .claims import SAFE_RUNS, judge_claims
 from .effects import format_effect
 from .protocol import (
     CRITERIA,
+    LENIENT,
     Criterion,
     criterion_from,
     criterion_starts,
@@ -96,6 +97,12 @@ GRADUAL_CLAIM = (
     "without it learning fails completely"
 )
 GRADUAL_PAPER = {"basic": "fails", "gradual": "~500"}
+#: The panels of paper-fig6's picture, and of its thick-walled twin's (the same layout).
+FIG6_PANELS = (
+    Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
+          starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
+    Panel("heatmap", "V(x) after {episodes} episodes"),
+)  # fmt: skip
 FIGURES: dict[str, Figure] = {
     "fig3": Figure(
         "paper-fig3",
@@ -133,20 +140,13 @@ FIGURES: dict[str, Figure] = {
     ),
     "fig6": Figure(
         "paper-fig6", GRADUAL, GRADUAL_CLAIM, GRADUAL_PAPER,
-        Scene("gradual", "Fig. 6: after gradual learning", (
-            Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
-                  starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
-            Panel("heatmap", "V(x) after {episodes} episodes"),
-        ), (12, 5.6)),
+        Scene("gradual", "Fig. 6: after gradual learning", FIG6_PANELS, (12, 5.6)),
     ),
     "fig6-thick": Figure(
         "paper-fig6-thick", GRADUAL, "(paper-fig6 with walls 2 sigma thick) " + GRADUAL_CLAIM,
         GRADUAL_PAPER,
-        Scene("gradual", "Fig. 6 with walls thicker than the RBF width: after gradual learning", (
-            Panel("greedy", "greedy trajectories from far starts ({wins}/{n} reach)",
-                  starts=tuple((x, 1.2) for x in (1.0, 3.0, 6.0, 8.0, 9.3))),
-            Panel("heatmap", "V(x) after {episodes} episodes"),
-        ), (12, 5.6)),
+        Scene("gradual", "Fig. 6 with walls thicker than the RBF width: after gradual learning",
+              FIG6_PANELS, (12, 5.6)),
     ),
     "fig6-traps": Figure(
         "paper-fig6-traps", GRADUAL, "(a second complicated environment, of traps) " + GRADUAL_CLAIM,
@@ -549,8 +549,9 @@ def summary_markdown(summary: dict, command: str) -> str:
             f"### {claim['claim']}: {claim['verdict']}",
             "",
             f"The paper: {claim['text']}. The rule: {claim['rule']}. Under the lenient criterion "
-            f"(success >= 0.9, median <= 1.5, p90 <= 3.0, the same starts; reported, not "
-            f"counted): {lenient}.",
+            f"(success >= {LENIENT.success_rate}, median <= {LENIENT.path_ratio_median}, "
+            f"p90 <= {LENIENT.path_ratio_p90}, the same starts; reported, not counted): "
+            f"{lenient}.",
             "",
             "| reading | holds | the figures | holds (lenient) | the figures (lenient) |",
             "|---|---|---|---|---|",
