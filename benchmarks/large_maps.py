@@ -37,9 +37,9 @@ def _one(case: str, folder: Path) -> dict:
     """Run one case in this process; its phases' seconds and the peak RSS (MB)."""
     from rbfnav.config import load_preset
     from rbfnav.errors import RbfnavError
-    from rbfnav.evaluation import evaluate
-    from rbfnav.learner import TDLearner
+    from rbfnav.learning.learner import TDLearner
     from rbfnav.maps import generate, load_map
+    from rbfnav.policy.evaluation import evaluate
 
     kind, size = CASES[case]
     out: dict = {"case": case}

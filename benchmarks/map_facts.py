@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 
 from rbfnav import Config, load_map
-from rbfnav.evaluation import eval_starts, geodesic
+from rbfnav.policy.evaluation import eval_starts, geodesic
 
 
 def main() -> None:

@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from rbfnav.experiments.peers_plot import plot_checkpoints, plot_success
+    from rbfnav.viz.peers_plot import plot_checkpoints, plot_success
 
     def pictures(summary: dict, runs: list[dict]) -> None:
         plot_success(summary, runs, out / "success.png")

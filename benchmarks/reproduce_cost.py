@@ -14,7 +14,7 @@ import argparse
 import time
 
 from rbfnav.experiments import protocol, reproduce
-from rbfnav.learner import TDLearner
+from rbfnav.learning.learner import TDLearner
 
 PARTS = ("training", "checks", "final")
 

@@ -25,7 +25,7 @@ from rbfnav.experiments.protocol import (
 )
 from rbfnav.experiments.readings import load_reading
 from rbfnav.experiments.reproduce import FIGURES, variant_config
-from rbfnav.learner import TDLearner
+from rbfnav.learning.learner import TDLearner
 from rbfnav.maps import load_map
 
 

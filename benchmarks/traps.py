@@ -7,7 +7,7 @@ For each map (default: benchmarks/maps/narrow-door.yaml, depot, tb3-world) and s
 the `fast` preset needs to meet criterion v2, evaluated after every episode (at most --episodes),
 and a full evaluation where it stopped, without its two fixes for narrow passages (Dyna's margin
 cut, no stall rule: the preset until they joined it) and with them (the preset: `plan_margin:
-graded`, `stall_window: 6`); then the replanner (`rbfnav.replanner`) after as many driving
+graded`, `stall_window: 6`); then the replanner (`rbfnav.planners.replanner`) after as many driving
 episodes as the preset ran, from seeded uniform starts (memory kept). Prints a markdown table:
 episodes to criterion, and success / median / 90th-percentile path ratio (failures as inf).
 """
@@ -22,16 +22,16 @@ import numpy as np
 
 from rbfnav import load_map
 from rbfnav.config import load_preset
-from rbfnav.evaluation import drive_planner, evaluate_planner
 from rbfnav.experiments.protocol import (
     Criterion,
     criterion_starts,
     learner_evaluation,
     run_to_criterion,
 )
-from rbfnav.replanner import Replanner
+from rbfnav.maps.starts import FreeSpace
+from rbfnav.planners.replanner import Replanner
+from rbfnav.policy.evaluation import drive_planner, evaluate_planner
 from rbfnav.sim import Simulation
-from rbfnav.starts import FreeSpace
 
 HERE = Path(__file__).parent
 

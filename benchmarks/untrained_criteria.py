@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import rbfnav
 from rbfnav.config import load_preset
-from rbfnav.evaluation import eval_starts
 from rbfnav.experiments.protocol import CRITERIA
+from rbfnav.policy.evaluation import eval_starts
 
 
 def _fmt(v: float | None) -> str:

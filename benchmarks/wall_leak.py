@@ -9,8 +9,8 @@ from __future__ import annotations
 import argparse
 
 import rbfnav
-from rbfnav.evaluation import geodesic
 from rbfnav.experiments.readings import load_reading
+from rbfnav.policy.evaluation import geodesic
 
 #: (map, a point 0.1 m under the lower face of the wall below the target)
 POINTS = (("paper-fig6", (1.5, 7.4)), ("paper-fig6-thick", (1.5, 7.25)))

@@ -8,7 +8,7 @@ import numpy as np
 
 from rbfnav import Config, TDLearner, World
 from rbfnav.core import sensors
-from rbfnav.prbf import PRBF
+from rbfnav.learning.prbf import PRBF
 from rbfnav.sim import EpisodeResult, Simulation
 
 

@@ -1,6 +1,14 @@
-"""The seam holds: only the Simulation and its compiled core touch numba or the kernels."""
+"""The layers hold: a module imports only from its own layer and the layers below it, and only the
+Simulation and its compiled core touch numba or the kernels.
+
+:data:`LAYERS` is the order of docs/architecture.md, bottom first. Every import counts, at the
+top of a module or inside a function (a lazy import still runs, later), but not one under
+``if TYPE_CHECKING:``, which never runs.
+"""
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -8,50 +16,143 @@ import pytest
 import rbfnav
 
 PACKAGE = Path(rbfnav.__file__).parent
-SEAM = {"sim.py"}
+
+#: The layers, bottom first, and the modules or folders (relative to the package) in each.
+LAYERS: list[tuple[str, tuple[str, ...]]] = [
+    ("base", ("errors", "files", "progress", "interrupts")),
+    ("config", ("config",)),
+    ("core", ("core",)),
+    ("seam", ("sim", "robot")),
+    ("maps", ("maps",)),
+    ("learning", ("learning",)),
+    ("viz", ("viz",)),
+    ("policy", ("policy",)),
+    ("planners", ("planners",)),
+    ("experiments", ("experiments",)),
+    ("interface", ("cli", "bench", "reference", "__main__", "__init__")),
+]
+#: The one module outside the core that may import it.
+SEAM = "rbfnav.sim"
 
 
 def _modules() -> list[Path]:
-    return sorted(p for p in PACKAGE.rglob("*.py") if "core" not in p.relative_to(PACKAGE).parts)
+    return sorted(PACKAGE.rglob("*.py"))
 
 
-def _imports(path: Path) -> set[str]:
-    """Every module ``path`` imports, resolved to absolute names."""
+def _name(path: Path) -> str:
     rel = path.relative_to(PACKAGE.parent).with_suffix("")
-    package = list(rel.parts[:-1])
-    names = set()
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            names.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            base = package[: len(package) - node.level + 1] if node.level else []
-            mod = ".".join([*base, *(node.module.split(".") if node.module else [])])
-            names.add(mod)
-            names.update(f"{mod}.{a.name}" for a in node.names)
+    parts = list(rel.parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _layer(module: str) -> int | None:
+    """The index in :data:`LAYERS` of an ``rbfnav`` module (None: not placed in any layer)."""
+    parts = module.split(".")[1:] or ["__init__"]
+    for k, (_, members) in enumerate(LAYERS):
+        if parts[0] in members:
+            return k
+    return None
+
+
+def _type_checking(node: ast.AST) -> bool:
+    return isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
+
+
+def _imports(path: Path, module: str | None = None) -> set[str]:
+    """Every module (or name in one) that ``path`` imports at run time, as absolute names;
+    ``module``: the name it is read as (default: its own)."""
+    module = module or _name(path)
+    package = module.split(".") if path.name == "__init__.py" else module.split(".")[:-1]
+    names: set[str] = set()
+
+    def visit(node: ast.AST) -> None:
+        for child in ast.iter_child_nodes(node):
+            if _type_checking(child):
+                continue
+            if isinstance(child, ast.Import):
+                names.update(a.name for a in child.names)
+            elif isinstance(child, ast.ImportFrom):
+                base = package[: len(package) - child.level + 1] if child.level else []
+                mod = ".".join([*base, *(child.module.split(".") if child.module else [])])
+                names.add(mod)
+                names.update(f"{mod}.{a.name}" for a in child.names)
+            visit(child)
+
+    visit(ast.parse(path.read_text()))
     return names
 
 
-def _forbidden(name: str) -> bool:
-    return (
-        name == "numba"
-        or name.startswith("numba.")
-        or name == "rbfnav.core"
-        or name.startswith("rbfnav.core.")
+def _targets(path: Path, module: str | None = None) -> set[str]:
+    """The ``rbfnav`` modules ``path`` imports (a name imported from a module counts as that
+    module; the package root, every module's parent, is always loaded first and does not count)."""
+    out = set()
+    for n in _imports(path, module):
+        if not n.startswith("rbfnav."):
+            continue
+        parts = n.split(".")
+        # `from .learning import prbf` names a module; `from .errors import MapError` a name
+        while len(parts) > 2 and not _exists(parts):
+            parts = parts[:-1]
+        out.add(".".join(parts))
+    return out
+
+
+def _exists(parts: list[str]) -> bool:
+    where = PACKAGE.parent.joinpath(*parts)
+    return where.with_suffix(".py").is_file() or (where / "__init__.py").is_file()
+
+
+def _upward(path: Path, module: str | None = None) -> list[str]:
+    """The imports of ``path`` (read as ``module``) that reach a higher layer than its own."""
+    own = _layer(module or _name(path))
+    return sorted(
+        f"{t} ({LAYERS[_layer(t)][0]})"
+        for t in _targets(path, module)
+        if _layer(t) is not None and _layer(t) > own
     )
+
+
+def _forbidden(name: str) -> bool:
+    return name.split(".")[0] == "numba" or name == "rbfnav.core" or name.startswith("rbfnav.core.")
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_every_module_is_in_a_layer_and_imports_no_higher_one(path):
+    assert _layer(_name(path)) is not None, f"{_name(path)} is in no layer of LAYERS"
+    if path.name == "__init__.py" and path.parent == PACKAGE:
+        return  # the public names: the top, which may import every layer
+    assert _upward(path) == [], f"{_name(path)} ({LAYERS[_layer(_name(path))][0]}) imports up"
 
 
 @pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_no_module_outside_the_seam_imports_numba_or_the_core(path):
-    if path.name in SEAM and path.parent == PACKAGE:
+    name = _name(path)
+    if name == SEAM:
         assert any(_forbidden(n) for n in _imports(path))  # the seam does reach the core
         return
+    if name.startswith("rbfnav.core"):
+        return
     bad = sorted(n for n in _imports(path) if _forbidden(n))
-    assert not bad, f"{path.relative_to(PACKAGE)} imports {bad}"
+    assert not bad, f"{name} imports {bad}"
 
 
-def test_the_check_itself_sees_relative_and_absolute_imports():
+def test_the_checks_see_what_they_should(tmp_path):
     assert _forbidden("rbfnav.core.loop") and _forbidden("numba") and not _forbidden("rbfnav.sim")
     assert "rbfnav.core.value" in _imports(PACKAGE / "sim.py")
+    assert _layer("rbfnav.sim") < _layer("rbfnav.maps.world") < _layer("rbfnav.learning.prbf")
+    assert _layer("rbfnav.nowhere") is None
+    # a mutant, read as a module of maps/: it imports the learner and numba inside a function,
+    # and the environments only for type checking
+    fake = tmp_path / "mutant.py"
+    fake.write_text(
+        "from typing import TYPE_CHECKING\n"
+        "if TYPE_CHECKING:\n    from ..policy.envs import NavigationEnv\n"
+        "def f():\n    import numba\n    from ..learning import learner\n    return learner\n"
+    )
+    name = "rbfnav.maps.mutant"
+    assert "rbfnav.learning.learner (learning)" in _upward(fake, name)
+    assert "numba" in _imports(fake, name)
+    assert "rbfnav.policy.envs" not in _targets(fake, name)
 
 
 def test_numba_appears_only_in_the_core():
@@ -71,18 +172,12 @@ def test_numba_appears_only_in_the_core():
     ],
 )
 def test_importing_the_package_or_a_map_does_not_load_the_compiled_core(code):
-    import subprocess
-    import sys
-
     check = f"{code}; import sys; print(sorted(m for m in sys.modules if m == 'numba'))"
     out = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 
 
 def test_every_public_name_imports():
-    import subprocess
-    import sys
-
     code = "import rbfnav; print(all(getattr(rbfnav, n) is not None for n in rbfnav.__all__))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "True"

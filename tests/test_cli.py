@@ -9,7 +9,7 @@ import pytest
 
 from rbfnav import load_model
 from rbfnav.cli import main
-from rbfnav.training import EPISODE_COLUMNS
+from rbfnav.learning.training import EPISODE_COLUMNS
 
 ROS_EXTRA = "target: [2.5, 2.0]\n"
 
@@ -491,7 +491,7 @@ def test_train_then_evaluate_with_greedy_planning(tmp_path, capsys):
     assert model.config.greedy_planning == "dyna" and model.memory.any()
     assert main(["evaluate", str(out / "model.npz"), "--starts", "10", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["success_rate"] == 1.0
-    from rbfnav.model import save_model
+    from rbfnav.learning.model import save_model
 
     model.memory = None
     save_model(model, tmp_path / "bare.npz")

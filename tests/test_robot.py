@@ -8,17 +8,8 @@ import shapely
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from rbfnav import (
-    Circle,
-    Config,
-    ConfigError,
-    MapError,
-    Polygon,
-    Rectangle,
-    TDLearner,
-    World,
-)
-from rbfnav.prbf import PRBF
+from rbfnav import Circle, Config, ConfigError, MapError, Polygon, Rectangle, TDLearner, World
+from rbfnav.learning.prbf import PRBF
 from rbfnav.robot import step_cap
 from tests.helpers import blocked, run, sense
 

@@ -12,35 +12,35 @@ from importlib import import_module
 from typing import TYPE_CHECKING
 
 from .config import Config, load_config
-from .envs import register
 from .errors import ConfigError, MapError, ModelError, RbfnavError
 from .maps import builtin_names, load_map
-from .world import Circle, OccupancyGrid, Polygon, Rectangle, World
+from .maps.world import Circle, OccupancyGrid, Polygon, Rectangle, World
+from .policy.envs import register
 
 #: The public names whose modules use the compiled core, and those modules: imported when a name
 #: is first asked for, so that ``import rbfnav`` (and ``import rbfnav.maps``) does not load numba.
 _LAZY = {
-    "PRBFAgent": "agent",
-    "NavigationEnv": "envs",
-    "Evaluation": "evaluation",
-    "evaluate": "evaluation",
-    "Episode": "learner",
-    "TDLearner": "learner",
-    "Model": "model",
-    "load_model": "model",
-    "save_model": "model",
-    "PRBF": "prbf",
-    "Trainer": "trainer",
+    "PRBFAgent": "policy.agent",
+    "NavigationEnv": "policy.envs",
+    "Evaluation": "policy.evaluation",
+    "evaluate": "policy.evaluation",
+    "Episode": "learning.learner",
+    "TDLearner": "learning.learner",
+    "Model": "learning.model",
+    "load_model": "learning.model",
+    "save_model": "learning.model",
+    "PRBF": "learning.prbf",
+    "Trainer": "learning.trainer",
 }
 
 if TYPE_CHECKING:
-    from .agent import PRBFAgent
-    from .envs import NavigationEnv
-    from .evaluation import Evaluation, evaluate
-    from .learner import Episode, TDLearner
-    from .model import Model, load_model, save_model
-    from .prbf import PRBF
-    from .trainer import Trainer
+    from .learning.learner import Episode, TDLearner
+    from .learning.model import Model, load_model, save_model
+    from .learning.prbf import PRBF
+    from .learning.trainer import Trainer
+    from .policy.agent import PRBFAgent
+    from .policy.envs import NavigationEnv
+    from .policy.evaluation import Evaluation, evaluate
 
 
 def __getattr__(name: str):

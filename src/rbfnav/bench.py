@@ -22,12 +22,12 @@ import numpy as np
 
 from . import reference
 from .config import Config
-from .learner import TDLearner
+from .learning.learner import TDLearner
+from .learning.prbf import PRBF
 from .maps import load_map
-from .prbf import PRBF
+from .maps.world import World
 from .robot import step_cap
 from .sim import Simulation
-from .world import World
 
 
 @dataclass(frozen=True)
@@ -151,8 +151,8 @@ _COMPILE_SNIPPET = """
 import time
 t0 = time.perf_counter()
 import numpy as np, rbfnav
-from rbfnav.learner import TDLearner
-from rbfnav.evaluation import evaluate
+from rbfnav.learning.learner import TDLearner
+from rbfnav.policy.evaluation import evaluate
 w = rbfnav.load_map("paper-fig3")
 learner = TDLearner(w, rbfnav.Config(max_steps=200, bypass="random"), seed=0)
 learner.learn(1)

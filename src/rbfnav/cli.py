@@ -18,8 +18,8 @@ from pathlib import Path
 
 from . import __version__, interrupts
 from .config import Config, field_docs, from_mapping, load_config, load_preset, preset_names
+from .config.variants import OPTIONS
 from .errors import ConfigError, RbfnavError
-from .variants import OPTIONS
 
 #: The figures of ``rbfnav reproduce`` (reproduce.FIGURES; kept here so that parsing the command
 #: line does not import the experiments; a test holds the two equal).
@@ -425,8 +425,8 @@ def cmd_maps(args) -> int:
 
 def _trainer(args):
     """The run to train: a new one from MAP and the parameters, or the one in ``--resume``."""
-    from .learner import TDLearner
-    from .trainer import Trainer
+    from .learning.learner import TDLearner
+    from .learning.trainer import Trainer
 
     every = args.checkpoint_every
     if args.resume is not None:
@@ -509,9 +509,9 @@ def _model_file(path: Path) -> Path:
 
 
 def cmd_evaluate(args) -> int:
-    from .evaluation import evaluate
-    from .io import atomic_write
-    from .model import load_model
+    from .files import atomic_write
+    from .learning.model import load_model
+    from .policy.evaluation import evaluate
 
     _positive(args.starts, "--starts")
     if args.trajectories is not None:
@@ -566,9 +566,9 @@ def cmd_evaluate(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from .evaluation import evaluate
-    from .model import load_model
-    from .plotting import figure_format, model_figure, save_figure
+    from .learning.model import load_model
+    from .policy.evaluation import evaluate
+    from .viz.plotting import figure_format, model_figure, save_figure
 
     _positive(args.starts, "--starts")
     _fresh_file(args.out, "--out", args.force)
@@ -593,7 +593,7 @@ def cmd_plot(args) -> int:
 
 
 def cmd_draw(args) -> int:
-    from .plotting import figure_format, map_figure, save_figure
+    from .viz.plotting import figure_format, map_figure, save_figure
 
     _fresh_file(args.out, "--out", args.force)
     figure_format(args.out)
@@ -727,10 +727,10 @@ def cmd_ablate(args) -> int:
 
 
 def cmd_animate(args) -> int:
-    from .experiments.replay import replay_training
-    from .io import atomic_write
-    from .model import load_model
-    from .plotting import learning_animation
+    from .experiments.rerun import rerun_training
+    from .files import atomic_write
+    from .learning.model import load_model
+    from .viz.plotting import learning_animation
 
     if args.every is not None:
         _positive(args.every, "--every")
@@ -752,7 +752,7 @@ def cmd_animate(args) -> int:
                 file=sys.stderr,
             )
     bar = True  # live on a terminal, a line every few seconds elsewhere (rbfnav.progress)
-    frames, X, Y = replay_training(model, every=every, progress_bar=bar)
+    frames, X, Y = rerun_training(model, every=every, progress_bar=bar)
     gif = learning_animation(frames, X, Y, model.world, fps=args.fps, progress_bar=bar)
     atomic_write(args.out, lambda f: f.write(gif))
     print(f"wrote {args.out}: {len(frames)} frames")

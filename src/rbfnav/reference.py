@@ -15,9 +15,9 @@ import math
 import numpy as np
 
 from .config import Config
-from .prbf import PRBF
+from .learning.prbf import PRBF
+from .maps.world import World
 from .robot import step_cap
-from .world import World
 
 NORMAL, REFLEX, BYPASS, ESCAPE = "normal", "reflex", "bypass", "escape"
 SCAN_STEP = math.radians(10.0)

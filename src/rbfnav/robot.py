@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     from .config import Config
-    from .world import World
+    from .maps.world import World
 
 
 def step_cap(world: World, config: Config) -> int:

@@ -4,7 +4,7 @@ A :class:`Simulation` is built once from a world, a configuration and
 (optionally) a value function. It owns every argument of the kernels: the
 parameters, the indexed obstacle geometry, the network, the robot's memory,
 the work buffers and the state of the episode in progress, and it resolves
-the options once into a variant (:mod:`rbfnav.variants`): which part runs at
+the options once into a variant (:mod:`rbfnav.config.variants`): which part runs at
 each seam of the core, and which hooks run between episodes. The learner,
 evaluation, the Gymnasium environment and the agent call it; none of them
 imports the compiled core.
@@ -21,8 +21,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from . import variants
-from .config import Config, validate
+from .config import Config, validate, variants
 from .core import behaviours, learning, planning, sensors, value
 from .core.loop import (
     CAPPED,
@@ -44,10 +43,10 @@ from .errors import MapError
 from .robot import step_cap
 
 if TYPE_CHECKING:
-    from .prbf import PRBF
-    from .world import World
+    from .learning.prbf import PRBF
+    from .maps.world import World
 
-#: The core's code of each part, seam by seam (the names of :data:`rbfnav.variants.PARTS`).
+#: The core's code of each part, seam by seam (the names of :data:`rbfnav.config.variants.PARTS`).
 PART_CODES: dict[str, dict[str, int]] = {
     "step": learning.PARTS,
     "sense": sensors.PARTS,
@@ -79,7 +78,7 @@ class EpisodeResult(NamedTuple):
 
     @property
     def decisions(self) -> int:
-        """Headings chosen (the learning steps), as :class:`rbfnav.evaluation.Driven` counts them."""
+        """Headings chosen (the learning steps), as :class:`rbfnav.policy.evaluation.Driven` counts them."""
         return self.learning_steps
 
 
@@ -277,7 +276,7 @@ class Simulation:
     ) -> np.ndarray:
         """A ring of ``n`` range readings at (x, y), sensor k at heading psi + 2 pi k / n: how far
         a disc of ``radius`` can move that way, capped at ``reach`` (the sensors of the map-free
-        planners, :mod:`rbfnav.tangentbug` and :mod:`rbfnav.replanner`)."""
+        planners, :mod:`rbfnav.planners.tangentbug` and :mod:`rbfnav.planners.replanner`)."""
         out = np.empty(n)
         sensors.ranges(
             float(x),
@@ -439,7 +438,7 @@ def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
     return int(value.nearest_neuron(x, y, network(prbf)))
 
 
-def sweep(world: World, x: float, y: float, ux: float, uy: float, radius: float) -> float:
+def cast(world: World, x: float, y: float, ux: float, uy: float, radius: float) -> float:
     """How far a disc of ``radius`` at (x, y) can move along unit (ux, uy) before touching an
     obstacle or a wall (exact; inf when nothing is in the way)."""
     return float(sensors.cast_disc(x, y, ux, uy, radius, world.segments, world.circles))

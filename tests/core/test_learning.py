@@ -7,7 +7,7 @@ import pytest
 
 from rbfnav import Config, Rectangle, TDLearner, World, load_map
 from rbfnav.core import learning, policy
-from rbfnav.prbf import PRBF
+from rbfnav.learning.prbf import PRBF
 from rbfnav.sim import Simulation
 from tests.helpers import direct_value
 

@@ -81,7 +81,7 @@ def test_the_forward_lookahead_changes_no_episode():
     import numpy as np
 
     from rbfnav.experiments.readings import load_reading
-    from rbfnav.starts import FreeSpace
+    from rbfnav.maps.starts import FreeSpace
 
     reference = _reading_every_step()
     paper = load_reading("paper").config()

@@ -47,7 +47,7 @@ def test_a_graded_margin_keeps_values_in_a_passage_narrower_than_the_margins():
     reachable keeps its value."""
     from rbfnav import Config, load_map
     from rbfnav.config import load_preset
-    from rbfnav.prbf import PRBF
+    from rbfnav.learning.prbf import PRBF
     from rbfnav.sim import Simulation
 
     world = load_map("benchmarks/maps/narrow-door.yaml")
@@ -180,7 +180,7 @@ def test_a_plan_that_builds_on_the_last_gives_the_weights_of_a_plan_from_scratch
     bit, with both margins of 'graded' and neurons that no way reaches."""
     from rbfnav import load_map
     from rbfnav.config import load_preset
-    from rbfnav.prbf import PRBF
+    from rbfnav.learning.prbf import PRBF
     from rbfnav.sim import Simulation
 
     world = load_map("benchmarks/maps/narrow-door.yaml")

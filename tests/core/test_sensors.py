@@ -134,14 +134,14 @@ def test_a_ring_of_ranges_reads_what_single_sweeps_read():
     import math
 
     from rbfnav import Config, load_map
-    from rbfnav.sim import Simulation, sweep
+    from rbfnav.sim import Simulation, cast
 
     for name, (x, y) in (("paper-fig3", (4.0, 5.0)), ("paper-fig5", (2.0, 6.0))):
         world = load_map(name)
         sim = Simulation(world, Config())
         got = sim.ranges(x, y, 36, 2.5, 0.2, psi=0.3)
         want = [
-            min(2.5, sweep(world, x, y, math.cos(a), math.sin(a), 0.2))
+            min(2.5, cast(world, x, y, math.cos(a), math.sin(a), 0.2))
             for a in 0.3 + 2 * math.pi * np.arange(36) / 36
         ]
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from rbfnav.core import value
-from rbfnav.prbf import PRBF, TRUNCATION_TOLERANCE, truncation_bound
+from rbfnav.learning.prbf import PRBF, TRUNCATION_TOLERANCE, truncation_bound
 from tests.helpers import beyond, direct_value
 
 

@@ -13,8 +13,8 @@ import pytest
 import rbfnav
 from rbfnav import Config, TDLearner, load_map
 from rbfnav.experiments import peers
-from rbfnav.experiments.peers_plot import plot_checkpoints, plot_success
 from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
+from rbfnav.viz.peers_plot import plot_checkpoints, plot_success
 
 matplotlib.use("Agg")
 

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from rbfnav import Config, Rectangle, World, load_map
-from rbfnav.evaluation import eval_starts, evaluate
 from rbfnav.experiments.protocol import Criterion, check, run_to_criterion, summarise
-from rbfnav.learner import TDLearner
+from rbfnav.learning.learner import TDLearner
+from rbfnav.policy.evaluation import eval_starts, evaluate
 
 
 @pytest.fixture
@@ -71,7 +71,7 @@ def test_impossible_criterion_is_never_reached(small_world):
 
 def _evaluation(ratios):
     from rbfnav import Evaluation
-    from rbfnav.evaluation import Rollout
+    from rbfnav.policy.evaluation import Rollout
 
     return Evaluation(
         [
@@ -179,7 +179,7 @@ def test_one_evaluation_judges_both_criteria_as_their_own_checks_do():
     from rbfnav import load_map
     from rbfnav.experiments.protocol import check, criterion_starts, judge_both, lenient_of
     from rbfnav.experiments.readings import load_reading
-    from rbfnav.learner import TDLearner
+    from rbfnav.learning.learner import TDLearner
 
     crit = Criterion(eval_starts=30)
     lenient = lenient_of(crit)

@@ -7,7 +7,7 @@ import pytest
 
 from rbfnav import load_map
 from rbfnav.maps import generate
-from rbfnav.starts import FreeSpace
+from rbfnav.maps.starts import FreeSpace
 
 
 def test_a_circles_world_has_its_density_and_keeps_start_and_target_clear(tmp_path):

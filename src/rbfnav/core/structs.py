@@ -67,7 +67,7 @@ class Variant(NamedTuple):
     """Which part runs at each seam of the core: the integer codes of :data:`rbfnav.sim.PART_CODES`.
 
     The Simulation resolves the configuration into these codes once
-    (:mod:`rbfnav.variants`); each seam has one switch next to its parts.
+    (:mod:`rbfnav.config.variants`); each seam has one switch next to its parts.
     """
 
     step: int

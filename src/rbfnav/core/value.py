@@ -133,7 +133,7 @@ def value_into(x, y, weights, net, scratch):
     the (2m+1)^2 neurons of the window around the nearest one are summed,
     with 2(2m+1) one-dimensional factors; the target neuron is always
     included. The neglected neurons change V by at most
-    ``truncation_bound * (max y - min y)`` (see :mod:`rbfnav.prbf`).
+    ``truncation_bound * (max y - min y)`` (see :mod:`rbfnav.learning.prbf`).
     Cost: O(m^2), independent of the number of neurons. ``scratch`` is a
     (3, 2m + 1) work array, so that the hot loop allocates nothing.
 

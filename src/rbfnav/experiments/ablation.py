@@ -27,9 +27,9 @@ import numpy as np
 
 from ..config import Config, from_mapping, load_preset
 from ..errors import ConfigError
-from ..io import atomic_write
+from ..files import atomic_write
 from ..maps import load_ref
-from ..world import World
+from ..maps.world import World
 from .journal import run_journaled
 from .protocol import (
     Criterion,

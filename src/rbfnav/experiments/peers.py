@@ -46,10 +46,16 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 from tqdm.auto import tqdm
 
-from .. import progress, replanner
+from .. import progress
 from ..config import Config, load_config, load_preset
 from ..errors import ConfigError
-from ..evaluation import (
+from ..files import atomic_write
+from ..learning.learner import TDLearner
+from ..maps import builtin_names, builtin_path, load_map
+from ..maps.starts import FreeSpace
+from ..maps.world import World
+from ..planners import replanner
+from ..policy.evaluation import (
     Evaluation,
     Geodesic,
     Rollout,
@@ -57,12 +63,7 @@ from ..evaluation import (
     evaluate_planner,
     geodesic,
 )
-from ..io import atomic_write
-from ..learner import TDLearner
-from ..maps import builtin_names, builtin_path, load_map
 from ..sim import Simulation
-from ..starts import FreeSpace
-from ..world import World
 from .protocol import (
     Check,
     Criterion,
@@ -657,7 +658,7 @@ def _episodes(
 
 @dataclass(frozen=True)
 class MapBaseline:
-    """A planner of :mod:`rbfnav.baselines` that knows the map: one full evaluation, no learning."""
+    """A planner of :mod:`rbfnav.planners.mapped` that knows the map: one full evaluation, no learning."""
 
     name: str
     """The contender's name in the results."""
@@ -733,18 +734,18 @@ SAC_BUDGET = 100_000
 @dataclass(frozen=True)
 class MapFreePlanner:
     """A planner that, like our learner, knows only the target, the world's outer rectangle and
-    its own ring of range sensors (the ``fast`` preset's ring): :class:`rbfnav.replanner.Replanner`.
+    its own ring of range sensors (the ``fast`` preset's ring): :class:`rbfnav.planners.replanner.Replanner`.
 
     Training is driving: episodes from seeded uniform free starts, the planner's memory kept
     across them; every ``criterion.eval_every`` episodes (and before the first) its policy is
-    judged from the criterion's starts as our learner's is (:func:`rbfnav.evaluation.
+    judged from the criterion's starts as our learner's is (:func:`rbfnav.policy.evaluation.
     evaluate_planner`, on a copy of its memory).
     """
 
     name: str
     """The contender's name in the results."""
     planner: str = "Replanner"
-    """The class in :mod:`rbfnav.replanner`."""
+    """The class in :mod:`rbfnav.planners.replanner`."""
     budget: int = PPO_DQN_BUDGET
     """Environment steps (decisions) after which a run that has not met the criterion stops."""
     eval_every: int | None = None
@@ -800,13 +801,13 @@ class MapFreePlanner:
 @dataclass(frozen=True)
 class MemorylessPlanner:
     """A planner with the ``fast`` preset's ring and no memory across episodes (TangentBug,
-    :class:`rbfnav.tangentbug.TangentBug`): nothing to learn, one full evaluation from the
+    :class:`rbfnav.planners.tangentbug.TangentBug`): nothing to learn, one full evaluation from the
     criterion's starts, its first trip the rollout from the run's start."""
 
     name: str
     """The contender's name in the results."""
     planner: str = "TangentBug"
-    """The class in :mod:`rbfnav.tangentbug`."""
+    """The class in :mod:`rbfnav.planners.tangentbug`."""
 
     kind: ClassVar[str] = "planner"
     budget: ClassVar[int] = 0
@@ -823,7 +824,7 @@ class MemorylessPlanner:
 
     def run(self, world: World, seed: int, settings: PeerSettings) -> PeerRun:
         """All the evaluation starts (no early stop), with the learner's robot."""
-        from .. import tangentbug
+        from ..planners import tangentbug
 
         t0 = time.perf_counter()
         crit = settings.criterion
@@ -861,11 +862,11 @@ def planner_evaluation(
 
 
 def planner_policy(world: World, planner: str) -> Policy:
-    """The environment policy of a planner of :mod:`rbfnav.baselines` (its heading at the observed position)."""
-    from .. import baselines
-    from ..envs import observed_position
+    """The environment policy of a planner of :mod:`rbfnav.planners.mapped` (its heading at the observed position)."""
+    from ..planners import mapped
+    from ..policy.envs import observed_position
 
-    heading = getattr(baselines, planner)(world).heading
+    heading = getattr(mapped, planner)(world).heading
 
     def policy(obs: np.ndarray) -> list[np.ndarray]:
         xs, ys = observed_position(world, obs)

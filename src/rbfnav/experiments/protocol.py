@@ -25,10 +25,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import Config
-from ..evaluation import Evaluation, eval_starts, evaluate
-from ..learner import TDLearner
-from ..prbf import PRBF
-from ..world import World
+from ..learning.learner import TDLearner
+from ..learning.prbf import PRBF
+from ..maps.world import World
+from ..policy.evaluation import Evaluation, eval_starts, evaluate
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ class Criterion:
     def cut_ratio(self) -> float | None:
         """A rollout longer than this times its geodesic cannot count towards the 90th
         percentile, whether it would succeed or fail (failures count as +inf): the evaluation may
-        stop it there (:func:`rbfnav.evaluation.evaluate`). None without such a percentile."""
+        stop it there (:func:`rbfnav.policy.evaluation.evaluate`). None without such a percentile."""
         if self.path_ratio_p90 is not None and self.failures_in_quantiles:
             return self.path_ratio_p90
         return None

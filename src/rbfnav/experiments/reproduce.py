@@ -17,15 +17,15 @@ from typing import Any
 
 import numpy as np
 
-from .. import baselines
 from ..config import Config
 from ..errors import ConfigError
-from ..evaluation import evaluate_planner
-from ..io import atomic_write
-from ..learner import TDLearner
+from ..files import atomic_write
+from ..learning.learner import TDLearner
+from ..learning.model import Model
+from ..learning.prbf import PRBF
 from ..maps import load_map
-from ..model import Model
-from ..prbf import PRBF
+from ..planners import mapped
+from ..policy.evaluation import evaluate_planner
 from ..sim import Simulation
 from .backends import run_jobs
 from .claims import SAFE_RUNS, judge_claims
@@ -245,7 +245,7 @@ def _planner_job(job: dict) -> dict:
     starts = criterion_starts(world, config, crit)
     out = {}
     for name in ("PotentialField", "GeodesicDescent"):
-        heading = getattr(baselines, name)(world).heading
+        heading = getattr(mapped, name)(world).heading
         ev = evaluate_planner(world, config, heading, starts, crit.eval_seed, optimum=crit.optimum)
         out[name] = _final_of(ev)
     return {"map": job["map"], "planners": out}
@@ -602,7 +602,7 @@ def reproduce(
 ) -> dict:
     """Run the figures' experiments under one reading (or ``all``) and write the summaries,
     the claims' verdicts and the pictures into ``out``."""
-    from .. import plotting
+    from ..viz import plotting
 
     criterion = criterion or CRITERIA["v2"]
     names = figure_names(which)

@@ -31,11 +31,11 @@ import yaml
 
 from ..config import from_mapping
 from ..errors import ConfigError
-from ..evaluation import evaluate
-from ..io import atomic_write
-from ..learner import TDLearner
+from ..files import atomic_write
+from ..learning.learner import TDLearner
 from ..maps import load_map, load_ref, map_ref
-from ..world import World
+from ..maps.world import World
+from ..policy.evaluation import evaluate
 from .journal import run_journaled
 
 _KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}

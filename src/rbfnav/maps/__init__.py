@@ -11,8 +11,8 @@ from importlib import resources
 from pathlib import Path
 
 from ..errors import MapError
-from ..world import World
 from .ros import load_ros
+from .world import World
 from .yaml_format import load_yaml_map, parse_yaml_text
 
 __all__ = [

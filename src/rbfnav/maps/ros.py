@@ -25,7 +25,7 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from ..errors import MapError
-from ..world import OccupancyGrid, World
+from .world import OccupancyGrid, World
 from .yaml_format import number, parse_yaml_text, point
 
 _KEYS = {

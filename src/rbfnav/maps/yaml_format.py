@@ -22,7 +22,7 @@ import shapely
 import yaml
 
 from ..errors import MapError
-from ..world import Circle, Obstacle, Polygon, Rectangle, World
+from .world import Circle, Obstacle, Polygon, Rectangle, World
 
 _TOP_KEYS = {"name", "size", "target", "target_radius", "obstacles"}
 _OBSTACLE_KEYS = {

@@ -1,0 +1,1 @@
+"""The learning layer: the value function, the learner, checkpoints, model files and the Trainer."""

@@ -1,0 +1,169 @@
+"""TD learning over episodes (section 3), with the paper's improvements (section 4) as options.
+
+One learner owns one ``numpy.random.Generator``: it draws the initial
+weights (for init='random'), every start point and initial heading, and every
+random choice of the robot inside an episode. The same seed therefore gives
+the same weights and records, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..config import Config, validate
+from ..maps.starts import FreeSpace, Novelty, sampler
+from ..maps.world import World
+from ..progress import bar as progress
+from ..sim import Simulation
+from .prbf import PRBF
+
+
+@dataclass(frozen=True)
+class Episode:
+    """What one episode did."""
+
+    episode: int
+    """0-based index of the episode in training."""
+    start_x: float
+    start_y: float
+    steps: int
+    """Simulation steps t_s taken."""
+    path_length: float
+    """Metres travelled."""
+    success: bool
+    """True when the robot reached the target disc within the step cap."""
+    learning_steps: int
+    reflexes: int
+    bypasses: int
+    escapes: int
+    """Stuck checks that fired (section 4.1)."""
+    start_radius: float
+    """Radius of the start disc (gradual learning), inf for uniform starts."""
+
+    def as_row(self) -> dict:
+        return asdict(self)
+
+
+class TDLearner:
+    """The paper's learner: a PRBF value function trained by TD (eq. 6) while the robot steers greedily.
+
+    ``TDLearner(world, config, seed).learn(200)`` runs 200 episodes; each
+    starts at a random free point (or in the growing disc of gradual
+    learning) and ends at the target or at the step cap.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        config: Config | None = None,
+        seed: int | None = None,
+        prbf: PRBF | None = None,
+    ):
+        self.world = world
+        self.config = validate(config or Config())
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        fresh = PRBF.for_world(world, self.config, self.rng)
+        if prbf is not None and prbf.weights.shape != fresh.weights.shape:
+            raise ValueError("the weights do not fit this map and configuration")
+        #: The value function: a fresh one, or ``prbf`` (whose weights then go on learning).
+        self.prbf = fresh if prbf is None else prbf
+        self.free = FreeSpace(world, self.config.robot_radius)
+        self.free.mask  # noqa: B018 - fail early if the target cannot be reached
+        self.starts = sampler(world, self.config, self.free)
+        self.episodes_done = 0
+        self.history: list[Episode] = []
+        #: Where training has been, when starts are chosen for novelty (exploring starts).
+        self.novelty = Novelty(world) if self.config.start_offers > 1 else None
+        #: The robot, its value function and its memory in the compiled core.
+        self.sim = Simulation(world, self.config, self.prbf, remember=True)
+
+    def episode(
+        self, start: tuple[float, float] | None = None, *, learn: bool = True
+    ) -> tuple[Episode, np.ndarray]:
+        """Run the next episode (drawing its start unless given); returns its record and path."""
+        k = self.episodes_done
+        radius = self.starts.radius(k)
+        if start is None:
+            if learn and self.novelty is not None:
+                offers = [self.starts(k, self.rng) for _ in range(self.config.start_offers)]
+                start = offers[self.novelty.pick(offers)]
+            else:
+                start = self.starts(k, self.rng)
+        heading = 2.0 * math.pi * self.rng.random()
+        run = self.sim.episode(start, heading, self.rng, learn=learn)
+        if learn:
+            if self.novelty is not None:
+                self.novelty.visit(run.path)
+            self.sim.after_episode()
+        record = Episode(
+            k,
+            float(start[0]),
+            float(start[1]),
+            run.steps,
+            run.path_length,
+            run.success,
+            run.learning_steps,
+            run.reflexes,
+            run.bypasses,
+            run.escapes,
+            radius,
+        )
+        if learn:
+            self.episodes_done += 1
+            self.history.append(record)
+        return record, run.path.copy()
+
+    def training_state(self) -> dict:
+        """Everything beyond the weights that resuming needs: generator state, count, records, memory."""
+        visited = [] if self.novelty is None else np.flatnonzero(self.novelty.visited).tolist()
+        return {
+            "seed": self.seed,
+            "episodes_done": self.episodes_done,
+            "rng_state": self.rng.bit_generator.state,
+            "history": [r.as_row() for r in self.history],
+            "memory": {**self.sim.memory_state(), "visited": visited},
+        }
+
+    @classmethod
+    def resume(cls, world: World, config: Config, prbf: PRBF, state: dict) -> TDLearner:
+        """A learner that continues exactly where :meth:`training_state` was taken."""
+        learner = cls(world, config, seed=state["seed"], prbf=prbf)
+        learner.rng.bit_generator.state = state["rng_state"]
+        learner.episodes_done = int(state["episodes_done"])
+        learner.history = [Episode(**row) for row in state["history"]]
+        memory = state.get("memory")
+        if memory is not None:
+            learner.sim.load_memory_state(memory)
+            if learner.novelty is not None:
+                learner.novelty.visited.reshape(-1)[
+                    np.asarray(memory["visited"], dtype=np.int64)
+                ] = True
+        if len(learner.history) != learner.episodes_done:
+            raise ValueError("the episode records do not match the episode count")
+        return learner
+
+    def learn(
+        self,
+        episodes: int,
+        *,
+        progress_bar: bool = False,
+        callback: Callable[[Episode, np.ndarray], bool | None] | None = None,
+    ) -> list[Episode]:
+        """Train for ``episodes`` more episodes; ``callback(record, path)`` returning False stops early."""
+        records = []
+        bar = progress(range(episodes), desc="training", unit="ep", disable=not progress_bar)
+        wins = 0
+        for _ in bar:
+            record, path = self.episode()
+            records.append(record)
+            wins += record.success
+            bar.set_postfix(success=f"{wins / len(records):.2f}", steps=record.steps, refresh=False)
+            if callback is not None and callback(record, path) is False:
+                break
+        bar.close()
+        return records

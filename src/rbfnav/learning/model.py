@@ -1,0 +1,142 @@
+"""Model files: the learned weights with the configuration and the map, as one ``.npz`` of plain data.
+
+A model file holds only arrays and JSON text (no pickle), so loading one
+never runs code. It carries a format version. Each parameter is stored once: the
+configuration (``config_json``) holds sigma and the grid spacing, the arrays hold
+what is learned or laid out (weights, centres, the grid's frame). Files of
+version 1 stored sigma a second time, as an array; :func:`load_model` reads them
+and refuses one whose two copies disagree.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import Config, from_mapping
+from ..errors import ModelError, RbfnavError
+from ..files import atomic_write
+from ..maps.world import World
+from .prbf import PRBF
+
+FORMAT = "rbfnav-model"
+FORMAT_VERSION = 2
+#: The versions :func:`load_model` reads (1: sigma also stored as an array).
+READABLE_VERSIONS = (1, 2)
+
+
+@dataclass
+class Model:
+    """A trained value function with everything needed to evaluate and plot it."""
+
+    world: World
+    config: Config
+    prbf: PRBF
+    meta: dict[str, Any] = field(default_factory=dict)
+    memory: np.ndarray | None = None
+    """The robot's obstacle memory (``Simulation.memory.evidence``), kept when its greedy
+    rollouts plan on it (``greedy_planning``); None otherwise."""
+
+
+def planning_memory(learner: Any) -> np.ndarray | None:
+    """What a model file of ``learner`` (a :class:`rbfnav.TDLearner`) keeps of its obstacle
+    memory: a copy when its greedy rollouts plan on it (``greedy_planning``), else None."""
+    if learner.config.greedy_planning == "off":
+        return None
+    return learner.sim.memory.evidence.copy()
+
+
+def save_model(model: Model, path: str | Path) -> None:
+    """Write ``model`` to ``path`` atomically."""
+    header = {"format": FORMAT, "version": FORMAT_VERSION, "meta": model.meta}
+    arrays = {
+        "header_json": np.array(json.dumps(header)),
+        "config_json": np.array(json.dumps(model.config.to_dict())),
+        "map_json": np.array(json.dumps(model.world.to_dict())),
+        "weights": model.prbf.weights,
+        "centers": model.prbf.centers,
+        "grid": np.array(model.prbf.grid, dtype=np.float64),
+    }
+    if model.prbf.sigma != model.config.sigma:
+        raise ValueError(
+            f"the network's sigma {model.prbf.sigma} is not its configuration's {model.config.sigma}"
+        )
+    grid = model.world.grid_array()
+    if grid is not None:
+        arrays["map_grid"] = grid
+    if model.memory is not None:
+        arrays["obstacle_memory"] = np.asarray(model.memory, dtype=np.uint8)
+    atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+
+
+#: Config fields added after files were written, with the value that gives such a file its old
+#: behaviour (the default may differ): the grid neurons in the target disc were scaled.
+PREDATED = {"disc_init": "scaled", "greedy_score": "value"}
+
+
+def load_model(path: str | Path) -> Model:
+    """Read a model written by :func:`save_model`; any other file raises :class:`ModelError`."""
+    path = Path(path)
+    src = str(path)
+    if not path.is_file():
+        raise ModelError("no such model file", source=src)
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            data = {k: z[k] for k in z.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
+        raise ModelError(f"not a readable model file ({type(exc).__name__})", source=src) from None
+    try:
+        header = json.loads(str(data["header_json"]))
+        if header.get("format") != FORMAT:
+            raise ModelError("not an rbfnav model file", source=src)
+        version = header.get("version")
+        if version not in READABLE_VERSIONS:
+            raise ModelError(
+                f"model format version {version} is not supported "
+                f"(this rbfnav reads versions {', '.join(map(str, READABLE_VERSIONS))})",
+                source=src,
+            )
+        fields = json.loads(str(data["config_json"]))
+        if isinstance(fields, dict):
+            # fields a file predates stand at the value that gave its behaviour then
+            for name, before in PREDATED.items():
+                fields.setdefault(name, before)
+        config = from_mapping(fields, source=src)
+        world = World.from_dict(json.loads(str(data["map_json"])), data.get("map_grid"))
+        g = data["grid"]
+        grid = (float(g[0]), float(g[1]), float(g[2]), float(g[3]), int(g[4]), int(g[5]))
+        weights, centers = data["weights"], data["centers"]
+        if (
+            weights.ndim != 1
+            or centers.shape != (weights.shape[0], 2)
+            or grid[4] * grid[5] + 1 != weights.shape[0]
+        ):
+            raise ModelError("weights and centres do not match", source=src)
+        if not np.isfinite(weights).all():
+            raise ModelError("weights are not finite", source=src)
+        if version == 1 and float(data["sigma"]) != config.sigma:
+            raise ModelError(
+                f"the file's two copies of sigma disagree: {float(data['sigma'])} in its arrays, "
+                f"{config.sigma} in its configuration",
+                source=src,
+            )
+        prbf = PRBF(
+            centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target"
+        )
+        memory = data.get("obstacle_memory")
+        if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):
+            raise ModelError("the obstacle memory is not a grid of cells", source=src)
+    except ModelError:
+        raise
+    except RbfnavError as exc:
+        raise ModelError(f"invalid contents: {exc}", source=src) from None
+    except (KeyError, ValueError, TypeError, IndexError, json.JSONDecodeError) as exc:
+        raise ModelError(
+            f"corrupt or incomplete model file ({type(exc).__name__}: {exc})", source=src
+        ) from None
+    return Model(world, config, prbf, header.get("meta", {}), memory)

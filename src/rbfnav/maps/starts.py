@@ -1,0 +1,162 @@
+"""Start points: uniform over the free space connected to the target, or gradual (section 4.3).
+
+The free space is that of the robot's body: points whose clearance is at
+least the robot's radius, in the connected component that touches the
+target disc. Starts inside the target disc are never drawn.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy import ndimage
+
+from ..config import Config
+from ..errors import ConfigError
+from .world import World
+
+#: Clearance (metres) demanded of a start beyond the robot's radius.
+START_MARGIN = 1e-3
+
+
+class FreeSpace:
+    """Cells of the world's fine raster where the robot's body fits and from which the target is reachable."""
+
+    def __init__(self, world: World, robot_radius: float):
+        self.world = world
+        self.robot_radius = float(robot_radius)
+
+    @cached_property
+    def mask(self) -> np.ndarray:
+        """Boolean raster: True where a start may be drawn."""
+        r = self.world.raster
+        fits = self.world.raster_clearance >= self.robot_radius + max(r.hx, r.hy)
+        labels, _ = ndimage.label(fits)
+        xs, ys = r.centres()
+        tx, ty = self.world.target
+        near = (xs[None, :] - tx) ** 2 + (ys[:, None] - ty) ** 2 <= self.world.target_radius**2
+        touching = np.unique(labels[near & fits])
+        touching = touching[touching > 0]
+        if touching.size == 0:
+            raise ConfigError(
+                f"the target disc of {self.world.name or 'this map'} cannot be reached by a robot "
+                f"of radius {self.robot_radius}: no free space for it within target_radius",
+                field="robot_radius",
+            )
+        ok = np.isin(labels, touching) & ~near
+        if not ok.any():
+            raise ConfigError(
+                "no free space outside the target disc to start from", field="robot_radius"
+            )
+        return ok
+
+    @cached_property
+    def _cells(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Centres of the allowed cells and their distance to the target."""
+        r = self.world.raster
+        xs, ys = r.centres()
+        j, i = np.nonzero(self.mask)
+        cx, cy = xs[i], ys[j]
+        d = np.hypot(cx - self.world.target[0], cy - self.world.target[1])
+        return cx, cy, d
+
+    @property
+    def max_distance(self) -> float:
+        """Distance from the target to the farthest allowed cell."""
+        return float(self._cells[2].max())
+
+    def sample(self, rng: np.random.Generator, radius: float = math.inf) -> tuple[float, float]:
+        """A uniform random start in the free space, within ``radius`` of the target."""
+        cx, cy, d = self._cells
+        idx = np.flatnonzero(d <= radius) if math.isfinite(radius) else None
+        if idx is not None and idx.size == 0:  # the disc is still inside the target: nearest ring
+            idx = np.flatnonzero(d <= d.min() + 2 * self.world.raster_resolution())
+        r = self.world.raster
+        tx, ty = self.world.target
+        for _ in range(10_000):
+            k = int(rng.integers(cx.size)) if idx is None else int(idx[rng.integers(idx.size)])
+            x = cx[k] + (rng.random() - 0.5) * r.hx
+            y = cy[k] + (rng.random() - 0.5) * r.hy
+            if (x - tx) ** 2 + (y - ty) ** 2 <= self.world.target_radius**2:
+                continue
+            if self.world.clearance(x, y)[0] >= self.robot_radius + START_MARGIN:
+                return float(x), float(y)
+        raise ConfigError("could not draw a start point in the free space")  # pragma: no cover
+
+
+@dataclass
+class UniformStarts:
+    """Starts drawn uniformly from the whole free space (section 3)."""
+
+    free: FreeSpace
+
+    def __call__(self, episode: int, rng: np.random.Generator) -> tuple[float, float]:
+        return self.free.sample(rng)
+
+    def radius(self, episode: int) -> float:
+        return math.inf
+
+
+@dataclass
+class GradualStarts:
+    """Gradual learning (section 4.3): starts in a disc around the target growing by ``dr`` per episode."""
+
+    free: FreeSpace
+    r0: float
+    dr: float
+
+    def radius(self, episode: int) -> float:
+        """Start-disc radius in ``episode`` (0-based); infinite once the disc covers the free space."""
+        r = self.r0 + self.dr * episode
+        return math.inf if r >= self.free.max_distance else r
+
+    def __call__(self, episode: int, rng: np.random.Generator) -> tuple[float, float]:
+        return self.free.sample(rng, self.radius(episode))
+
+
+def sampler(world: World, config: Config, free: FreeSpace | None = None):
+    """The start sampler ``config`` asks for."""
+    free = free or FreeSpace(world, config.robot_radius)
+    if config.gradual_r0 is not None:
+        return GradualStarts(free, config.gradual_r0, config.gradual_dr)
+    return UniformStarts(free)
+
+
+class Novelty:
+    """Where the robot has been, for choosing novel training starts (an exploring-starts curriculum).
+
+    The world's rectangle is cut into ``cell``-metre cells; :meth:`visit`
+    marks the cells a path went through (the robot knows its own position),
+    and :meth:`pick` takes, of several offered starts, the one farthest from
+    every visited cell. Nothing here reads the obstacles.
+    """
+
+    def __init__(self, world: World, cell: float = 0.25):
+        xmin, ymin, xmax, ymax = world.bounds
+        self.origin = (xmin, ymin)
+        self.cell = cell
+        self.visited = np.zeros(
+            (max(1, math.ceil((ymax - ymin) / cell)), max(1, math.ceil((xmax - xmin) / cell))),
+            dtype=bool,
+        )
+
+    def _index(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        ny, nx = self.visited.shape
+        i = np.clip(((np.asarray(x) - self.origin[0]) / self.cell).astype(np.int64), 0, nx - 1)
+        j = np.clip(((np.asarray(y) - self.origin[1]) / self.cell).astype(np.int64), 0, ny - 1)
+        return j, i
+
+    def visit(self, path: np.ndarray) -> None:
+        """Mark the cells of a path (rows of x, y)."""
+        self.visited[self._index(path[:, 0], path[:, 1])] = True
+
+    def pick(self, offers: list[tuple[float, float]]) -> int:
+        """Index of the offered start farthest from every visited cell (the first if none is visited)."""
+        if not self.visited.any():
+            return 0
+        far = ndimage.distance_transform_edt(~self.visited)
+        j, i = self._index(np.array([p[0] for p in offers]), np.array([p[1] for p in offers]))
+        return int(np.argmax(far[j, i]))

@@ -1,0 +1,394 @@
+"""The world: a walled rectangle with obstacles, a target point and a target radius.
+
+Obstacles are rectangles, circles and simple polygons (the YAML format) or an
+occupancy grid (ROS maps). For the simulation every obstacle becomes exact
+primitives: line segments (polygon and rectangle edges, grid-cell boundaries,
+the border wall) and circles. For start sampling and fast marching the world
+is rasterised on a fine grid.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+import shapely
+from scipy import ndimage
+
+from ..errors import MapError
+
+#: Fine raster cell size (metres) used for start sampling and fast marching.
+FINE_RESOLUTION = 0.02
+#: Largest raster the project will allocate (cells); a bigger world is refused.
+MAX_RASTER_CELLS = 64_000_000
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """Axis-aligned rectangle obstacle ``[min, max]``."""
+
+    min: tuple[float, float]
+    max: tuple[float, float]
+
+    def segments(self) -> np.ndarray:
+        (x0, y0), (x1, y1) = self.min, self.max
+        return _ring_segments([(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+
+    def geometry(self) -> shapely.Geometry:
+        return shapely.box(*self.min, *self.max)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": "rectangle", "min": list(self.min), "max": list(self.max)}
+
+
+@dataclass(frozen=True)
+class Circle:
+    """Circular obstacle."""
+
+    center: tuple[float, float]
+    radius: float
+
+    def segments(self) -> np.ndarray:
+        return np.zeros((0, 4))
+
+    def geometry(self) -> shapely.Geometry:
+        return shapely.Point(self.center).buffer(self.radius, quad_segs=64)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": "circle", "center": list(self.center), "radius": self.radius}
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """Simple (non-self-intersecting) polygon obstacle."""
+
+    points: tuple[tuple[float, float], ...]
+
+    def segments(self) -> np.ndarray:
+        return _ring_segments(list(self.points))
+
+    def geometry(self) -> shapely.Geometry:
+        return shapely.Polygon(self.points)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"type": "polygon", "points": [list(p) for p in self.points]}
+
+
+Obstacle = Rectangle | Circle | Polygon
+
+
+@dataclass(frozen=True)
+class OccupancyGrid:
+    """Occupied cells of a ROS-style map; row 0 is the *bottom* row here (already flipped)."""
+
+    occupied: np.ndarray = field(repr=False)
+    origin: tuple[float, float]
+    resolution: float
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.occupied.shape  # type: ignore[return-value]
+
+    def lookup(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Occupied flag of the cells holding points (x, y); points off the grid count as occupied."""
+        i = np.floor((np.asarray(x) - self.origin[0]) / self.resolution).astype(np.int64)
+        j = np.floor((np.asarray(y) - self.origin[1]) / self.resolution).astype(np.int64)
+        ny, nx = self.shape
+        inside = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+        out = np.ones(np.broadcast(i, j).shape, dtype=bool)
+        out[inside] = self.occupied[j[inside], i[inside]]
+        return out
+
+    def segments(self) -> np.ndarray:
+        """Boundaries between occupied and free cells, merged into maximal straight runs."""
+        occ = np.pad(self.occupied, 1, constant_values=False)
+        ox, oy, h = self.origin[0], self.origin[1], self.resolution
+        out = []
+        # horizontal edges: between padded rows j-1 and j, i.e. at y = oy + (j-1) h
+        diff = occ[1:, :] != occ[:-1, :]
+        for j, run_start, run_end in _runs(diff):
+            y = oy + j * h
+            out.append((ox + (run_start - 1) * h, y, ox + (run_end - 1) * h, y))
+        diff = (occ[:, 1:] != occ[:, :-1]).T
+        for i, run_start, run_end in _runs(diff):
+            x = ox + i * h
+            out.append((x, oy + (run_start - 1) * h, x, oy + (run_end - 1) * h))
+        return np.array(out, dtype=np.float64).reshape(-1, 4)
+
+
+def _runs(mask: np.ndarray):
+    """Yield (row, start, end) for each maximal run of True in each row of ``mask``."""
+    padded = np.zeros((mask.shape[0], mask.shape[1] + 2), dtype=np.int8)
+    padded[:, 1:-1] = mask
+    d = np.diff(padded, axis=1)
+    rows_s, starts = np.nonzero(d == 1)
+    _, ends = np.nonzero(d == -1)
+    yield from zip(rows_s.tolist(), starts.tolist(), ends.tolist(), strict=True)
+
+
+def _ring_segments(points: list[tuple[float, float]]) -> np.ndarray:
+    p = np.asarray(points, dtype=np.float64)
+    q = np.roll(p, -1, axis=0)
+    return np.hstack([p, q])
+
+
+@dataclass(frozen=True)
+class Raster:
+    """A fine raster of the world: cell centres and the point-occupancy of each cell."""
+
+    occupied: np.ndarray = field(repr=False)
+    x0: float
+    y0: float
+    hx: float
+    hy: float
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.occupied.shape  # type: ignore[return-value]
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        ny, nx = self.shape
+        xs = self.x0 + (np.arange(nx) + 0.5) * self.hx
+        ys = self.y0 + (np.arange(ny) + 0.5) * self.hy
+        return xs, ys
+
+    def sample(self, field: np.ndarray, x: float, y: float) -> float:
+        """A field on this raster at (x, y), bilinear between cell centres (clamped at the edge)."""
+        fi = (x - self.x0) / self.hx - 0.5
+        fj = (y - self.y0) / self.hy - 0.5
+        return float(ndimage.map_coordinates(field, [[fj], [fi]], order=1, mode="nearest")[0])
+
+
+class World:
+    """A walled rectangle ``bounds = (xmin, ymin, xmax, ymax)`` with obstacles and a target disc.
+
+    Construction validates the world and raises :class:`MapError` when it is
+    impossible (target outside the world or inside an obstacle, and so on).
+    """
+
+    def __init__(
+        self,
+        bounds: tuple[float, float, float, float],
+        target: tuple[float, float],
+        target_radius: float = 0.3,
+        obstacles: list[Obstacle] | tuple[Obstacle, ...] = (),
+        grid: OccupancyGrid | None = None,
+        name: str = "",
+        source: str | None = None,
+    ):
+        self.bounds = tuple(float(b) for b in bounds)
+        self.target = (float(target[0]), float(target[1]))
+        self.target_radius = float(target_radius)
+        self.obstacles = tuple(obstacles)
+        self.grid = grid
+        self.name = name
+        self.source = source
+        self._validate()
+
+    # --- validation ------------------------------------------------------
+    def _fail(self, message: str, fieldname: str | None = None) -> None:
+        raise MapError(message, source=self.source, field=fieldname)
+
+    def _validate(self) -> None:
+        xmin, ymin, xmax, ymax = self.bounds
+        if not all(math.isfinite(b) for b in self.bounds):
+            self._fail("world bounds must be finite", "size")
+        if not (xmax > xmin and ymax > ymin):
+            self._fail("world width and height must be > 0", "size")
+        cells = ((xmax - xmin) / FINE_RESOLUTION) * ((ymax - ymin) / FINE_RESOLUTION)
+        if cells > MAX_RASTER_CELLS:
+            self._fail(
+                f"world of {xmax - xmin:g} x {ymax - ymin:g} m is too large: its "
+                f"{FINE_RESOLUTION} m raster would need {cells:.3g} cells (limit {MAX_RASTER_CELLS})",
+                "size",
+            )
+        if not all(math.isfinite(t) for t in self.target):
+            self._fail("target must be finite", "target")
+        if not (math.isfinite(self.target_radius) and self.target_radius > 0):
+            self._fail(f"must be a finite number > 0, got {self.target_radius}", "target_radius")
+        tx, ty = self.target
+        if not (xmin < tx < xmax and ymin < ty < ymax):
+            self._fail(f"target {self.target} lies outside the world {self.bounds}", "target")
+        box = shapely.box(*self.bounds)
+        for k, ob in enumerate(self.obstacles):
+            if not ob.geometry().intersects(box):
+                self._fail(f"obstacle {k} lies entirely outside the world", "obstacles")
+        if self.occupied(np.array([tx]), np.array([ty]))[0]:
+            self._fail(f"target {self.target} lies inside an obstacle", "target")
+
+    # --- geometry for the simulation --------------------------------------
+    @cached_property
+    def segments(self) -> np.ndarray:
+        """All wall segments ``(S, 4)`` as rows ``x1, y1, x2, y2``, the border included."""
+        xmin, ymin, xmax, ymax = self.bounds
+        parts = [_ring_segments([(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)])]
+        parts += [ob.segments() for ob in self.obstacles if not isinstance(ob, Circle)]
+        if self.grid is not None:
+            parts.append(self.grid.segments())
+        return np.ascontiguousarray(np.vstack(parts), dtype=np.float64)
+
+    @cached_property
+    def circles(self) -> np.ndarray:
+        """All circular obstacles ``(C, 3)`` as rows ``cx, cy, radius``."""
+        rows = [(*ob.center, ob.radius) for ob in self.obstacles if isinstance(ob, Circle)]
+        return np.array(rows, dtype=np.float64).reshape(-1, 3)
+
+    @cached_property
+    def _shapes(self) -> shapely.Geometry | None:
+        polys = [ob.geometry() for ob in self.obstacles if not isinstance(ob, Circle)]
+        return shapely.union_all(polys) if polys else None
+
+    def occupied(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """True where a point lies outside the world or inside (or on) an obstacle."""
+        x = np.asarray(x, dtype=np.float64)
+        y = np.asarray(y, dtype=np.float64)
+        xmin, ymin, xmax, ymax = self.bounds
+        occ = (x <= xmin) | (x >= xmax) | (y <= ymin) | (y >= ymax)
+        for cx, cy, r in self.circles:
+            occ |= (x - cx) ** 2 + (y - cy) ** 2 <= r * r
+        if self._shapes is not None:
+            occ |= shapely.intersects_xy(self._shapes, x, y)
+        if self.grid is not None:
+            occ |= self.grid.lookup(x, y)
+        return occ
+
+    def clearance(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Distance from each point to the nearest obstacle surface or wall (0 inside obstacles)."""
+        x = np.atleast_1d(np.asarray(x, dtype=np.float64))
+        y = np.atleast_1d(np.asarray(y, dtype=np.float64))
+        from .. import sim
+
+        d = sim.clearance(self.segments, self.circles, x, y)
+        d[self.occupied(x, y)] = 0.0
+        return d
+
+    def view_bounds(self, margin: float = 0.5) -> tuple[float, float, float, float]:
+        """The part of the world worth drawing: for a map with an occupancy grid, the box of its
+        free cells grown by ``margin`` metres (a ROS map's image is often mostly unknown space
+        around the building); otherwise the whole world."""
+        box = self._free_box
+        if box is None:
+            return self.bounds
+        xmin, ymin, xmax, ymax = self.bounds
+        return (
+            max(xmin, box[0] - margin),
+            max(ymin, box[1] - margin),
+            min(xmax, box[2] + margin),
+            min(ymax, box[3] + margin),
+        )
+
+    @cached_property
+    def _free_box(self) -> tuple[float, float, float, float] | None:
+        """The box of the occupancy grid's free cells (None without a grid or free cell), found
+        once: every panel and every frame of a picture asks for it."""
+        if self.grid is None:
+            return None
+        g = self.grid
+        rows = np.flatnonzero((~g.occupied).any(axis=1))
+        cols = np.flatnonzero((~g.occupied).any(axis=0))
+        if rows.size == 0:
+            return None
+        h, (ox, oy) = g.resolution, g.origin
+        return (
+            ox + cols[0] * h,
+            oy + rows[0] * h,
+            ox + (cols[-1] + 1) * h,
+            oy + (rows[-1] + 1) * h,
+        )
+
+    # --- rasters --------------------------------------------------------------
+    def raster_resolution(self) -> float:
+        """The fine raster's cell size: 2 cm, or a divisor of the grid's cell for ROS maps."""
+        if self.grid is None:
+            return FINE_RESOLUTION
+        h = self.grid.resolution
+        return h / math.ceil(h / FINE_RESOLUTION - 1e-9)
+
+    @cached_property
+    def raster(self) -> Raster:
+        """The world on a fine grid (cells of at most 2 cm): True where a cell centre is occupied."""
+        xmin, ymin, xmax, ymax = self.bounds
+        h = self.raster_resolution()
+        nx = max(1, math.ceil((xmax - xmin) / h - 1e-9))
+        ny = max(1, math.ceil((ymax - ymin) / h - 1e-9))
+        hx, hy = (xmax - xmin) / nx, (ymax - ymin) / ny
+        xs = xmin + (np.arange(nx) + 0.5) * hx
+        ys = ymin + (np.arange(ny) + 0.5) * hy
+        occ = np.empty((ny, nx), dtype=bool)
+        for j0 in range(0, ny, 256):  # in bands, to bound memory
+            X, Y = np.meshgrid(xs, ys[j0 : j0 + 256])
+            occ[j0 : j0 + 256] = self.occupied(X, Y)
+        return Raster(occ, xmin, ymin, hx, hy)
+
+    @cached_property
+    def raster_clearance(self) -> np.ndarray:
+        """Distance from each raster cell centre to the nearest occupied cell or the border wall."""
+        r = self.raster
+        free = np.pad(~r.occupied, 1, constant_values=False)  # the border is a wall
+        return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
+
+    # --- serialisation ------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data describing the world; an occupancy grid's cells go in :meth:`grid_array`."""
+        d: dict[str, Any] = {
+            "name": self.name,
+            "bounds": list(self.bounds),
+            "target": list(self.target),
+            "target_radius": self.target_radius,
+            "obstacles": [ob.to_dict() for ob in self.obstacles],
+        }
+        if self.grid is not None:
+            d["grid"] = {"origin": list(self.grid.origin), "resolution": self.grid.resolution}
+        return d
+
+    def digest(self) -> str:
+        """SHA-256 of what the world is (its geometry, target and grid cells, not its name):
+        equal worlds, equal digests, whichever file they came from."""
+        data = {k: v for k, v in self.to_dict().items() if k != "name"}
+        h = hashlib.sha256(json.dumps(data, sort_keys=True).encode())
+        if self.grid is not None:
+            occ = np.ascontiguousarray(self.grid.occupied, dtype=np.uint8)
+            h.update(repr(occ.shape).encode())
+            h.update(occ.tobytes())
+        return h.hexdigest()
+
+    def grid_array(self) -> np.ndarray | None:
+        """The occupancy grid's cells (bottom row first) as uint8, or None."""
+        return None if self.grid is None else self.grid.occupied.astype(np.uint8)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any], grid: np.ndarray | None = None) -> World:
+        """Rebuild a world written by :meth:`to_dict` (and :meth:`grid_array`)."""
+        obstacles: list[Obstacle] = []
+        for ob in d.get("obstacles", []):
+            if ob["type"] == "rectangle":
+                obstacles.append(Rectangle(tuple(ob["min"]), tuple(ob["max"])))
+            elif ob["type"] == "circle":
+                obstacles.append(Circle(tuple(ob["center"]), float(ob["radius"])))
+            else:
+                obstacles.append(Polygon(tuple(tuple(p) for p in ob["points"])))
+        occ = None
+        if "grid" in d:
+            if grid is None:
+                raise MapError("the world has an occupancy grid but its cells are missing")
+            g = d["grid"]
+            occ = OccupancyGrid(np.asarray(grid, dtype=bool), tuple(g["origin"]), g["resolution"])
+        return cls(
+            tuple(d["bounds"]),
+            tuple(d["target"]),
+            d["target_radius"],
+            obstacles,
+            occ,
+            d.get("name", ""),
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"World(name={self.name!r}, bounds={self.bounds}, target={self.target}, "
+            f"obstacles={len(self.obstacles)}, grid={self.grid is not None})"
+        )

@@ -1,0 +1,327 @@
+"""An agent shaped like Stable-Baselines3's over the paper's learner: learn, predict, save, load.
+
+``PRBFAgent(env).learn(total_timesteps=5000)`` trains the PRBF value
+function exactly as ``rbfnav train`` does (the same :class:`rbfnav.TDLearner`),
+counting environment steps as SB3 does (one environment step of
+:class:`rbfnav.NavigationEnv` is one learning step), and
+``predict(obs)`` gives the greedy heading as an action of the Gymnasium
+environment, so a loop written for an SB3 model runs unchanged with it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import Config, from_mapping
+from ..errors import ConfigError
+from ..learning.learner import Episode, TDLearner
+from ..learning.training import load_checkpoint, save_checkpoint
+from ..maps import load_map
+from ..maps.world import World
+from ..progress import bar as progress_bar_of
+from .envs import observed_position
+
+
+class PRBFAgent:
+    """The paper's learner behind SB3's API (M. Pluciński, "Some improvements in the reinforcement
+    learning of a mobile robot": a PRBF value function learned by TD, eq. 6, with greedy steering).
+
+    ``env`` is an ``rbfnav`` Gymnasium environment (whose map, parameters and
+    action space the agent then uses), a built-in map name, a map file or a
+    :class:`rbfnav.World`. ``config`` are fields of :class:`rbfnav.Config`
+    over the environment's. ``seed`` seeds the learner's one generator.
+
+    Unlike SB3's agents, this one learns from whole episodes that it runs
+    itself (the paper's section 3, with the reflex or bypass inside), not
+    from the environment's steps; the environment gives it the task and the
+    action space its predictions are for.
+    """
+
+    def __init__(self, env: Any, seed: int | None = None, **config: Any):
+        world, base, env_obj = _task(env)
+        learner = TDLearner(world, from_mapping(config, base, source="agent"), seed=seed)
+        self._setup(learner, env_obj)
+
+    def _setup(self, learner: TDLearner, env: Any) -> None:
+        self.learner = learner
+        #: Environment steps (learning steps) of training so far, as SB3 counts them.
+        self.num_timesteps = sum(r.learning_steps for r in learner.history)
+        self.env = None
+        self._logger: Any = None
+        self.discrete, self.n_headings = False, 8
+        if env is not None:
+            self.set_env(env)
+
+    @classmethod
+    def from_learner(cls, learner: TDLearner, env: Any = None) -> PRBFAgent:
+        """An agent over an existing learner (its weights, memory and generator, shared)."""
+        agent = cls.__new__(cls)
+        agent._setup(learner, env)
+        return agent
+
+    @property
+    def world(self) -> World:
+        return self.learner.world
+
+    @property
+    def config(self) -> Config:
+        return self.learner.config
+
+    # --- SB3's API --------------------------------------------------------------------
+    def learn(
+        self,
+        total_timesteps: int,
+        callback: Any = None,
+        log_interval: int = 1,
+        tb_log_name: str = "PRBFAgent",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> PRBFAgent:
+        """Train until ``num_timesteps`` reaches ``total_timesteps`` environment (learning) steps.
+
+        As in SB3, ``reset_num_timesteps`` restarts the count (the weights go
+        on learning either way) and, when False, ``total_timesteps`` more are
+        run. Episodes are whole: the last one may run past the total, as SB3's
+        PPO finishes its rollout.
+
+        ``callback`` is SB3's ``BaseCallback`` (``EvalCallback``,
+        ``CheckpointCallback``, ...), a list of them, or a plain function
+        ``callback(record, path)`` run after each episode (the episode's
+        :class:`rbfnav.learning.learner.Episode` and path). An episode is a rollout to
+        SB3's callbacks: ``on_rollout_start`` before it, then ``on_step`` once
+        for each of its learning steps, with the count rising one by one (the
+        weights are those at the episode's end, as an SB3 policy is the one
+        that collected the rollout), then ``on_rollout_end``; ``self.locals``
+        holds ``dones``, ``infos`` (``is_success`` at the episode's end),
+        ``record`` and ``path``. Their ``model`` is the agent, whose
+        ``get_env()`` they see as SB3's ``VecEnv``; an agent made from a map
+        gets an environment of its map (``NavigationEnv``) for them. False
+        from a callback stops training.
+        ``log_interval`` and ``tb_log_name`` are SB3's and unused here.
+        """
+        if total_timesteps < 0:
+            raise ConfigError(f"must be >= 0, got {total_timesteps}", field="total_timesteps")
+        if reset_num_timesteps:
+            self.num_timesteps = 0
+        else:
+            total_timesteps += self.num_timesteps
+        hooks = _Hooks(self, callback)
+        bar = progress_bar_of(
+            total=total_timesteps,
+            initial=min(self.num_timesteps, total_timesteps),
+            desc="training",
+            unit="step",
+            disable=not progress_bar,
+        )
+        try:
+            hooks.training_start(total_timesteps)
+            while self.num_timesteps < total_timesteps:
+                hooks.rollout_start()
+                record, path = self.learner.episode()
+                go_on = hooks.episode(record, path)
+                bar.update(min(self.num_timesteps, total_timesteps) - bar.n)
+                if not go_on:
+                    break
+                hooks.rollout_end()
+            hooks.training_end()
+        finally:
+            bar.close()
+        return self
+
+    @property
+    def logger(self) -> Any:
+        """SB3's logger the callbacks record to (one with no output until :meth:`set_logger`)."""
+        if self._logger is None:
+            from stable_baselines3.common.logger import Logger
+
+            self._logger = Logger(folder=None, output_formats=[])
+        return self._logger
+
+    def set_logger(self, logger: Any) -> None:
+        """Use SB3's ``logger`` (``stable_baselines3.common.logger.configure(...)``)."""
+        self._logger = logger
+
+    def get_vec_normalize_env(self) -> None:
+        """SB3's: the agent observes no normalised environment (CheckpointCallback asks)."""
+        return None
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[Any, Any]:
+        """The greedy action for an observation (or a batch of them); returns ``(action, state)``.
+
+        The policy is greedy to V (section 3), so ``deterministic`` changes
+        nothing; ``state`` and ``episode_start`` (of recurrent policies) are
+        passed through.
+        """
+        obs = np.asarray(observation)
+        if obs.ndim == 2:
+            actions = [self.predict(o)[0] for o in obs]
+            return (np.array(actions) if self.discrete else np.stack(actions)), state
+        x, y = observed_position(self.world, obs)
+        return self._action(self.learner.sim.heading_at(float(x), float(y))), state
+
+    def get_env(self) -> Any:
+        """The environment the agent acts in (None when it was made from a map)."""
+        return self.env
+
+    def set_env(self, env: Any) -> None:
+        """Act in ``env``: an ``rbfnav`` environment on the same map; its action space is taken."""
+        inner = getattr(env, "unwrapped", env)
+        if not hasattr(inner, "world") or not hasattr(inner, "discrete"):
+            raise ConfigError(
+                "needs an rbfnav environment (rbfnav/Navigation-v0 or "
+                "rbfnav/NavigationDiscrete-v0)",
+                field="env",
+            )
+        w = inner.world
+        if w.bounds != self.world.bounds or w.target != self.world.target:
+            raise ConfigError(
+                f"the environment's map ({w.name}) is not the agent's ({self.world.name})",
+                field="env",
+            )
+        self.env = env
+        self.discrete, self.n_headings = bool(inner.discrete), int(inner.n_headings)
+
+    def save(self, path: str | Path) -> None:
+        """Write the agent (weights, configuration, map and training state) to ``path``, an .npz
+        file (``.npz`` is added to a name without a suffix, as SB3 adds ``.zip``)."""
+        meta = {
+            "agent": {
+                "discrete": self.discrete,
+                "n_headings": self.n_headings,
+                "num_timesteps": self.num_timesteps,
+            }
+        }
+        save_checkpoint(
+            self.learner, _npz_name(path), planned=self.learner.episodes_done, meta=meta
+        )
+
+    @classmethod
+    def load(cls, path: str | Path, env: Any = None) -> PRBFAgent:
+        """Read an agent written by :meth:`save` (or any checkpoint; a name without a suffix is
+        looked for with ``.npz``, as :meth:`save` writes it); ``env`` as in :meth:`set_env`."""
+        learner, _, meta = load_checkpoint(_npz_name(path))
+        agent = cls.from_learner(learner)
+        spec = meta.get("agent", {})
+        agent.discrete, agent.n_headings = (
+            bool(spec.get("discrete", False)),
+            int(spec.get("n_headings", 8)),
+        )
+        agent.num_timesteps = int(spec.get("num_timesteps", agent.num_timesteps))
+        if env is not None:
+            agent.set_env(env)
+        return agent
+
+    # --- actions ---------------------------------------------------------------------
+    def _action(self, heading: float):
+        if self.discrete:
+            return round(heading / (2 * math.pi) * self.n_headings) % self.n_headings
+        a = math.remainder(heading, 2 * math.pi) / math.pi
+        return np.array([min(1.0, max(-1.0, a))], dtype=np.float32)
+
+
+def _npz_name(path: str | Path) -> Path:
+    """``path``, with ``.npz`` when it has no suffix."""
+    path = Path(path)
+    return path if path.suffix else path.with_name(path.name + ".npz")
+
+
+class _SB3View:
+    """The agent as SB3's callbacks see their model: the agent itself in every attribute, but
+    ``get_env()`` gives its environment as SB3's ``VecEnv`` (one ``DummyVecEnv``), which SB3's
+    callbacks ask of a model (``training_env.num_envs``, the type check of ``EvalCallback``)."""
+
+    def __init__(self, agent: PRBFAgent):
+        from stable_baselines3.common.vec_env import DummyVecEnv
+
+        self._agent = agent
+        env = agent.get_env()
+        self._vec = DummyVecEnv([lambda: env])
+
+    def get_env(self) -> Any:
+        return self._vec
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._agent, name)
+
+
+class _Hooks:
+    """What :meth:`PRBFAgent.learn` calls around its episodes: nothing, a plain function after
+    each episode, or SB3's callbacks (one, or a list made into SB3's ``CallbackList``)."""
+
+    def __init__(self, agent: PRBFAgent, callback: Any):
+        self.agent = agent
+        self.plain: Callable[[Episode, np.ndarray], bool | None] | None = None
+        self.sb3: Any = None
+        if callback is None:
+            return
+        if isinstance(callback, list) or hasattr(callback, "init_callback"):
+            from stable_baselines3.common.callbacks import CallbackList
+
+            self.sb3 = CallbackList(callback) if isinstance(callback, list) else callback
+            if agent.get_env() is None:
+                from .envs import NavigationEnv
+
+                agent.set_env(NavigationEnv(agent.world, **agent.config.to_dict()))
+            self.sb3.init_callback(_SB3View(agent))
+        elif callable(callback):
+            self.plain = callback
+        else:
+            raise ConfigError(
+                f"must be SB3's BaseCallback, a list of them, or a function, got {callback!r}",
+                field="callback",
+            )
+
+    def training_start(self, total_timesteps: int) -> None:
+        if self.sb3 is not None:
+            self.sb3.on_training_start({"total_timesteps": total_timesteps}, {})
+
+    def rollout_start(self) -> None:
+        if self.sb3 is not None:
+            self.sb3.on_rollout_start()
+
+    def episode(self, record: Episode, path: np.ndarray) -> bool:
+        """Count the episode's learning steps; False when a callback stops training."""
+        agent = self.agent
+        if self.sb3 is None:
+            agent.num_timesteps += record.learning_steps
+            return self.plain is None or self.plain(record, path) is not False
+        n = record.learning_steps
+        for k in range(n):
+            agent.num_timesteps += 1
+            last = k == n - 1
+            info = {"is_success": record.success} if last else {}
+            self.sb3.update_locals(
+                {"dones": np.array([last]), "infos": [info], "record": record, "path": path}
+            )
+            if not self.sb3.on_step():
+                agent.num_timesteps += n - k - 1
+                return False
+        return True
+
+    def rollout_end(self) -> None:
+        if self.sb3 is not None:
+            self.sb3.on_rollout_end()
+
+    def training_end(self) -> None:
+        if self.sb3 is not None:
+            self.sb3.on_training_end()
+
+
+def _task(env: Any) -> tuple[World, Config, Any]:
+    """The world, the base configuration and the environment (or None) of ``env``."""
+    inner = getattr(env, "unwrapped", None)
+    if inner is not None and hasattr(inner, "world"):
+        return inner.world, inner.config, env
+    world = env if isinstance(env, World) else load_map(env)
+    return world, Config(), None

@@ -1,0 +1,533 @@
+"""Greedy evaluation: rollouts with learning off, and the metrics that judge a policy.
+
+Per rollout: success, steps, path length, the path ratio (path length over
+the geodesic shortest path from the start to the target disc), and the
+minimum clearance. The geodesic is computed by fast marching (scikit-fmm) on
+the world's fine raster (2 cm or finer) of the *point* robot's free space,
+not inflated by the robot's radius.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, replace
+from typing import Any, NamedTuple, Protocol
+
+import numpy as np
+import skfmm
+
+from ..config import Config
+from ..errors import ConfigError
+from ..learning.prbf import PRBF
+from ..maps.starts import FreeSpace
+from ..maps.world import World
+from ..progress import bar
+from ..sim import Simulation, cast
+
+
+@dataclass(frozen=True)
+class Rollout:
+    """One greedy rollout."""
+
+    start: tuple[float, float]
+    success: bool
+    steps: int
+    path_length: float
+    geodesic: float
+    """Shortest collision-free path length from the start to the target disc (point robot)."""
+    path_ratio: float
+    """path_length / geodesic for a successful rollout; NaN for a failed one."""
+    min_clearance: float
+    """Smallest distance from the robot's centre to an obstacle surface along the path."""
+    contacts: int = 0
+    """Obstacles sensed on the way: reflexes plus bypasses started."""
+    cut: bool = False
+    """Stopped, unsuccessful, once its path passed ``cut_ratio`` times its geodesic (only in an
+    evaluation that stopped early, see :func:`evaluate`)."""
+    decisions: int = 0
+    """Headings chosen on the way (the learner's learning steps, a planner's decisions, the
+    environment's steps)."""
+
+
+#: The sets of evaluation starts (see :func:`eval_starts`).
+START_SETS = ("uniform", "blocked")
+#: Where the geodesic optimum is measured: for a point, or for the robot's body (configuration space).
+GEODESICS = ("point", "body")
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """Rollouts from ``n_starts`` seeded starts and their summary."""
+
+    rollouts: list[Rollout]
+    paths: list[np.ndarray]
+    complete: bool = True
+    """False when the evaluation stopped early (after ``max_failures`` failures)."""
+
+    @property
+    def n_starts(self) -> int:
+        return len(self.rollouts)
+
+    @property
+    def success_rate(self) -> float:
+        return float(np.mean([r.success for r in self.rollouts])) if self.rollouts else math.nan
+
+    def _ratios(self) -> np.ndarray:
+        return np.array([r.path_ratio for r in self.rollouts if r.success], dtype=np.float64)
+
+    @property
+    def path_ratio_median(self) -> float:
+        """Median path ratio over successful rollouts (NaN if none succeeded)."""
+        r = self._ratios()
+        return float(np.median(r)) if r.size else math.nan
+
+    @property
+    def path_ratio_mean(self) -> float:
+        r = self._ratios()
+        return float(np.mean(r)) if r.size else math.nan
+
+    def path_ratio_quantile(self, q: float) -> float:
+        """The q-quantile of the path ratio over every rollout, a failure counting as +inf.
+
+        The quantile is the inverted-CDF one (no interpolation, so an infinite
+        value never mixes with a finite one): inf as soon as more than a
+        fraction 1 - q of the rollouts failed.
+        """
+        if not self.rollouts:
+            return math.nan
+        r = np.array([x.path_ratio if x.success else math.inf for x in self.rollouts])
+        return float(np.quantile(r, q, method="inverted_cdf"))
+
+    @property
+    def path_ratio_p90(self) -> float:
+        """90th percentile of the path ratio, failures as +inf (:meth:`path_ratio_quantile`)."""
+        return self.path_ratio_quantile(0.9)
+
+    @property
+    def contacts_per_rollout(self) -> float:
+        """Mean number of obstacles sensed on the way (reflexes and bypasses) per rollout."""
+        return float(np.mean([r.contacts for r in self.rollouts])) if self.rollouts else math.nan
+
+    @property
+    def min_clearance(self) -> float:
+        """Smallest clearance over all rollouts."""
+        return float(min(r.min_clearance for r in self.rollouts)) if self.rollouts else math.nan
+
+    @property
+    def clearance_median(self) -> float:
+        """Median over the rollouts of each one's least clearance (metres, centre to obstacle)."""
+        return (
+            float(np.median([r.min_clearance for r in self.rollouts]))
+            if self.rollouts
+            else math.nan
+        )
+
+    def summary(self) -> dict:
+        """The headline figures as plain data (NaN as None, for JSON)."""
+
+        def clean(v: float) -> float | None:
+            return None if not math.isfinite(v) else float(v)
+
+        return {
+            "success_rate": clean(self.success_rate),
+            "path_ratio_median": clean(self.path_ratio_median),
+            "path_ratio_mean": clean(self.path_ratio_mean),
+            "path_ratio_p90": clean(self.path_ratio_p90),
+            "contacts_per_rollout": clean(self.contacts_per_rollout),
+            "min_clearance": clean(self.min_clearance),
+            "n_starts": self.n_starts,
+            "mean_steps": clean(float(np.mean([r.steps for r in self.rollouts]))),
+        }
+
+    def __str__(self) -> str:
+        """The headline figures as a small table."""
+        s = self.summary()
+
+        def fmt(v: float | None, digits: int = 3) -> str:
+            return "n/a" if v is None else f"{v:.{digits}f}"
+
+        p90 = "inf" if s["path_ratio_p90"] is None and self.rollouts else fmt(s["path_ratio_p90"])
+        rows = [
+            ("rollouts", f"{self.n_starts}" + ("" if self.complete else " (stopped early)")),
+            ("success rate", fmt(s["success_rate"])),
+            ("path ratio median", fmt(s["path_ratio_median"]) + " (successful rollouts)"),
+            ("path ratio p90", p90 + " (failures count as inf)"),
+            ("contacts per rollout", fmt(s["contacts_per_rollout"], 2)),
+            ("min clearance", fmt(s["min_clearance"]) + " m"),
+        ]
+        return "\n".join(f"{name:<22}{value}" for name, value in rows)
+
+    def trajectories(self) -> list[dict]:
+        """Each rollout as ``{"start", "success", "contacts", "path"}`` (the path at every
+        simulation step)."""
+        return [
+            {
+                "start": list(r.start),
+                "success": r.success,
+                "contacts": r.contacts,
+                "path": p.tolist(),
+            }
+            for r, p in zip(self.rollouts, self.paths, strict=True)
+        ]
+
+    def records(self) -> list[dict]:
+        return [asdict(r) for r in self.rollouts]
+
+
+class Geodesic:
+    """Shortest-path distance to the target disc over the point robot's free space (fast marching).
+
+    With ``inflate`` > 0 the obstacles are first grown by that many metres
+    (outside the target disc): the shortest way for a body that keeps that
+    clearance.
+    """
+
+    def __init__(self, world: World, inflate: float = 0.0):
+        r = world.raster
+        xs, ys = r.centres()
+        tx, ty = world.target
+        phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
+        blocked = r.occupied
+        if inflate > 0:
+            blocked = blocked | ((world.raster_clearance < inflate) & (phi > 0))
+        d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
+        dist = np.ma.filled(d.astype(np.float64), np.nan)
+        self.distance = np.maximum(dist, 0.0)
+        self.raster = r
+
+    def __call__(self, x: float, y: float) -> float:
+        """Geodesic distance from (x, y), bilinear between cell centres (NaN where unreachable)."""
+        r = self.raster
+        v = r.sample(self.distance, x, y)
+        if not math.isfinite(v):  # a masked neighbour: take the nearest cell
+            ny, nx = r.shape
+            i = min(max(round((x - r.x0) / r.hx - 0.5), 0), nx - 1)
+            j = min(max(round((y - r.y0) / r.hy - 0.5), 0), ny - 1)
+            v = self.distance[j, i]
+        return float(v)
+
+
+_GEODESICS: weakref.WeakKeyDictionary[World, dict[float, Geodesic]] = weakref.WeakKeyDictionary()
+
+
+def geodesic(world: World, inflate: float = 0.0) -> Geodesic:
+    """The world's :class:`Geodesic` (obstacles grown by ``inflate``), computed once per world."""
+    cache = _GEODESICS.setdefault(world, {})
+    if inflate not in cache:
+        cache[inflate] = Geodesic(world, inflate)
+    return cache[inflate]
+
+
+def eval_starts(
+    world: World, config: Config, n: int, seed: int, start_set: str = "uniform"
+) -> list[tuple[float, float]]:
+    """The ``n`` evaluation starts for ``seed``: the same starts for the same seed and map.
+
+    ``start_set='uniform'``: uniform over the robot's free space.
+    ``'blocked'``: only starts whose straight way to the target is blocked, see
+    :func:`blocked_starts`.
+    """
+    if start_set == "blocked":
+        return blocked_starts(world, config, n, seed)
+    if start_set != "uniform":
+        raise ConfigError(
+            f"must be one of {', '.join(START_SETS)}, got {start_set!r}", field="start_set"
+        )
+    rng = np.random.default_rng([seed, 0x5EED])
+    free = FreeSpace(world, config.robot_radius)
+    return [free.sample(rng) for _ in range(n)]
+
+
+#: Draws per wanted start before :func:`blocked_starts` gives up on a map.
+BLOCKED_TRIES = 200
+
+
+def blocked_starts(world: World, config: Config, n: int, seed: int) -> list[tuple[float, float]]:
+    """``n`` seeded free starts whose straight segment to the target, widened by the robot's
+    radius, meets an obstacle or a wall: the starts where the obstacles matter.
+
+    Uniform free starts are drawn and kept when the robot's body, swept
+    straight from the start to the target point, would touch an obstacle on
+    the way (an exact swept-disc test). A map with too few such starts is a
+    :class:`ConfigError`.
+    """
+    rng = np.random.default_rng([seed, 0xB10C])
+    free = FreeSpace(world, config.robot_radius)
+    tx, ty = world.target
+    out: list[tuple[float, float]] = []
+    for _ in range(BLOCKED_TRIES * n):
+        x, y = free.sample(rng)
+        d = math.hypot(tx - x, ty - y)
+        if cast(world, x, y, (tx - x) / d, (ty - y) / d, config.robot_radius) < d:
+            out.append((x, y))
+            if len(out) == n:
+                return out
+    raise ConfigError(
+        f"{world.name or 'this map'} has too few starts whose straight way to the target is "
+        f"blocked ({len(out)} of {n} wanted in {BLOCKED_TRIES * n} draws)",
+        field="start_set",
+    )
+
+
+def evaluate(
+    world: World,
+    prbf: PRBF,
+    config: Config,
+    n_starts: int = 100,
+    seed: int = 0,
+    *,
+    starts: list[tuple[float, float]] | None = None,
+    progress_bar: bool = False,
+    max_failures: int | None = None,
+    max_slow: tuple[float, int] | None = None,
+    keep_paths: bool = True,
+    clearance: bool = True,
+    start_set: str = "uniform",
+    optimum: str = "point",
+    cut_ratio: float | None = None,
+    memory: np.ndarray | None = None,
+) -> Evaluation:
+    """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
+
+    With ``max_failures`` the evaluation stops at the failure after that many,
+    and with ``max_slow = (ratio, n)`` at the successful rollout after the
+    n-th whose path ratio exceeds ``ratio`` (the result is then marked
+    incomplete): a criterion on the success rate and the median path ratio
+    can be decided without running every rollout. ``clearance=False`` skips
+    the clearance computation (``min_clearance`` is then NaN). ``start_set``
+    chooses the seeded starts (:func:`eval_starts`); ``optimum='body'``
+    measures the path ratio against the geodesic of the robot's body
+    (obstacles grown by its radius) instead of a point's.
+
+    ``cut_ratio`` (with ``max_slow``, for a criterion whose quantiles count a
+    failure as +inf) stops a rollout once its path is longer than ``cut_ratio``
+    times its geodesic: it is then above ``max_slow``'s ratio whether it would
+    succeed or fail, and failures count towards ``max_slow``'s n too. A cut
+    rollout is run again in full only if the evaluation is still undecided
+    when every start has run, so a complete evaluation is the same as without
+    ``cut_ratio``, and an incomplete one lacks the cut rollouts.
+
+    With ``config.greedy_planning == 'dyna'`` the rollouts sense and plan as in training, each
+    from ``memory`` (the robot's obstacle memory, ``Simulation.memory.evidence``) and the
+    weights as given; neither is changed.
+    """
+    if optimum not in GEODESICS:
+        raise ConfigError(
+            f"must be one of {', '.join(GEODESICS)}, got {optimum!r}", field="optimum"
+        )
+    if starts is None:
+        starts = eval_starts(world, config, n_starts, seed, start_set)
+    geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
+    online = config.greedy_planning != "off"
+    if online:
+        if memory is None:
+            raise ConfigError(
+                "greedy_planning='dyna' needs the robot's obstacle memory, and none came with "
+                "this value function (pass a learner's sim.memory.evidence; model files that "
+                "train writes keep it)",
+                field="greedy_planning",
+            )
+        weights = prbf.weights  # left as they are: the rollouts plan on a copy
+        prbf = prbf.copy()
+    sim = Simulation(world, config, prbf, remember=online)
+    if online and memory.shape != sim.memory.evidence.shape:
+        raise ConfigError(
+            f"the obstacle memory has shape {memory.shape}, this map and configuration "
+            f"need {sim.memory.evidence.shape}",
+            field="greedy_planning",
+        )
+    known = sim.set_obstacle_memory(memory) if online else None
+
+    def run(k: int, max_length: float):
+        if online:  # every rollout starts from what the robot knew when the evaluation began
+            sim.kit.weights[:] = weights
+            sim.restore_obstacle_memory(known)
+        rng = np.random.default_rng([seed, k])
+        heading = 2.0 * math.pi * rng.random()
+        return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
+
+    return _judged(
+        world,
+        geo,
+        starts,
+        run,
+        max_failures,
+        max_slow,
+        cut_ratio,
+        keep_paths,
+        clearance,
+        progress_bar,
+    )
+
+
+def _judged(
+    world: World,
+    geo: Geodesic,
+    starts: list[tuple[float, float]],
+    run: Callable[[int, float], Any],
+    max_failures: int | None,
+    max_slow: tuple[float, int] | None,
+    cut_ratio: float | None,
+    keep_paths: bool,
+    clearance: bool,
+    progress_bar: bool = False,
+) -> Evaluation:
+    """The rollouts ``run(k, max_length)`` from ``starts``, in order, with :func:`evaluate`'s early
+    stop and cut; ``run`` gives ``steps``, ``path_length``, ``success``, ``reflexes``,
+    ``bypasses``, ``decisions`` and ``path``."""
+    n = len(starts)
+    slots: list[tuple[Rollout, np.ndarray | None] | None] = [None] * n
+    cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
+    cuts: dict[int, Rollout] = {}
+    failures = slow = 0
+
+    def partial() -> Evaluation:
+        """The rollouts that ran, in order, a cut one as unsuccessful (``cut``)."""
+        done = [s if s is not None else (cuts.get(k), None) for k, s in enumerate(slots)]
+        return Evaluation(
+            [r for r, _ in done if r is not None], [p for _, p in done if p is not None], False
+        )
+
+    def run_one(k: int, max_length: float) -> bool:
+        """Rollout k; False when it was cut (its path passed ``max_length``)."""
+        nonlocal failures, slow
+        result = run(k, max_length)
+        rollout = _rollout(world, geo, starts[k], result, result.path, clearance)
+        if not result.success and result.path_length > max_length:
+            cuts[k] = replace(rollout, cut=True)
+            return False
+        slots[k] = (rollout, result.path.copy() if keep_paths else None)
+        failures += not rollout.success
+        slow += bool(max_slow is not None and rollout.success and rollout.path_ratio > max_slow[0])
+        return True
+
+    def hopeless() -> bool:
+        over = slow + (failures + len(cut) if cut_ratio is not None else 0)
+        return (max_failures is not None and failures > max_failures) or (
+            max_slow is not None and over > max_slow[1]
+        )
+
+    for k in bar(range(n), desc="evaluating", unit="start", disable=not progress_bar):
+        g = geo(*starts[k])
+        cap = cut_ratio * g if cut_ratio is not None and g > 0 else math.inf
+        if not run_one(k, cap):
+            cut.append(k)
+        if hopeless() and k + 1 < n:
+            return partial()
+    # the decision needs the cut rollouts' outcomes: run them again in full (the same seeds give
+    # the same rollouts, whose first part was cut)
+    while cut:
+        run_one(cut.pop(0), math.inf)
+        if hopeless() and cut:
+            return partial()
+    rollouts = [s[0] for s in slots]  # type: ignore[index]
+    paths = [s[1] for s in slots if s[1] is not None]  # type: ignore[index]
+    return Evaluation(rollouts, paths)
+
+
+def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearance: bool) -> Rollout:
+    """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes``,
+    ``bypasses`` and ``decisions``."""
+    g = geo(*start)
+    ratio = run.path_length / g if run.success and g > 0 else math.nan
+    clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
+    return Rollout(
+        (float(start[0]), float(start[1])),
+        bool(run.success),
+        int(run.steps),
+        float(run.path_length),
+        g,
+        ratio,
+        clear,
+        int(run.reflexes + run.bypasses),
+        decisions=int(run.decisions),
+    )
+
+
+class Driven(NamedTuple):
+    """One rollout of a :class:`Planner`."""
+
+    steps: int
+    """Simulation steps."""
+    path_length: float
+    success: bool
+    reflexes: int
+    bypasses: int
+    path: np.ndarray
+    decisions: int
+    """Headings the planner gave (the environment's steps)."""
+
+
+class Planner(Protocol):
+    """A policy that steers the learner's robot one decision at a time (a map planner, a bug
+    algorithm, a replanner): ``begin`` at each rollout's start, then ``heading`` at every decision."""
+
+    def begin(self, x: float, y: float) -> None: ...
+
+    def heading(self, x: float, y: float) -> float: ...
+
+
+def drive_planner(
+    sim: Simulation,
+    planner: Planner,
+    start: tuple[float, float],
+    rng: np.random.Generator,
+    max_length: float = math.inf,
+) -> Driven:
+    """One rollout of ``planner`` on ``sim``'s robot from ``start`` (the initial heading drawn
+    from ``rng`` as in :func:`evaluate`), until the target, the step cap or a path longer than
+    ``max_length``."""
+    sim.begin(start, 2.0 * math.pi * rng.random())
+    planner.begin(*start)
+    decisions = 0
+    while True:
+        drive = sim.drive(planner.heading(*sim.position), rng)
+        decisions += 1
+        if drive.reached or drive.capped or sim.path_length > max_length:
+            break
+    n = sim.counters
+    path = sim.path[: sim.steps + 1]
+    return Driven(sim.steps, sim.path_length, drive.reached, int(n[1]), int(n[2]), path, decisions)
+
+
+class _Stateless:
+    """A heading function as a :class:`Planner`."""
+
+    def __init__(self, heading: Callable[[float, float], float]):
+        self.heading = heading
+
+    def begin(self, x: float, y: float) -> None:
+        pass
+
+
+def evaluate_planner(
+    world: World,
+    config: Config,
+    planner: Planner | Callable[[float, float], float],
+    starts: list[tuple[float, float]],
+    seed: int = 0,
+    *,
+    optimum: str = "body",
+    max_failures: int | None = None,
+    max_slow: tuple[float, int] | None = None,
+    cut_ratio: float | None = None,
+    keep_paths: bool = True,
+    clearance: bool = True,
+) -> Evaluation:
+    """Rollouts of a planner (or a heading function ``heading(x, y)``, e.g. of
+    :mod:`rbfnav.planners.mapped`) from ``starts``, with the learner's robot, obstacle behaviour,
+    decision interval, step cap and initial headings, judged as :func:`evaluate` judges (the same
+    early stop and cut), so that its paths, clearances and contacts compare with the learner's."""
+    geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
+    sim = Simulation(world, config)
+    if not hasattr(planner, "begin"):
+        planner = _Stateless(planner)  # type: ignore[arg-type]
+
+    def run(k: int, max_length: float) -> Driven:
+        return drive_planner(sim, planner, starts[k], np.random.default_rng([seed, k]), max_length)
+
+    return _judged(
+        world, geo, starts, run, max_failures, max_slow, cut_ratio, keep_paths, clearance
+    )

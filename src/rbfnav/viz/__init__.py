@@ -1,0 +1,1 @@
+"""Every matplotlib call: the figures of models, runs, reproductions and the peers benchmark."""

@@ -1,0 +1,479 @@
+"""Every matplotlib call of the project: maps, trajectories and the learned V(x).
+
+Functions draw into given axes (``draw_*``) or build whole figures
+(``*_figure``) and never compute anything the library does not already
+provide. :func:`save_figure` writes a figure atomically.
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib import patches
+from matplotlib.figure import Figure
+
+from ..errors import ConfigError
+from ..files import atomic_write
+from ..learning.model import Model
+from ..maps.world import Circle, Polygon, Rectangle, World
+
+OBSTACLE_COLOR = "0.35"
+#: The lowest value a log scale of V shows, as a fraction of V's maximum.
+LOG_FLOOR = 1e-6
+
+
+def draw_world(ax, world: World, *, target: bool = True) -> None:
+    """Obstacles in grey, the border, and the target disc."""
+    xmin, ymin, xmax, ymax = world.bounds
+    if world.grid is not None:
+        g = world.grid
+        ny, nx = g.shape
+        extent = (
+            g.origin[0],
+            g.origin[0] + nx * g.resolution,
+            g.origin[1],
+            g.origin[1] + ny * g.resolution,
+        )
+        rgba = np.zeros((ny, nx, 4))
+        rgba[g.occupied] = (*matplotlib.colors.to_rgb(OBSTACLE_COLOR), 1.0)
+        ax.imshow(rgba, origin="lower", extent=extent, interpolation="nearest", zorder=2)
+    for ob in world.obstacles:
+        if isinstance(ob, Rectangle):
+            (x0, y0), (x1, y1) = ob.min, ob.max
+            patch = patches.Rectangle((x0, y0), x1 - x0, y1 - y0)
+        elif isinstance(ob, Circle):
+            patch = patches.Circle(ob.center, ob.radius)
+        elif isinstance(ob, Polygon):
+            patch = patches.Polygon(ob.points, closed=True)
+        patch.set(facecolor=OBSTACLE_COLOR, edgecolor="black", linewidth=0.6, zorder=2)
+        ax.add_patch(patch)
+    ax.add_patch(
+        patches.Rectangle(
+            (xmin, ymin),
+            xmax - xmin,
+            ymax - ymin,
+            fill=False,
+            edgecolor="black",
+            linewidth=1.5,
+            zorder=3,
+        )
+    )
+    if target:
+        ax.add_patch(
+            patches.Circle(
+                world.target,
+                world.target_radius,
+                facecolor="tab:red",
+                edgecolor="darkred",
+                alpha=0.8,
+                zorder=4,
+            )
+        )
+        ax.plot(*world.target, marker="+", color="white", zorder=5)
+    vx0, vy0, vx1, vy1 = world.view_bounds()
+    ax.set_xlim(vx0, vx1)
+    ax.set_ylim(vy0, vy1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def draw_paths(ax, paths, successes=None, *, color=None, linewidth: float = 0.9) -> None:
+    """Trajectories: successful ones solid, failed ones dashed; a dot marks each start."""
+    for k, path in enumerate(paths):
+        path = np.asarray(path)
+        ok = True if successes is None else bool(successes[k])
+        c = color or ("tab:blue" if ok else "tab:orange")
+        ax.plot(
+            path[:, 0],
+            path[:, 1],
+            color=c,
+            linewidth=linewidth,
+            linestyle="-" if ok else "--",
+            zorder=6,
+        )
+        ax.plot(path[0, 0], path[0, 1], "o", color=c, markersize=3, zorder=7)
+
+
+def path_legend(ax, successes) -> None:
+    """A legend for :func:`draw_paths`' two line styles, under the axes."""
+    from matplotlib.lines import Line2D
+
+    n_ok = sum(bool(s) for s in successes)
+    handles = [
+        Line2D([], [], color="tab:blue", linestyle="-", label=f"reached the target ({n_ok})"),
+        Line2D(
+            [], [], color="tab:orange", linestyle="--", label=f"failed ({len(successes) - n_ok})"
+        ),
+    ]
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.16),
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
+
+
+def suptitle(fig: Figure, text: str) -> int:
+    """A figure title wrapped to the figure's width, so that it is never cut at the edges; the
+    number of lines it takes."""
+    import textwrap
+
+    width = max(20, int(fig.get_figwidth() * 9))  # about 9 characters per inch at 12 pt
+    wrapped = textwrap.fill(text, width)
+    fig.suptitle(wrapped)
+    return wrapped.count("\n") + 1
+
+
+def _mesh(world: World, n: int) -> tuple[np.ndarray, np.ndarray]:
+    xmin, ymin, xmax, ymax = world.view_bounds()
+    return np.meshgrid(np.linspace(xmin, xmax, n), np.linspace(ymin, ymax, n))
+
+
+def value_grid(model: Model, n: int = 200) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """V(x) on an n x n grid over the part of the world worth drawing
+    (:meth:`~rbfnav.World.view_bounds`): X, Y and V (NaN inside obstacles)."""
+    X, Y = _mesh(model.world, n)
+    V = model.prbf(X, Y)
+    V = np.where(model.world.occupied(X, Y) & _interior(X, Y, model.world), np.nan, V)
+    return X, Y, V
+
+
+def _interior(X, Y, world: World) -> np.ndarray:
+    xmin, ymin, xmax, ymax = world.bounds
+    return (X > xmin) & (X < xmax) & (Y > ymin) & (Y < ymax)
+
+
+def draw_value(ax, model: Model, n: int = 200):
+    """V(x) as a heat map under the obstacles; returns the image for a colour bar."""
+    _, _, V = value_grid(model, n)
+    xmin, ymin, xmax, ymax = model.world.view_bounds()
+    norm = _value_norm(V)
+    im = ax.imshow(
+        V, origin="lower", extent=(xmin, xmax, ymin, ymax), cmap="viridis", norm=norm, zorder=1
+    )
+    draw_world(ax, model.world)
+    return im
+
+
+def _value_norm(V: np.ndarray):
+    """A log colour scale from LOG_FLOOR of V's maximum (V spans orders of magnitude, gamma per
+    learning step, and a log scale shows its shape); values below it, zeros included, take the
+    lowest colour. Linear when V has no positive value."""
+    top = np.nanmax(V)
+    if not top > 0:
+        return None
+    low = np.nanmin(np.where(V > 0, V, np.inf))
+    return matplotlib.colors.LogNorm(vmin=max(low, top * LOG_FLOOR), vmax=top, clip=True)
+
+
+def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
+    """The map with trajectories, V(x) as a heat map (log scale), and V(x) as a 3-D surface (the
+    paper's Fig. 4b). Every panel shows :meth:`~rbfnav.World.view_bounds`: on a ROS map, its
+    free space and a margin, not the unknown space around it; and there the surface is of
+    log10 V, since V over tens of metres is a plane with one spike on a linear scale."""
+    fig = plt.figure(figsize=(16, 5.6))
+    ax1 = fig.add_subplot(1, 3, 1)
+    draw_world(ax1, model.world)
+    draw_paths(ax1, paths, successes)
+    path_legend(ax1, successes)
+    ax1.set_title(f"greedy trajectories from {len(paths)} seeded starts")
+    ax2 = fig.add_subplot(1, 3, 2)
+    im = draw_value(ax2, model)
+    fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")
+    ax2.set_title("learned V(x)")
+    ax3 = fig.add_subplot(1, 3, 3, projection="3d")
+    X, Y = _mesh(model.world, 120)
+    Z, zlabel = model.prbf(X, Y), "V(x)"
+    if model.world.grid is not None and np.nanmax(Z) > 0:
+        # a real map is tens of metres across and V falls by gamma per learning step: on a
+        # linear scale it is a plane with one spike, on a log scale it shows its slopes
+        Z, zlabel = np.log10(np.clip(Z, np.nanmax(Z) * LOG_FLOOR, None)), "log10 V(x)"
+    ax3.plot_surface(
+        X,
+        Y,
+        Z,
+        cmap="viridis",
+        linewidth=0,
+        antialiased=True,
+        rcount=120,
+        ccount=120,
+    )
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel(zlabel)
+    ax3.view_init(elev=40, azim=-120)
+    ax3.set_title(f"{zlabel} surface")
+    _title(fig, title)
+    return fig
+
+
+def _title(fig: Figure, title: str) -> None:
+    """Lay the figure out under its (wrapped) title, which then never overlaps a panel's, and
+    over the legend under the first panel (which tight_layout leaves out)."""
+    lines = suptitle(fig, title) if title else 0
+    height = fig.get_figheight()
+    fig.tight_layout(rect=(0, 0.35 / height, 1, 1 - (0.3 * lines + 0.1 * bool(lines)) / height))
+
+
+def map_figure(world: World, title: str | None = None) -> Figure:
+    """A picture of a map: obstacles, border and target."""
+    xmin, ymin, xmax, ymax = world.bounds
+    w, h = xmax - xmin, ymax - ymin
+    fig, ax = plt.subplots(figsize=(6.0, max(2.5, 6.0 * h / w)))
+    draw_world(ax, world)
+    ax.set_title(title if title is not None else world.name)
+    fig.tight_layout()
+    return fig
+
+
+#: Image formats a figure can be saved in, by file extension.
+FIGURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf", ".jpg": "jpg", ".jpeg": "jpg"}
+
+
+def figure_format(path: str | Path) -> str:
+    """The image format of ``path``'s extension; :class:`ConfigError` for any other extension."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FIGURE_FORMATS:
+        raise ConfigError(
+            f"unknown image format {suffix or '(no extension)'}: use "
+            f"{', '.join(sorted(FIGURE_FORMATS))}",
+            source=str(path),
+        )
+    return FIGURE_FORMATS[suffix]
+
+
+def save_figure(fig: Figure, path: str | Path, dpi: int = 110) -> None:
+    """Write ``fig`` atomically in the format of ``path``'s extension, then close it."""
+    kind = figure_format(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=kind, dpi=dpi, bbox_inches="tight")  # legends under the axes too
+    plt.close(fig)
+    atomic_write(path, lambda f: f.write(buf.getvalue()))
+
+
+# --- the reproduction's figures ------------------------------------------------------
+
+
+def _panel_title(ax, letter: str, text: str) -> None:
+    ax.set_title(f"({letter}) {text}", fontsize=10)
+
+
+def reproduction_figure(scene, panels: list[dict], world: World, models: list) -> Figure:
+    """One of the paper's figures redrawn from our runs: ``scene``'s panels (see
+    :class:`rbfnav.experiments.reproduce.Scene`) with their data and, for value panels, models."""
+    fig = plt.figure(figsize=scene.size)
+    n = len(scene.panels)
+    for k, (panel, data, model) in enumerate(zip(scene.panels, panels, models, strict=True)):
+        ax = fig.add_subplot(1, n, k + 1, projection="3d" if panel.kind == "surface" else None)
+        _PANELS[panel.kind](fig, ax, panel, data, world, model)
+        _panel_title(ax, "abcdefgh"[k], panel.title.format(**_caption_fields(data)))
+    suptitle(fig, f"{scene.title} ({world.name}, seed 0)")
+    fig.tight_layout()
+    return fig
+
+
+def _caption_fields(data: dict) -> dict:
+    """What a panel's caption may name: episodes, episode, verdict, wins, n."""
+    successes = data.get("successes", [])
+    steps = data.get("steps", [])
+    verdict = ""
+    if len(successes) == 1:
+        verdict = "reached the target" if successes[0] else f"trapped: {steps[0]} steps, no target"
+    return {
+        "episodes": data["episodes"],
+        "episode": data.get("episode", data["episodes"]),
+        "verdict": verdict,
+        "wins": sum(successes),
+        "n": len(successes),
+    }
+
+
+def _trajectory_panel(fig, ax, panel, data, world, model) -> None:
+    draw_world(ax, world)
+    draw_paths(
+        ax, data["paths"], data["successes"], linewidth=0.7 if panel.kind == "episode" else 0.9
+    )
+
+
+def _region_values(panel, model):
+    region = panel.region or model.world.bounds
+    X, Y = np.meshgrid(
+        np.linspace(region[0], region[2], 130), np.linspace(region[1], region[3], 110)
+    )
+    return region, X, Y, model.prbf(X, Y)
+
+
+def _surface_panel(fig, ax, panel, data, world, model) -> None:
+    _, X, Y, V = _region_values(panel, model)
+    ax.plot_surface(X, Y, V, cmap="viridis", linewidth=0, rcount=110, ccount=130)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("V(x)")
+    ax.view_init(elev=35, azim=-60)
+
+
+def _heatmap_panel(fig, ax, panel, data, world, model) -> None:
+    if panel.region is None:
+        im = draw_value(ax, model)
+    else:
+        region, _, _, V = _region_values(panel, model)
+        im = ax.imshow(
+            V,
+            origin="lower",
+            extent=(region[0], region[2], region[1], region[3]),
+            cmap="viridis",
+            zorder=1,
+        )
+        draw_world(ax, world, target=False)
+        ax.set_xlim(region[0], region[2])
+        ax.set_ylim(region[1], region[3])
+    fig.colorbar(im, ax=ax, shrink=0.8, label="V(x)")
+
+
+#: How each kind of panel is drawn.
+_PANELS = {
+    "episode": _trajectory_panel,
+    "greedy": _trajectory_panel,
+    "surface": _surface_panel,
+    "heatmap": _heatmap_panel,
+}
+
+
+def learning_curves(curves: dict, criterion) -> Figure:
+    """Success rate against episodes: median and interquartile band over seeds, per variant.
+
+    ``curves[(figure, variant)]`` is a list (one per seed) of (episodes,
+    success rate, complete) evaluations. A run stops when it meets the
+    criterion; its last evaluation is carried forward.
+    """
+    figures = list(dict.fromkeys(f for f, _ in curves))
+    fig, axes = plt.subplots(1, len(figures), figsize=(4.6 * len(figures), 4.0), squeeze=False)
+    for ax, name in zip(axes[0], figures, strict=True):
+        for (f, variant), runs in curves.items():
+            if f != name or not runs:
+                continue
+            last = max(c[-1][0] for c in runs if c)
+            xs = np.arange(criterion.eval_every, last + 1, criterion.eval_every)
+            table = np.full((len(runs), len(xs)), np.nan)
+            for k, run in enumerate(runs):
+                got = {e: rate for e, rate, *_ in run}
+                value = np.nan
+                for j, e in enumerate(xs):
+                    value = got.get(int(e), value)
+                    table[k, j] = value
+            q1, med, q3 = np.nanpercentile(table, [25, 50, 75], axis=0)
+            (line,) = ax.plot(xs, med, label=variant)
+            ax.fill_between(xs, q1, q3, color=line.get_color(), alpha=0.2)
+        ax.axhline(criterion.success_rate, color="0.4", linestyle=":", linewidth=1)
+        ax.set_xscale("log")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("episodes")
+        ax.set_ylabel("greedy success rate")
+        ax.set_title(name)
+        ax.legend(fontsize=8, loc="lower right")
+    suptitle(
+        fig,
+        f"Learning curves: median and IQR over seeds ({criterion.eval_starts} evaluation starts)",
+    )
+    fig.tight_layout()
+    return fig
+
+
+def learning_animation(
+    frames, X, Y, world: World, fps: int = 6, progress_bar: bool = False
+) -> bytes:
+    """An animated GIF of the robot learning: each frame an episode's path and V(x) after it.
+
+    Every frame has the same layout (axes placed once, not laid out per frame, so that nothing
+    moves), one colour bar for V on a scale fixed over the whole replay, and the map's name.
+    """
+    from PIL import Image
+
+    from ..progress import bar
+
+    values = np.stack([f.value for f in frames])
+    norm = _value_norm(values) or matplotlib.colors.Normalize(
+        vmin=np.nanmin(values), vmax=np.nanmax(values)
+    )
+    extent = (X.min(), X.max(), Y.min(), Y.max())
+    fig = plt.figure(figsize=(10.4, 4.8), dpi=80)
+    left = fig.add_axes((0.06, 0.1, 0.38, 0.78))
+    right = fig.add_axes((0.52, 0.1, 0.38, 0.78))
+    cbar_ax = fig.add_axes((0.92, 0.15, 0.015, 0.68))
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=cbar_ax, label="V(x)")
+    fig.suptitle(world.name or "map", fontsize=11)
+    images = []
+    for f in bar(frames, desc="drawing", unit="frame", disable=not progress_bar):
+        for ax in (left, right):
+            ax.clear()
+        draw_world(left, world)
+        draw_paths(left, [f.path], [f.record.success], linewidth=0.7)
+        status = "reached the target" if f.record.success else "step cap"
+        left.set_title(
+            f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}", fontsize=10
+        )
+        right.imshow(
+            f.value,
+            origin="lower",
+            extent=extent,
+            cmap="viridis",
+            norm=norm,
+            zorder=1,
+        )
+        draw_world(right, world)
+        right.set_title("V(x) after the episode", fontsize=10)
+        fig.canvas.draw()
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        images.append(Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE))
+    plt.close(fig)
+    buf = io.BytesIO()
+    images[0].save(
+        buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0
+    )
+    return buf.getvalue()
+
+
+# --- the Gymnasium environment's frames -------------------------------------------------
+
+
+def _env_figure(world: World, path: np.ndarray, fig=None):
+    if fig is None:
+        fig, _ = plt.subplots(figsize=(4.8, 4.8), dpi=80)
+    ax = fig.axes[0]
+    ax.clear()
+    draw_world(ax, world)
+    ax.plot(path[:, 0], path[:, 1], color="tab:blue", linewidth=1.0, zorder=6)
+    ax.plot(*path[-1], "o", color="tab:blue", markersize=6, zorder=7)
+    ax.set_title(f"{world.name}: {len(path) - 1} steps", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def render_env_frame(world: World, path: np.ndarray) -> np.ndarray:
+    """The environment's picture as an RGB uint8 array (H x W x 3)."""
+    fig = _env_figure(world, path)
+    fig.canvas.draw()
+    rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+    plt.close(fig)
+    return rgb
+
+
+def show_env_frame(world: World, path: np.ndarray, fig, pause: float):
+    """Draw the environment in a window (render_mode="human"); returns the figure to reuse."""
+    fig = _env_figure(world, path, fig)
+    fig.canvas.draw_idle()
+    fig.canvas.flush_events()
+    plt.pause(pause) if matplotlib.get_backend().lower() != "agg" else None
+    return fig
+
+
+def close(fig) -> None:
+    """Close a figure made by :func:`show_env_frame`."""
+    plt.close(fig)

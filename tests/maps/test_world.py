@@ -1,0 +1,88 @@
+import numpy as np
+import pytest
+import shapely
+
+from rbfnav import Circle, MapError, Polygon, Rectangle, World
+from rbfnav.maps.world import OccupancyGrid
+
+
+def test_occupied_and_clearance(wall_world):
+    w = wall_world
+    assert w.occupied(np.array([4.95]), np.array([5.0]))[0]
+    assert w.occupied(np.array([2.5]), np.array([7.5]))[0]
+    assert not w.occupied(np.array([7.0]), np.array([2.0]))[0]
+    assert w.occupied(np.array([-0.1, 10.1]), np.array([5.0, 5.0])).all()
+    # clearance against shapely's distance to the obstacles and the border
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(0, 10, size=(400, 2))
+    pts = pts[~w.occupied(pts[:, 0], pts[:, 1])]
+    shapes = shapely.union_all([ob.geometry() for ob in w.obstacles if not isinstance(ob, Circle)])
+    border = shapely.box(*w.bounds).exterior
+    ref = np.minimum(
+        shapely.distance(shapes, shapely.points(pts)), shapely.distance(border, shapely.points(pts))
+    )
+    for cx, cy, r in w.circles:
+        ref = np.minimum(ref, np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) - r)
+    np.testing.assert_allclose(w.clearance(pts[:, 0], pts[:, 1]), ref, atol=1e-9)
+
+
+def test_raster_marks_obstacles(wall_world):
+    r = wall_world.raster
+    assert r.hx <= 0.02 and r.hy <= 0.02
+    xs, ys = r.centres()
+    i = np.searchsorted(xs, 4.95)
+    j = np.searchsorted(ys, 5.0)
+    assert r.occupied[j, i] and not r.occupied[j, i - 10]
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"target": (11.0, 5.0)}, "outside the world"),
+        ({"target": (4.95, 5.0)}, "inside an obstacle"),
+        ({"target": (2.5, 7.5)}, "inside an obstacle"),
+        ({"target_radius": 0.0}, "> 0"),
+        ({"target_radius": float("nan")}, "> 0"),
+        ({"bounds": (0.0, 0.0, 0.0, 10.0)}, "width and height"),
+        ({"bounds": (0.0, 0.0, float("inf"), 10.0)}, "finite"),
+        ({"bounds": (0.0, 0.0, 1e9, 1e9)}, "too large"),
+        ({"obstacles": [Rectangle((20.0, 20.0), (21.0, 21.0))]}, "outside the world"),
+    ],
+)
+def test_impossible_worlds(kwargs, match):
+    args = {
+        "bounds": (0.0, 0.0, 10.0, 10.0),
+        "target": (8.0, 5.0),
+        "target_radius": 0.3,
+        "obstacles": [Rectangle((4.9, 2.0), (5.0, 8.0)), Circle((2.5, 7.5), 0.6)],
+    }
+    args.update(kwargs)
+    with pytest.raises(MapError, match=match):
+        World(**args)
+
+
+def test_grid_segments_trace_cell_boundaries():
+    occ = np.zeros((5, 6), dtype=bool)
+    occ[1:3, 2:5] = True  # a 3 x 2 block
+    occ[4, 0] = True  # a corner cell
+    g = OccupancyGrid(occ, (-1.0, 2.0), 0.5)
+    segs = g.segments()
+    total = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1]).sum()
+    assert total == pytest.approx((2 * (3 + 2) + 4) * 0.5)
+    # merged runs: the block is 4 segments, the corner cell 4
+    assert len(segs) == 8
+    w = World((-1.0, 2.0, 2.0, 4.5), (1.8, 4.3), 0.1, grid=g)
+    assert w.occupied(np.array([0.5]), np.array([2.75]))[0]
+    assert not w.occupied(np.array([0.5]), np.array([3.75]))[0]
+
+
+def test_round_trip_dict(wall_world):
+    again = World.from_dict(wall_world.to_dict())
+    np.testing.assert_array_equal(again.segments, wall_world.segments)
+    np.testing.assert_array_equal(again.circles, wall_world.circles)
+    assert again.target == wall_world.target
+
+
+def test_polygon_segments_close_the_ring():
+    segs = Polygon(((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))).segments()
+    np.testing.assert_array_equal(segs[-1], [0.0, 1.0, 0.0, 0.0])
