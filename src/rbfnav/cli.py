@@ -235,7 +235,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument(
         "figure", nargs="?", choices=[*REPRODUCE_FIGURES, "all"], help="a figure, or all of them"
     )
-    r.add_argument("--out", type=Path, help="output folder (required unless --list-readings)")
+    r.add_argument(
+        "--out", type=Path, help="output folder (summary.json, summary.md, figures, jobs.jsonl)"
+    )
+    _add_resume_flag(r)
     r.add_argument("--seeds", type=int, default=20, help="seeds per variant, 0..N-1 (default: 20)")
     r.add_argument(
         "--reading",
@@ -339,7 +342,7 @@ def _add_resume_flag(p: argparse.ArgumentParser) -> None:
 
 
 def _study_folder(args) -> tuple[Path, bool]:
-    """The output folder of a sweep or ablation, and whether it resumes one."""
+    """The output folder of a study (reproduce, sweep, ablate), and whether it resumes one."""
     if args.resume is not None:
         if args.out is not None and args.out.resolve() != args.resume.resolve():
             raise ConfigError("give --resume DIR or --out DIR, not both", source="command line")
@@ -618,15 +621,13 @@ def cmd_reproduce(args) -> int:
         return 0
     if args.figure is None:
         raise ConfigError("name a figure or all (or pass --list-readings)", field="figure")
-    if args.out is None:
-        raise ConfigError("the output folder is required", field="--out")
     if args.reading != "all":
         load_reading(args.reading)  # an unknown reading fails before any folder is made
     for name in ("seeds", "max_episodes", "eval_every", "eval_starts"):
         _positive(getattr(args, name), "--" + name.replace("_", "-"))
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
-    _fresh_folder(args.out, args.force)
+    out, resume = _study_folder(args)
     crit = replace(
         CRITERIA[args.criterion],
         max_episodes=args.max_episodes,
@@ -638,18 +639,27 @@ def cmd_reproduce(args) -> int:
         if sys.argv[1:2] == ["reproduce"]
         else "rbfnav reproduce"
     )
-    summary = reproduce(
-        args.figure,
-        args.out,
-        seeds=args.seeds,
-        reading=args.reading,
-        n_jobs=args.jobs,
-        backend=args.backend,
-        address=args.address,
-        criterion=crit,
-        progress_bar=True,
-        command=command,
-    )
+    try:
+        summary = reproduce(
+            args.figure,
+            out,
+            seeds=args.seeds,
+            reading=args.reading,
+            n_jobs=args.jobs,
+            backend=args.backend,
+            address=args.address,
+            criterion=crit,
+            progress_bar=True,
+            command=command,
+            resume=resume,
+        )
+    except KeyboardInterrupt:
+        same = (
+            f"reproduce {args.figure} --seeds {args.seeds} --reading {args.reading} "
+            f"--criterion {args.criterion} --max-episodes {args.max_episodes} "
+            f"--eval-every {args.eval_every} --eval-starts {args.eval_starts}"
+        )
+        return _interrupted_study(out, same)
     for e in summary["experiments"]:
         med = (
             "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
@@ -660,7 +670,7 @@ def cmd_reproduce(args) -> int:
         )
     for claim in summary["claims"]:
         print(f"claim {claim['claim']}: {claim['verdict']}")
-    print(f"wrote {args.out}/summary.json, summary.md and figures in {summary['seconds']:.0f} s")
+    print(f"wrote {out}/summary.json, summary.md and figures in {summary['seconds']:.0f} s")
     return 0
 
 

@@ -98,3 +98,71 @@ def test_ablate_resumes_too(tmp_path):
     assert main(["ablate", str(spec), "--resume", str(out), "--jobs", "1"]) == 0
     assert results_table(out) == results_table(whole)
     assert len((out / NAME).read_text().splitlines()) == 1 + 4
+
+
+def _kill_9_after_two_jobs(args: list[str], out) -> None:
+    """Run ``rbfnav ARGS`` in a process group of its own and kill -9 the group once its
+    journal in ``out`` holds two finished jobs."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rbfnav.cli", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    t0 = time.monotonic()
+    while _lines(out / NAME) < 3:  # the header and two finished jobs
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < 300
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=60)
+
+
+@pytest.mark.slow
+def test_ablate_resumes_after_kill_9(tmp_path):
+    spec = tmp_path / "ab.yaml"
+    spec.write_text(
+        "maps: [paper-fig3]\nseeds: 3\ncriterion: {max_episodes: 4, eval_every: 2, eval_starts: 4}\n"
+        "variants:\n  paper: {max_steps: 1500}\n  bypass: {bypass: random, max_steps: 1500}\n"
+    )
+    whole, out = tmp_path / "whole", tmp_path / "part"
+    assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "1"]) == 0
+    _kill_9_after_two_jobs(["ablate", str(spec), "--out", str(out), "--jobs", "2"], out)
+    assert 2 <= _lines(out / NAME) - 1 < 6 and not (out / "results.csv").exists()
+    assert main(["ablate", str(spec), "--resume", str(out), "--jobs", "2"]) == 0
+    assert results_table(out) == results_table(whole)
+
+
+def _without_seconds(summary: dict) -> dict:
+    """A reproduction's summary.json without the seconds (all two runs of it differ in)."""
+    if isinstance(summary, dict):
+        return {k: _without_seconds(v) for k, v in summary.items() if k != "seconds"}
+    if isinstance(summary, list):
+        return [_without_seconds(v) for v in summary]
+    return summary
+
+
+@pytest.mark.slow
+def test_reproduce_resumes_after_kill_9_to_the_same_summary_and_pictures(tmp_path, capsys):
+    import numpy as np
+    from PIL import Image
+
+    tiny = ["--seeds", "3", "--max-episodes", "4", "--eval-every", "2", "--eval-starts", "4"]
+    whole, out = tmp_path / "whole", tmp_path / "part"
+    assert main(["reproduce", "fig3", *tiny, "--out", str(whole), "--jobs", "1"]) == 0
+    _kill_9_after_two_jobs(["reproduce", "fig3", *tiny, "--out", str(out), "--jobs", "2"], out)
+    done = _lines(out / NAME) - 1
+    assert 2 <= done < 7 and not (out / "summary.json").exists()
+    # another study's options are refused, naming the journal
+    assert main(["reproduce", "fig3", *tiny[:-1], "5", "--resume", str(out)]) == 2
+    assert "jobs.jsonl: was written for another study" in capsys.readouterr().err
+    assert main(["reproduce", "fig3", *tiny, "--resume", str(out), "--jobs", "2"]) == 0
+    assert _lines(out / NAME) - 1 == 7  # one illustration and six runs
+    a, b = (json.loads((d / "summary.json").read_text()) for d in (whole, out))
+    assert _without_seconds(a) == _without_seconds(b)
+    md = [(d / "summary.md").read_text().splitlines() for d in (whole, out)]
+    assert md[0][3:] == md[1][3:]  # all but the command that made it
+    for name in ("fig3.png", "learning_curve.png"):
+        pa, pb = (np.asarray(Image.open(d / name)) for d in (whole, out))
+        assert np.array_equal(pa, pb), name

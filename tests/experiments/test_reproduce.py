@@ -131,3 +131,14 @@ def test_reproduce_every_reading(tmp_path):
     assert {p["planner"] for p in summary["planners"]} == {"PotentialField", "GeodesicDescent"}
     bypass = {e["reading"]: e["config"] for e in summary["experiments"]}
     assert bypass["short-bypass"]["bypass_steps"] == 100 and bypass["paper"]["bypass_steps"] == 200
+
+
+def test_the_committed_summary_md_is_its_summary_json_as_tables():
+    from pathlib import Path
+
+    from rbfnav.experiments.reproduce import summary_markdown
+
+    docs = Path(__file__).resolve().parents[2] / "docs" / "reproduction"
+    md = (docs / "summary.md").read_text()
+    command = md.splitlines()[2].removeprefix("Made by `").removesuffix("`.")
+    assert summary_markdown(json.loads((docs / "summary.json").read_text()), command) == md

@@ -30,7 +30,6 @@ from ..errors import ConfigError
 from ..files import atomic_write
 from ..maps import load_ref
 from ..maps.world import World
-from .journal import run_journaled
 from .protocol import (
     Criterion,
     criterion_from,
@@ -40,6 +39,7 @@ from .protocol import (
     run_to_criterion,
     summarise,
 )
+from .study import Study, run_study
 from .sweep import read_spec, spec_maps, spec_seeds
 
 _KEYS = {"maps", "seeds", "base", "criterion", "variants"}
@@ -252,16 +252,13 @@ def ablate(
     Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
     jobs it lacks (:mod:`rbfnav.experiments.journal`).
     """
-    rows = run_journaled(
-        _run_job,
-        jobs_of(spec),
+    rows = run_study(
+        Study("ablation", jobs_of(spec), _run_job, desc="ablation"),
         out,
-        "ablation",
         resume=resume,
         backend=backend,
         n_jobs=n_jobs,
         address=address,
-        desc="ablation",
         progress_bar=progress_bar,
     )
     cells = summarise_rows(rows)

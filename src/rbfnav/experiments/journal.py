@@ -17,8 +17,9 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..errors import ConfigError
-from .backends import run_jobs
 
 NAME = "jobs.jsonl"
 
@@ -42,6 +43,13 @@ def _key(job: Any) -> str:
         return json.dumps(_identity(job), sort_keys=True, allow_nan=False)
     except (TypeError, ValueError) as exc:
         raise TypeError(f"a study's job must be plain JSON data: {exc}") from None
+
+
+def _plain(value: Any) -> Any:
+    """numpy's arrays and scalars as JSON's lists and numbers (a row may hold them)."""
+    if isinstance(value, np.ndarray | np.generic):
+        return value.tolist()
+    raise TypeError(f"a study's result must be plain data, not {type(value).__name__}")
 
 
 def finished(folder: Path) -> int:
@@ -119,25 +127,10 @@ class Journal:
         """
         # the job's identity only: where its map file lies (``_path``) stays off the disk, so
         # that a journal holds no path of the machine that wrote it
-        line = json.dumps({"job": _identity(self.jobs[k]), "result": result})
+        line = json.dumps({"job": _identity(self.jobs[k]), "result": result}, default=_plain)
         self._write_text(line)
         self.done[k] = json.loads(line)["result"]
 
     def results(self) -> list[Any]:
         """Every job's result, in the jobs' order (all must be finished)."""
         return [self.done[k] for k in range(len(self.jobs))]
-
-
-def run_journaled(
-    fn, jobs: list[Any], out: Path, study: str, *, resume: bool = False, **backend: Any
-) -> list[Any]:
-    """:func:`~rbfnav.experiments.backends.run_jobs` with every finished job written down in
-    ``out``'s journal as it lands; with ``resume``, only the jobs the journal lacks run."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    journal = Journal(out, study, jobs, resume=resume)
-    todo = journal.pending()
-    run_jobs(
-        fn, [jobs[k] for k in todo], on_result=lambda i, r: journal.record(todo[i], r), **backend
-    )
-    return journal.results()

@@ -27,7 +27,7 @@ from ..maps import load_map
 from ..planners import mapped
 from ..policy.evaluation import evaluate_planner
 from ..sim import Simulation
-from .backends import run_jobs
+from . import report
 from .claims import SAFE_RUNS, judge_claims
 from .effects import format_effect
 from .protocol import (
@@ -44,6 +44,7 @@ from .protocol import (
     summarise,
 )
 from .readings import DEFAULT, Reading, load_reading, reading_list
+from .study import Study, run_study
 
 
 @dataclass(frozen=True)
@@ -259,11 +260,13 @@ def _greedy(learner: TDLearner, start, seed: int = 0) -> dict:
     run = Simulation(learner.world, learner.config, learner.prbf).episode(
         start, 0.0, rng, learn=False
     )
-    return {"path": run.path.copy(), "success": run.success, "steps": run.steps}
+    return {"path": run.path.tolist(), "success": run.success, "steps": run.steps}
 
 
 def _illustrate(job: dict) -> dict:
-    """The data of one figure's panels (seed 0 of its scene's variant), in the scene's order."""
+    """The data of one figure's panels (seed 0 of its scene's variant), in the scene's order, as
+    plain data for the journal (paths and weights at full precision, so that a resumed run draws
+    the same pictures, pixel for pixel: about 0.8 MB of journal per picture)."""
     fig = FIGURES[job["figure"]]
     scene = fig.scene
     world = load_map(fig.map)
@@ -277,7 +280,7 @@ def _illustrate(job: dict) -> dict:
         if panel.kind == "episode":
             record, path = learner.episode(start=panel.starts[0])
             data.update(
-                paths=[path],
+                paths=[path.tolist()],
                 successes=[record.success],
                 steps=[record.steps],
                 episode=learner.episodes_done,
@@ -290,15 +293,18 @@ def _illustrate(job: dict) -> dict:
                 steps=[r["steps"] for r in runs],
             )
         else:
-            data["weights"] = learner.prbf.weights.copy()
+            data["weights"] = learner.prbf.weights.tolist()
         panels.append(data)
     return {"figure": job["figure"], "reading": job["reading"], "panels": panels}
 
 
-def _dispatch(item: tuple[str, dict]) -> dict:
+#: The kinds of the reproduction's jobs and what runs each.
+_KINDS = {"illustrate": _illustrate, "planners": _planner_job, "run": _run_job}
+
+
+def _dispatch(job: dict) -> dict:
     """A pool job: an illustration, the planners of a map, or a run."""
-    kind, job = item
-    return {"illustrate": _illustrate, "planners": _planner_job, "run": _run_job}[kind](job)
+    return _KINDS[job["kind"]](job)
 
 
 # --- summaries ----------------------------------------------------------------------
@@ -314,57 +320,14 @@ def summarise_runs(
     """The summary.json document: an experiment per (reading, figure, variant), the readings,
     the map planners' evaluations and the claims judged under every reading."""
     readings = readings or [load_reading(DEFAULT)]
-    experiments = []
-    for reading, name in (
-        (reading, name) for reading in readings for name in dict.fromkeys(r["figure"] for r in runs)
-    ):
-        fig = FIGURES[name]
-        for variant in fig.variants:
-            rs = sorted(
-                (
-                    r
-                    for r in runs
-                    if r["figure"] == name
-                    and r["variant"] == variant
-                    and r.get("reading", DEFAULT) == reading.name
-                ),
-                key=lambda r: r["seed"],
-            )
-            if not rs:
-                continue
-            eps = [r["episodes_to_criterion"] for r in rs]
-            stats = summarise(eps)
-            steps = summarise([r["steps_to_criterion"] for r in rs])
-            last_rate = [r["curve"][-1][1] for r in rs if r["curve"]]
-            last_ratio = [
-                r["curve"][-1][2] for r in rs if r["curve"] and r["curve"][-1][2] is not None
-            ]
-            experiments.append(
-                {
-                    "reading": reading.name,
-                    "figure": name,
-                    "map": fig.map,
-                    "variant": variant,
-                    "seeds": len(rs),
-                    "episodes_to_criterion": eps,
-                    "steps_to_criterion": [r["steps_to_criterion"] for r in rs],
-                    "median_episodes": stats["median"],
-                    "q1_episodes": stats["q1"],
-                    "q3_episodes": stats["q3"],
-                    "reached_fraction": stats["reached_fraction"],
-                    "median_steps": steps["median"],
-                    "last_success_rate": float(np.median(last_rate)) if last_rate else None,
-                    "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
-                    "paper": fig.paper_episodes.get(variant, ""),
-                    "config": variant_config(reading, name, variant).to_dict(),
-                    "seconds": float(sum(r["seconds"] for r in rs)),
-                    "untrained": _untrained(rs),
-                    "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
-                    "final": _final_medians(rs),
-                    "final_success_rates": [(r.get("final") or {}).get("success_rate") for r in rs],
-                    "lenient": _lenient(rs),
-                }
-            )
+    figures = dict.fromkeys(r["figure"] for r in runs)
+    experiments = [
+        _experiment(reading, name, variant, rs)
+        for reading in readings
+        for name in figures
+        for variant in FIGURES[name].variants
+        if (rs := _runs_of(runs, reading.name, name, variant))
+    ]
     by_map = {(p["map"], name): ev for p in planners or [] for name, ev in p["planners"].items()}
     return {
         "criterion": criterion.to_dict(),
@@ -381,6 +344,54 @@ def summarise_runs(
         "experiments": experiments,
         "planners": [{"map": m, "planner": name, **ev} for (m, name), ev in sorted(by_map.items())],
         "claims": judge_claims(experiments, by_map, [r.name for r in readings]),
+    }
+
+
+def _runs_of(runs: list[dict], reading: str, figure: str, variant: str) -> list[dict]:
+    """The runs of one (reading, figure, variant), by seed."""
+    return sorted(
+        (
+            r
+            for r in runs
+            if r["figure"] == figure
+            and r["variant"] == variant
+            and r.get("reading", DEFAULT) == reading
+        ),
+        key=lambda r: r["seed"],
+    )
+
+
+def _experiment(reading: Reading, name: str, variant: str, rs: list[dict]) -> dict:
+    """summary.json's entry of one (reading, figure, variant) over its runs ``rs``."""
+    fig = FIGURES[name]
+    eps = [r["episodes_to_criterion"] for r in rs]
+    stats = summarise(eps)
+    steps = summarise([r["steps_to_criterion"] for r in rs])
+    last_rate = [r["curve"][-1][1] for r in rs if r["curve"]]
+    last_ratio = [r["curve"][-1][2] for r in rs if r["curve"] and r["curve"][-1][2] is not None]
+    return {
+        "reading": reading.name,
+        "figure": name,
+        "map": fig.map,
+        "variant": variant,
+        "seeds": len(rs),
+        "episodes_to_criterion": eps,
+        "steps_to_criterion": [r["steps_to_criterion"] for r in rs],
+        "median_episodes": stats["median"],
+        "q1_episodes": stats["q1"],
+        "q3_episodes": stats["q3"],
+        "reached_fraction": stats["reached_fraction"],
+        "median_steps": steps["median"],
+        "last_success_rate": float(np.median(last_rate)) if last_rate else None,
+        "last_path_ratio": float(np.median(last_ratio)) if last_ratio else None,
+        "paper": fig.paper_episodes.get(variant, ""),
+        "config": variant_config(reading, name, variant).to_dict(),
+        "seconds": float(sum(r["seconds"] for r in rs)),
+        "untrained": _untrained(rs),
+        "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
+        "final": _final_medians(rs),
+        "final_success_rates": [(r.get("final") or {}).get("success_rate") for r in rs],
+        "lenient": _lenient(rs),
     }
 
 
@@ -424,114 +435,24 @@ def _untrained(runs: list[dict]) -> dict | None:
     }
 
 
-def _fmt(v: float | None) -> str:
-    return "not reached" if v is None else f"{v:g}"
-
-
-def _fmt2(v: float | None) -> str:
-    return "n/a" if v is None else f"{v:.2f}"
-
-
 def summary_markdown(summary: dict, command: str) -> str:
     """The summary as readable tables: the runs, before training, the final evaluations, the map
     planners, and the claims under every reading."""
-    c = summary["criterion"]
-    exps = summary["experiments"]
     lines = [
         "# Reproduction summary",
         "",
         f"Made by `{command}`.",
         "",
-        f"Criterion {c.get('name', 'v1')}: greedy evaluation every {c['eval_every']} episodes "
-        f"from {c['eval_starts']} seeded {c.get('starts', 'uniform')} starts; learned when the "
-        f"success rate is >= {c['success_rate']} and the median path ratio <= "
-        f"{c['path_ratio_median']}"
-        + (
-            f" (failures as +inf) and its 90th percentile <= {c['path_ratio_p90']}"
-            if c.get("path_ratio_p90") is not None
-            else ""
-        )
-        + f"; runs that have not met it after {c['max_episodes']} episodes count as not reached "
-        "(and sort last in the quartiles)"
-        + (
-            "; every run is also evaluated before training, and one that meets the criterion "
-            "then counts as *met before learning*, not as learned."
-            if c.get("untrained")
-            else "."
-        ),
+        _criterion_text(summary["criterion"]),
         "",
         "Readings (each a shipped file of Config fields, `rbfnav reproduce --list-readings`):",
         "",
     ]
-    for name, r in summary.get("readings", {}).items():
-        lines.append(f"- **{name}**: {r['summary']}")
-    lines += [
-        "",
-        "| reading | figure | variant | seeds | reached | median episodes | IQR episodes "
-        "| median steps | last success | last path ratio | paper |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for e in exps:
-        iqr = f"{_fmt(e['q1_episodes'])} to {_fmt(e['q3_episodes'])}"
-        lines.append(
-            f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | {e['seeds']} | "
-            f"{e['reached_fraction']:.2f} | {_fmt(e['median_episodes'])} | {iqr} | "
-            f"{_fmt(e['median_steps'])} | {_fmt2(e['last_success_rate'])} | "
-            f"{_fmt2(e['last_path_ratio'])} | {e['paper']} |"
-        )
-    before = [e for e in exps if e.get("untrained")]
-    if before:
-        lines += [
-            "",
-            "Before training (the untrained learner: a full evaluation of seed 0, whose initial "
-            "weights are every seed's under init 'target'; path ratios with failures as inf):",
-            "",
-            "| reading | figure | variant | success | median path ratio | p90 path ratio | meets "
-            "the criterion | runs met before learning |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for e in before:
-            u = e["untrained"]
-            lines.append(
-                f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | "
-                f"{_fmt2(u['success_rate'])} | {_inf(u['path_ratio_median'])} | "
-                f"{_inf(u['path_ratio_p90'])} | {'yes' if u['met'] else 'no'} | "
-                f"{e['met_before_learning']} of {e['seeds']} |"
-            )
-    final = [e for e in exps if e.get("final")]
-    if final:
-        lines += [
-            "",
-            "Where the runs stopped (a full greedy evaluation from every start at the criterion "
-            "or after the last episode, medians over seeds; path ratios with failures as inf):",
-            "",
-            "| reading | figure | variant | success | median path ratio | p90 path ratio | contacts "
-            "per rollout | median least clearance (m) |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for e in final:
-            f = e["final"]
-            lines.append(
-                f"| {e.get('reading', DEFAULT)} | {e['figure']} | {e['variant']} | "
-                f"{_fmt2(f['success_rate'])} | {_inf(f['path_ratio_median'])} | "
-                f"{_inf(f['path_ratio_p90'])} | {_fmt2(f['contacts_per_rollout'])} | "
-                f"{_fmt3(f['clearance_median'])} |"
-            )
-    if summary.get("planners"):
-        lines += [
-            "",
-            "Planners that know the map, from the same starts with the same robot:",
-            "",
-            "| map | planner | success | median path ratio | p90 path ratio | contacts per rollout "
-            "| median least clearance (m) |",
-            "|---|---|---|---|---|---|---|",
-        ]
-        for p in summary["planners"]:
-            lines.append(
-                f"| {p['map']} | {p['planner']} | {_fmt2(p['success_rate'])} | "
-                f"{_inf(p['path_ratio_median'])} | {_inf(p['path_ratio_p90'])} | "
-                f"{_fmt2(p['contacts_per_rollout'])} | {_fmt3(p['clearance_median'])} |"
-            )
+    lines += [f"- **{name}**: {r['summary']}" for name, r in summary.get("readings", {}).items()]
+    lines += _runs_table(summary["experiments"])
+    lines += _untrained_table(summary["experiments"])
+    lines += _final_table(summary["experiments"])
+    lines += _planners_table(summary.get("planners", []))
     lines += [
         "",
         "*last success* and *last path ratio*: medians over seeds of each run's last evaluation "
@@ -542,49 +463,193 @@ def summary_markdown(summary: dict, command: str) -> str:
         "## Claims of the paper",
         "",
     ]
-    yes_no = {True: "yes", False: "no", None: "n/a"}
     for claim in summary.get("claims", []):
-        lenient = claim.get("verdict_lenient", "not judged")
-        lines += [
-            f"### {claim['claim']}: {claim['verdict']}",
-            "",
-            f"The paper: {claim['text']}. The rule: {claim['rule']}. Under the lenient criterion "
-            f"(success >= {LENIENT.success_rate}, median <= {LENIENT.path_ratio_median}, "
-            f"p90 <= {LENIENT.path_ratio_p90}, the same starts; reported, not counted): "
-            f"{lenient}.",
-            "",
-            "| reading | holds | the figures | holds (lenient) | the figures (lenient) |",
-            "|---|---|---|---|---|",
-        ]
-        for reading, j in claim["readings"].items():
-            jl = j.get("lenient") or {"holds": None, "evidence": "not checked"}
-            lines.append(
-                f"| {reading} | {yes_no[j['holds']]} | {j['evidence']} | {yes_no[jl['holds']]} | "
-                f"{jl['evidence']} |"
-            )
-        lines.append("")
-        effects = [(r, e) for r, j in claim["readings"].items() for e in j.get("effects", [])]
-        if effects:
-            lines += [
-                "How large the effect is (95% bootstrap interval over seeds):",
-                "",
-                "| reading | effect | here [95% CI] | the paper |",
-                "|---|---|---|---|",
-            ]
-            lines += [
-                f"| {r} | {e['name']} | {format_effect(e)} | {e['paper_text']} |"
-                for r, e in effects
-            ]
-            lines.append("")
+        lines += _claim_section(claim)
     return "\n".join(lines).rstrip("\n") + "\n"
 
 
-def _inf(v: float | None) -> str:
-    return "inf" if v is None else f"{v:.2f}"
+def _criterion_text(c: dict) -> str:
+    """The criterion the runs were judged by, in words."""
+    p90 = c.get("path_ratio_p90")
+    return (
+        f"Criterion {c.get('name', 'v1')}: greedy evaluation every {c['eval_every']} episodes "
+        f"from {c['eval_starts']} seeded {c.get('starts', 'uniform')} starts; learned when the "
+        f"success rate is >= {c['success_rate']} and the median path ratio <= "
+        f"{c['path_ratio_median']}"
+        + (f" (failures as +inf) and its 90th percentile <= {p90}" if p90 is not None else "")
+        + f"; runs that have not met it after {c['max_episodes']} episodes count as not reached "
+        "(and sort last in the quartiles)"
+        + (
+            "; every run is also evaluated before training, and one that meets the criterion "
+            "then counts as *met before learning*, not as learned."
+            if c.get("untrained")
+            else "."
+        )
+    )
 
 
-def _fmt3(v: float | None) -> str:
-    return "n/a" if v is None else f"{v:.3f}"
+def _runs_table(exps: list[dict]) -> list[str]:
+    head = ["reading", "figure", "variant", "seeds", "reached", "median episodes", "IQR episodes"]
+    head += ["median steps", "last success", "last path ratio", "paper"]
+    rows = [
+        [
+            *_who(e),
+            str(e["seeds"]),
+            report.fixed(e["reached_fraction"]),
+            report.episodes(e["median_episodes"]),
+            f"{report.episodes(e['q1_episodes'])} to {report.episodes(e['q3_episodes'])}",
+            report.episodes(e["median_steps"]),
+            report.fixed(e["last_success_rate"]),
+            report.fixed(e["last_path_ratio"]),
+            e["paper"],
+        ]
+        for e in exps
+    ]
+    return ["", *report.table(head, rows)]
+
+
+def _who(e: dict) -> list[str]:
+    return [e.get("reading", DEFAULT), e["figure"], e["variant"]]
+
+
+def _untrained_table(exps: list[dict]) -> list[str]:
+    before = [e for e in exps if e.get("untrained")]
+    if not before:
+        return []
+    head = ["reading", "figure", "variant", "success", "median path ratio", "p90 path ratio"]
+    head += ["meets the criterion", "runs met before learning"]
+    rows = [
+        [
+            *_who(e),
+            report.fixed(u["success_rate"]),
+            report.or_inf(u["path_ratio_median"]),
+            report.or_inf(u["path_ratio_p90"]),
+            "yes" if u["met"] else "no",
+            f"{e['met_before_learning']} of {e['seeds']}",
+        ]
+        for e in before
+        if (u := e["untrained"])
+    ]
+    return [
+        "",
+        "Before training (the untrained learner: a full evaluation of seed 0, whose initial "
+        "weights are every seed's under init 'target'; path ratios with failures as inf):",
+        "",
+        *report.table(head, rows),
+    ]
+
+
+def _evaluation_cells(f: dict) -> list[str]:
+    """Success, path ratios, contacts and clearance of a final evaluation, as cells."""
+    return [
+        report.fixed(f["success_rate"]),
+        report.or_inf(f["path_ratio_median"]),
+        report.or_inf(f["path_ratio_p90"]),
+        report.fixed(f["contacts_per_rollout"]),
+        report.fixed(f["clearance_median"], 3),
+    ]
+
+
+_EVALUATION_HEAD = ["success", "median path ratio", "p90 path ratio", "contacts per rollout"]
+_EVALUATION_HEAD += ["median least clearance (m)"]
+
+
+def _final_table(exps: list[dict]) -> list[str]:
+    final = [e for e in exps if e.get("final")]
+    if not final:
+        return []
+    rows = [[*_who(e), *_evaluation_cells(e["final"])] for e in final]
+    return [
+        "",
+        "Where the runs stopped (a full greedy evaluation from every start at the criterion "
+        "or after the last episode, medians over seeds; path ratios with failures as inf):",
+        "",
+        *report.table(["reading", "figure", "variant", *_EVALUATION_HEAD], rows),
+    ]
+
+
+def _planners_table(planners: list[dict]) -> list[str]:
+    if not planners:
+        return []
+    rows = [[p["map"], p["planner"], *_evaluation_cells(p)] for p in planners]
+    return [
+        "",
+        "Planners that know the map, from the same starts with the same robot:",
+        "",
+        *report.table(["map", "planner", *_EVALUATION_HEAD], rows),
+    ]
+
+
+def _claim_section(claim: dict) -> list[str]:
+    """One claim of the paper: its verdict under every reading, then its effect sizes."""
+    yes_no = {True: "yes", False: "no", None: report.MISSING}
+    lenient = claim.get("verdict_lenient", "not judged")
+    rows = []
+    for reading, j in claim["readings"].items():
+        jl = j.get("lenient") or {"holds": None, "evidence": "not checked"}
+        rows.append(
+            [reading, yes_no[j["holds"]], j["evidence"], yes_no[jl["holds"]], jl["evidence"]]
+        )
+    head = ["reading", "holds", "the figures", "holds (lenient)", "the figures (lenient)"]
+    lines = [
+        f"### {claim['claim']}: {claim['verdict']}",
+        "",
+        f"The paper: {claim['text']}. The rule: {claim['rule']}. Under the lenient criterion "
+        f"(success >= {LENIENT.success_rate}, median <= {LENIENT.path_ratio_median}, "
+        f"p90 <= {LENIENT.path_ratio_p90}, the same starts; reported, not counted): "
+        f"{lenient}.",
+        "",
+        *report.table(head, rows),
+        "",
+    ]
+    effects = [
+        [r, e["name"], format_effect(e), e["paper_text"]]
+        for r, j in claim["readings"].items()
+        for e in j.get("effects", [])
+    ]
+    if effects:
+        lines += [
+            "How large the effect is (95% bootstrap interval over seeds):",
+            "",
+            *report.table(["reading", "effect", "here [95% CI]", "the paper"], effects),
+            "",
+        ]
+    return lines
+
+
+def jobs_of(
+    names: list[str], readings: list[Reading], seeds: int, criterion: Criterion
+) -> list[dict]:
+    """The reproduction's jobs: an illustration per (reading, figure), the map planners of the
+    safety claim's maps, and a run per (reading, figure, variant, seed); each names its kind."""
+    crit = criterion.to_dict()
+    illustrated = min(criterion.max_episodes, 300)
+    jobs: list[dict] = [
+        {"kind": "illustrate", "figure": n, "episodes": illustrated, "reading": r.name}
+        for r in readings
+        for n in names
+    ]
+    safe_maps = dict.fromkeys(FIGURES[f].map for f, _ in SAFE_RUNS if f in names)
+    jobs += [{"kind": "planners", "map": m, "criterion": crit} for m in safe_maps]
+    jobs += [
+        {"kind": "run", "figure": n, "variant": v, "seed": s, "criterion": crit, "reading": r.name}
+        for r in readings
+        for n in names
+        for v in FIGURES[n].variants
+        for s in range(seeds)
+    ]
+    return jobs
+
+
+def reproduction_study(
+    which: str, seeds: int, reading: str = DEFAULT, criterion: Criterion | None = None
+) -> Study:
+    """The reproduction of ``which`` (a figure or ``all``) under ``reading`` (or ``all``) as a
+    :class:`~rbfnav.experiments.study.Study`."""
+    if seeds < 1:
+        raise ConfigError(f"must be >= 1, got {seeds}", field="--seeds")
+    jobs = jobs_of(figure_names(which), reading_list(reading), seeds, criterion or CRITERIA["v2"])
+    return Study("reproduction", jobs, _dispatch, desc="reproducing", cost=_expected_cost)
 
 
 def reproduce(
@@ -599,61 +664,51 @@ def reproduce(
     criterion: Criterion | None = None,
     progress_bar: bool = True,
     command: str = "rbfnav reproduce",
+    resume: bool = False,
 ) -> dict:
     """Run the figures' experiments under one reading (or ``all``) and write the summaries,
-    the claims' verdicts and the pictures into ``out``."""
-    from ..viz import plotting
+    the claims' verdicts and the pictures into ``out``.
 
+    Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
+    jobs it lacks (:mod:`rbfnav.experiments.study`).
+    """
     criterion = criterion or CRITERIA["v2"]
-    names = figure_names(which)
     readings = reading_list(reading)
-    if seeds < 1:
-        raise ConfigError(f"must be >= 1, got {seeds}", field="--seeds")
+    study = reproduction_study(which, seeds, reading, criterion)
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))
     t0 = time.perf_counter()
-    crit = criterion.to_dict()
-    illustrated = min(criterion.max_episodes, 300)
-    items: list[tuple[str, dict]] = [
-        ("illustrate", {"figure": n, "episodes": illustrated, "reading": r.name})
-        for r in readings
-        for n in names
-    ]
-    safe_maps = dict.fromkeys(FIGURES[f].map for f, _ in SAFE_RUNS if f in names)
-    items += [("planners", {"map": m, "criterion": crit}) for m in safe_maps]
-    items += [
-        ("run", {"figure": n, "variant": v, "seed": s, "criterion": crit, "reading": r.name})
-        for r in readings
-        for n in names
-        for v in FIGURES[n].variants
-        for s in range(seeds)
-    ]
-    # the longest jobs first, so that the pool is not left waiting for one at the end
-    order = sorted(range(len(items)), key=lambda k: _expected_cost(items[k]), reverse=True)
-    results = run_jobs(
-        _dispatch,
-        [items[k] for k in order],
+    rows = run_study(
+        study,
+        out,
+        resume=resume,
         backend=backend,
         n_jobs=n_jobs,
         address=address,
-        desc="reproducing",
         progress_bar=progress_bar,
     )
-    by_item = [None] * len(items)
-    for k, r in zip(order, results, strict=True):
-        by_item[k] = r
-    done = list(zip(items, by_item, strict=True))
-    pictures = [r for (kind, _), r in done if kind == "illustrate"]
-    planners = [r for (kind, _), r in done if kind == "planners"]
-    runs = [r for (kind, _), r in done if kind == "run"]
-    summary = summarise_runs(runs, criterion, seeds, readings, planners)
+    kinds = [job["kind"] for job in study.jobs]
+    of = {kind: [r for k, r in zip(kinds, rows, strict=True) if k == kind] for kind in _KINDS}
+    runs = of["run"]
+    summary = summarise_runs(runs, criterion, seeds, readings, of["planners"])
     summary["seconds"] = time.perf_counter() - t0
     keys = ("reading", "figure", "variant", "seed", "episodes", "steps", "seconds", "curve")
     summary["runs"] = [{k: r[k] for k in keys} for r in runs]
-
-    out.mkdir(parents=True, exist_ok=True)
     suffix = {r.name: "" if len(readings) == 1 else f"-{r.name}" for r in readings}
+    _write_pictures(out, of["illustrate"], suffix)
+    _write_curves(out, runs, readings, criterion, suffix)
+    # compact: a reproduction under every reading holds thousands of runs' curves
+    text = json.dumps(summary, separators=(",", ":"))
+    atomic_write(out / "summary.json", lambda f: f.write(text.encode()))
+    atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
+    return summary
+
+
+def _write_pictures(out: Path, pictures: list[dict], suffix: dict[str, str]) -> None:
+    """One picture per illustrated (reading, figure), in the paper's style."""
+    from ..viz import plotting
+
     for pic in pictures:
         fig = FIGURES[pic["figure"]]
         world = load_map(fig.map)
@@ -667,8 +722,19 @@ def reproduce(
                 model = Model(world, config, prbf)
             models.append(model)
         picture = plotting.reproduction_figure(fig.scene, pic["panels"], world, models)
-        name = f"{pic['figure']}{suffix[pic['reading']]}.png"
-        plotting.save_figure(picture, out / name)
+        plotting.save_figure(picture, out / f"{pic['figure']}{suffix[pic['reading']]}.png")
+
+
+def _write_curves(
+    out: Path,
+    runs: list[dict],
+    readings: list[Reading],
+    criterion: Criterion,
+    suffix: dict[str, str],
+) -> None:
+    """The learning curves of every (figure, variant), one picture per reading."""
+    from ..viz import plotting
+
     for r in readings:
         curves: dict[tuple[str, str], list] = {}
         for run in runs:
@@ -676,20 +742,15 @@ def reproduce(
                 curves.setdefault((run["figure"], run["variant"]), []).append(run["curve"])
         picture = plotting.learning_curves(curves, criterion)
         plotting.save_figure(picture, out / f"learning_curve{suffix[r.name]}.png")
-    # compact: a reproduction under every reading holds thousands of runs' curves
-    text = json.dumps(summary, separators=(",", ":"))
-    atomic_write(out / "summary.json", lambda f: f.write(text.encode()))
-    atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
-    return summary
 
 
 #: How long a figure's runs take, roughly (paper-fig3's = 1).
 _COST = {"fig3": 1.0, "fig4": 3.0, "fig5": 2.0, "fig6": 4.0, "fig6-thick": 4.0, "fig6-traps": 4.0}
 
 
-def _expected_cost(item: tuple[str, dict]) -> float:
+def _expected_cost(job: dict) -> float:
     """A rough guess of a job's length, to start the longest first."""
-    kind, job = item
+    kind = job["kind"]
     if kind == "planners":
         return 0.5
     heavy = _COST[job["figure"]]

@@ -36,7 +36,7 @@ from ..learning.learner import TDLearner
 from ..maps import load_map, load_ref, map_ref
 from ..maps.world import World
 from ..policy.evaluation import evaluate
-from .journal import run_journaled
+from .study import Study, run_study
 
 _KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}
 METRICS = (
@@ -302,16 +302,13 @@ def sweep(
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))
     jobs = jobs_of(spec)
-    rows = run_journaled(
-        _run_job,
-        jobs,
+    rows = run_study(
+        Study("sweep", jobs, _run_job, desc="sweeping"),
         out,
-        "sweep",
         resume=resume,
         backend=backend,
         n_jobs=n_jobs,
         address=address,
-        desc="sweeping",
         progress_bar=progress_bar,
     )
     params = list(spec.grid)
