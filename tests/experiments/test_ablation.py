@@ -1,4 +1,5 @@
 import csv
+import json
 
 import pytest
 
@@ -127,3 +128,16 @@ def test_the_ablation_of_the_docs_builds_the_preset_it_measures():
     assert spec.variants["+exploring-starts"] == load_preset("fast").replace(
         plan_margin="cut", stall_window=0
     )
+
+
+@pytest.mark.parametrize("name", ["ablation", "online"])
+def test_the_committed_tables_are_their_summary_json(name):
+    from pathlib import Path
+
+    from rbfnav.experiments.ablation import summary_markdown
+    from rbfnav.experiments.protocol import criterion_from
+
+    docs = Path(__file__).resolve().parents[2] / "docs" / "beyond" / name
+    s = json.loads((docs / "summary.json").read_text())
+    md = summary_markdown(s["cells"], criterion_from(s["criterion"]), s["command"])
+    assert md == (docs / "summary.md").read_text()

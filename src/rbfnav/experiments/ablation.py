@@ -21,7 +21,6 @@ import io
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -30,6 +29,7 @@ from ..errors import ConfigError
 from ..files import atomic_write
 from ..maps import load_ref
 from ..maps.world import World
+from . import report
 from .protocol import (
     Criterion,
     criterion_from,
@@ -183,16 +183,39 @@ def summarise_rows(rows: list[dict]) -> list[dict]:
     return out
 
 
-def _f(v: Any, digits: int = 2) -> str:
-    if v is None:
-        return "-"
-    if isinstance(v, float) and v.is_integer() and digits == 0:
-        return str(int(v))
-    return f"{v:.{digits}f}"
+#: The columns of the ablation's table.
+HEAD = (
+    "map",
+    "variant",
+    "reached (met before learning)",
+    "episodes to criterion, median [IQR]",
+    "learning steps to criterion",
+    "success (median / worst)",
+    "path ratio",
+    "p90 path ratio",
+    "contacts per rollout",
+    "clearance (path / away from start)",
+    "seconds",
+)
 
 
-def _inf(v: float | None) -> str:
-    return "inf" if v is None else f"{v:.3f}"
+def _row(c: dict) -> str:
+    """One (map, variant) cell of the ablation as a table row."""
+    q = report.episodes
+    cells = [
+        c["map"],
+        c["variant"],
+        f"{c['reached']}/{c['seeds']} ({c.get('met_before_learning', 0)})",
+        f"{q(c['episodes_median'])} [{q(c['episodes_q1'])}, {q(c['episodes_q3'])}]",
+        q(c["learning_steps_median"]),
+        f"{report.fixed(c['success_rate_median'])} / {report.fixed(c['success_rate_min'])}",
+        report.fixed(c["path_ratio_median"], 3),
+        report.or_inf(c.get("path_ratio_p90"), 3),
+        report.fixed(c.get("contacts_per_rollout")),
+        f"{report.fixed(c['min_clearance'], 3)} / {report.fixed(c['path_clearance'], 3)}",
+        report.fixed(c["seconds_median"], 1),
+    ]
+    return report.table(HEAD, [cells])[2]
 
 
 def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> str:
@@ -217,22 +240,9 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
         "",
         f"Command: `{command}`",
         "",
-        "| map | variant | reached (met before learning) | episodes to criterion, median [IQR] | learning steps to criterion | success (median / worst) | path ratio | p90 path ratio | contacts per rollout | clearance (path / away from start) | seconds |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        *report.table(HEAD, [])[:2],
     ]
-    for c in cells:
-        iqr = (
-            f"{_f(c['episodes_median'], 0)} [{_f(c['episodes_q1'], 0)}, {_f(c['episodes_q3'], 0)}]"
-        )
-        lines.append(
-            f"| {c['map']} | {c['variant']} | {c['reached']}/{c['seeds']} "
-            f"({c.get('met_before_learning', 0)}) | {iqr} | "
-            f"{_f(c['learning_steps_median'], 0)} | {_f(c['success_rate_median'])} / "
-            f"{_f(c['success_rate_min'])} | {_f(c['path_ratio_median'], 3)} | "
-            f"{_inf(c.get('path_ratio_p90'))} | {_f(c.get('contacts_per_rollout'))} | "
-            f"{_f(c['min_clearance'], 3)} / {_f(c['path_clearance'], 3)} | "
-            f"{_f(c['seconds_median'], 1)} |"
-        )
+    lines += [_row(c) for c in cells]
     return "\n".join(lines) + "\n"
 
 

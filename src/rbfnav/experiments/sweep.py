@@ -36,6 +36,7 @@ from ..learning.learner import TDLearner
 from ..maps import load_map, load_ref, map_ref
 from ..maps.world import World
 from ..policy.evaluation import evaluate
+from . import report
 from .study import Study, run_study
 
 _KEYS = {"maps", "seeds", "episodes", "grid", "config", "eval_starts", "eval_seed"}
@@ -249,28 +250,31 @@ def _ci(values: list[float]) -> tuple[float, float, float | None, float | None]:
     return mean, median, float(lo), float(hi)
 
 
+def _statistics(vals: list[float]) -> list[str]:
+    """Mean, median, 95% CI and count of one metric over a cell's seeds, as table cells."""
+    if not vals:
+        return [report.MISSING] * 3 + ["0"]
+    mean, median, lo, hi = _ci(vals)
+    ci = f"{report.MISSING} (one value)" if lo is None else f"[{lo:.3f}, {hi:.3f}]"
+    return [report.fixed(mean, 3), report.fixed(median, 3), ci, str(len(vals))]
+
+
 def summary_markdown(rows: list[dict], params: list[str], command: str) -> str:
     """Each cell (map x grid point) over seeds: mean, median and 95% CI of the main metrics."""
     lines = ["# Sweep summary", "", f"Made by `{command}`.", ""]
     head = ["map", *params, "seeds"]
     for m in ("success_rate", "path_ratio_median"):
         head += [f"{m} mean", "median", "95% CI", "n"]
-    lines.append("| " + " | ".join(head) + " |")
-    lines.append("|" + "---|" * len(head))
     cells: dict[tuple, list[dict]] = {}
     for r in rows:
         cells.setdefault((r["map"], *(repr(r[p]) for p in params)), []).append(r)
+    table = []
     for key, rs in cells.items():
         out = [key[0], *(str(rs[0][p]) for p in params), str(len(rs))]
         for m in ("success_rate", "path_ratio_median"):
-            vals = [r[m] for r in rs if r[m] is not None and math.isfinite(r[m])]
-            if not vals:
-                out += ["n/a", "n/a", "n/a", "0"]
-                continue
-            mean, median, lo, hi = _ci(vals)
-            ci = "n/a (one value)" if lo is None else f"[{lo:.3f}, {hi:.3f}]"
-            out += [f"{mean:.3f}", f"{median:.3f}", ci, str(len(vals))]
-        lines.append("| " + " | ".join(out) + " |")
+            out += _statistics([r[m] for r in rs if r[m] is not None and math.isfinite(r[m])])
+        table.append(out)
+    lines += report.table(head, table)
     lines += [
         "",
         "The path ratio is over each job's successful rollouts; a job with none is left out "
