@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 import shapely
 
-from rbfnav import Circle, MapError, Polygon, Rectangle, World
+from rbfnav import Circle, MapError, Polygon, Rectangle, World, load_map
 from rbfnav.maps.world import OccupancyGrid
 
 
@@ -86,3 +86,47 @@ def test_round_trip_dict(wall_world):
 def test_polygon_segments_close_the_ring():
     segs = Polygon(((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))).segments()
     np.testing.assert_array_equal(segs[-1], [0.0, 1.0, 0.0, 0.0])
+
+
+def test_every_built_in_map_keeps_its_fine_raster():
+    from rbfnav.maps import builtin_names
+    from rbfnav.maps.world import FINE_CELLS, FINE_RESOLUTION
+
+    for name in builtin_names():
+        w = load_map(name)
+        h = w.raster_resolution()
+        if w.grid is None:
+            assert h == FINE_RESOLUTION
+        else:  # a divisor of the map's cell, of at most 2 cm
+            k = w.grid.resolution / h
+            assert h <= FINE_RESOLUTION and abs(k - round(k)) < 1e-9
+        assert w.raster.occupied.size <= FINE_CELLS
+
+
+def test_a_large_world_gets_a_coarser_raster_that_keeps_its_thinnest_obstacle(tmp_path):
+    from rbfnav.maps import generate
+    from rbfnav.maps.world import FINE_CELLS
+
+    w = load_map(generate.circles_yaml(tmp_path, 200.0))
+    assert w.raster_resolution() == pytest.approx(0.1)  # 4 M cells over 200 x 200 m
+    # walls 0.1 m thick in a 100 m world: the cell is at most half their width
+    walls = [Rectangle((10.0 * k, 5.0), (10.0 * k + 0.1, 95.0)) for k in range(1, 9)]
+    thin = World((0, 0, 100, 100), (95, 50), obstacles=walls)
+    h = thin.raster_resolution()
+    assert h == pytest.approx(0.05) and (100 / h) ** 2 > FINE_CELLS
+    r = thin.raster
+    xs, _ = r.centres()
+    for wall in walls:  # each wall covers a column of cell centres along its whole length
+        cols = np.flatnonzero((xs > wall.min[0]) & (xs < wall.max[0]))
+        assert cols.size >= 1
+        rows = r.occupied[:, cols].any(axis=1)
+        assert rows.sum() >= (90 / h) - 2
+
+
+def test_a_large_ros_map_is_rastered_at_its_own_resolution(tmp_path):
+    from rbfnav.maps import generate
+
+    w = load_map(generate.corridors_ros(tmp_path, 1000))  # 50 m at 0.05 m: 9 M cells at 1.7 cm
+    assert w.raster_resolution() == w.grid.resolution == 0.05
+    assert w.raster.occupied.shape == w.grid.occupied.shape
+    assert np.array_equal(w.raster.occupied, w.grid.occupied)

@@ -24,6 +24,14 @@ from ..errors import MapError
 
 #: Fine raster cell size (metres) used for start sampling and fast marching.
 FINE_RESOLUTION = 0.02
+#: Most cells of a fine raster: a world whose fine raster would be larger (one of more than
+#: 40 x 40 m at 2 cm) gets a coarser one (:meth:`World.raster_resolution`); every built-in map
+#: keeps its fine raster (depot's has 1.7 M cells).
+FINE_CELLS = 4_000_000
+#: Coarsest raster cell (metres) of a world of shapes: five default robot radii, so that a
+#: start, which needs the robot's radius plus a cell of clearance, is never far from a wall
+#: that the robot could reach; with :data:`MAX_RASTER_CELLS` it bounds a world at 4 x 4 km.
+COARSEST = 0.5
 #: Largest raster the project will allocate (cells); a bigger world is refused.
 MAX_RASTER_CELLS = 64_000_000
 
@@ -42,6 +50,10 @@ class Rectangle:
     def geometry(self) -> shapely.Geometry:
         return shapely.box(*self.min, *self.max)
 
+    def thickness(self) -> float:
+        """Its smaller side."""
+        return min(self.max[0] - self.min[0], self.max[1] - self.min[1])
+
     def to_dict(self) -> dict[str, Any]:
         return {"type": "rectangle", "min": list(self.min), "max": list(self.max)}
 
@@ -59,6 +71,10 @@ class Circle:
     def geometry(self) -> shapely.Geometry:
         return shapely.Point(self.center).buffer(self.radius, quad_segs=64)
 
+    def thickness(self) -> float:
+        """Its diameter."""
+        return 2 * self.radius
+
     def to_dict(self) -> dict[str, Any]:
         return {"type": "circle", "center": list(self.center), "radius": self.radius}
 
@@ -74,6 +90,11 @@ class Polygon:
 
     def geometry(self) -> shapely.Geometry:
         return shapely.Polygon(self.points)
+
+    def thickness(self) -> float:
+        """Twice its area over its perimeter: a thin bar's width, at most its smallest extent."""
+        g = self.geometry()
+        return 2 * g.area / g.length if g.length > 0 else 0.0
 
     def to_dict(self) -> dict[str, Any]:
         return {"type": "polygon", "points": [list(p) for p in self.points]}
@@ -200,11 +221,12 @@ class World:
             self._fail("world bounds must be finite", "size")
         if not (xmax > xmin and ymax > ymin):
             self._fail("world width and height must be > 0", "size")
-        cells = ((xmax - xmin) / FINE_RESOLUTION) * ((ymax - ymin) / FINE_RESOLUTION)
+        h = self.raster_resolution()
+        cells = ((xmax - xmin) / h) * ((ymax - ymin) / h)
         if cells > MAX_RASTER_CELLS:
             self._fail(
                 f"world of {xmax - xmin:g} x {ymax - ymin:g} m is too large: its "
-                f"{FINE_RESOLUTION} m raster would need {cells:.3g} cells (limit {MAX_RASTER_CELLS})",
+                f"{h:g} m raster would need {cells:.3g} cells (limit {MAX_RASTER_CELLS})",
                 "size",
             )
         if not all(math.isfinite(t) for t in self.target):
@@ -303,15 +325,33 @@ class World:
 
     # --- rasters --------------------------------------------------------------
     def raster_resolution(self) -> float:
-        """The fine raster's cell size: 2 cm, or a divisor of the grid's cell for ROS maps."""
+        """The raster's cell size.
+
+        2 cm (for a ROS map, the largest divisor of its cell of at most 2 cm) while that raster
+        has at most :data:`FINE_CELLS` cells, as on every built-in map. A larger world's raster
+        is coarser: a ROS map's own cells; for a world of shapes, cells as fine as
+        :data:`FINE_CELLS` allows, but never coarser than half its thinnest obstacle, so that
+        every obstacle covers cell centres across its whole width, nor than :data:`COARSEST`. Collisions never use the
+        raster (they are exact), only start sampling, fast marching and the map planners.
+        """
+        xmin, ymin, xmax, ymax = self.bounds
+        area = (xmax - xmin) * (ymax - ymin)
         if self.grid is None:
-            return FINE_RESOLUTION
-        h = self.grid.resolution
-        return h / math.ceil(h / FINE_RESOLUTION - 1e-9)
+            fine = FINE_RESOLUTION
+        else:
+            h = self.grid.resolution
+            fine = h / math.ceil(h / FINE_RESOLUTION - 1e-9)
+        if area / fine**2 <= FINE_CELLS:
+            return fine
+        if self.grid is not None:
+            return self.grid.resolution
+        coarse = math.sqrt(area / FINE_CELLS)
+        thinnest = min((ob.thickness() for ob in self.obstacles), default=math.inf)
+        return max(fine, min(coarse, thinnest / 2, COARSEST))
 
     @cached_property
     def raster(self) -> Raster:
-        """The world on a fine grid (cells of at most 2 cm): True where a cell centre is occupied."""
+        """The world on a grid of :meth:`raster_resolution`: True where a cell centre is occupied."""
         xmin, ymin, xmax, ymax = self.bounds
         h = self.raster_resolution()
         nx = max(1, math.ceil((xmax - xmin) / h - 1e-9))
