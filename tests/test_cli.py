@@ -10,6 +10,7 @@ import pytest
 from rbfnav import load_model
 from rbfnav.cli import main
 from rbfnav.learning.training import EPISODE_COLUMNS
+from tests.fixtures import cli_help
 
 ROS_EXTRA = "target: [2.5, 2.0]\n"
 
@@ -39,6 +40,20 @@ def test_maps_lists_the_builtins(capsys):
         "paper-fig6-traps",
         "tb3-world",
     ]
+
+
+def test_help_texts_are_the_stored_ones(monkeypatch, capsys):
+    """Every ``--help`` prints, byte for byte, what tests/fixtures/cli_help.json holds."""
+    stored = cli_help.stored()
+    if stored["python"] != cli_help.python_version():
+        pytest.skip(f"help stored with Python {stored['python']}, whose argparse lays it out")
+    monkeypatch.setenv("COLUMNS", str(cli_help.COLUMNS))
+    assert list(cli_help.help_texts()) == list(stored["help"])  # the subcommands, in order
+    for name, text in stored["help"].items():
+        with pytest.raises(SystemExit) as exit_:
+            main([name, "--help"] if name else ["--help"])
+        assert exit_.value.code == 0
+        assert capsys.readouterr().out == text, f"rbfnav {name} --help changed"
 
 
 @pytest.mark.slow

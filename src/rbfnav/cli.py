@@ -120,8 +120,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"rbfnav {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
+    _add_maps_parser(sub)
+    _add_train_parser(sub)
+    _add_evaluate_parser(sub)
+    _add_plot_parser(sub)
+    _add_reproduce_parser(sub)
+    _add_sweep_parser(sub)
+    _add_ablate_parser(sub)
+    _add_animate_parser(sub)
+    _add_bench_parser(sub)
+    _add_draw_parser(sub)
+    return p
+
+
+def _add_maps_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``maps`` subcommand: list the built-in maps."""
     sub.add_parser("maps", help="list the built-in maps, one per line")
 
+
+def _add_train_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``train`` subcommand: learn on a map, write a run folder."""
     t = sub.add_parser(
         "train",
         help="train the PRBF learner on a map",
@@ -188,6 +206,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_config_flags(t)
 
+
+def _add_evaluate_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``evaluate`` subcommand: greedy rollouts of a model."""
     e = sub.add_parser("evaluate", help="greedy rollouts of a trained model, learning off")
     e.add_argument(
         "model", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
@@ -214,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_force_flag(e, "FILE.json")
 
+
+def _add_plot_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``plot`` subcommand: a picture of a model."""
     pl = sub.add_parser("plot", help="map, trajectories and the learned V(x) of a model")
     pl.add_argument(
         "model", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
@@ -229,6 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--seed", type=int, default=0, help="seed of the drawn starts (default: 0)")
     _add_force_flag(pl, "FIG.png")
 
+
+def _add_reproduce_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``reproduce`` subcommand: the paper's figures over seeds."""
     r = sub.add_parser(
         "reproduce", help="reproduce the paper's experiments with statistics over seeds"
     )
@@ -271,6 +298,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--eval-starts", type=int, default=100, help="starts of each evaluation (default: 100)"
     )
 
+
+def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``sweep`` subcommand: a grid of jobs from a spec."""
     sw = sub.add_parser("sweep", help="run a grid of (map, configuration, seed) jobs in parallel")
     sw.add_argument(
         "spec", type=Path, metavar="SPEC.yaml", help="the sweep (see docs/experiments.md)"
@@ -280,6 +310,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_parallel_flags(sw)
     _add_force_flag(sw)
 
+
+def _add_ablate_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``ablate`` subcommand: named variants to a criterion."""
     ab = sub.add_parser(
         "ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)"
     )
@@ -294,6 +327,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_parallel_flags(ab)
     _add_force_flag(ab)
 
+
+def _add_animate_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``animate`` subcommand: a GIF of learning."""
     an = sub.add_parser("animate", help="an animated GIF of the robot learning, episode by episode")
     an.add_argument(
         "run", type=Path, metavar="RUN_OR_MODEL", help="a train output folder or its model.npz"
@@ -308,6 +344,9 @@ def build_parser() -> argparse.ArgumentParser:
     an.add_argument("--fps", type=int, default=6, help="frames per second (default: 6)")
     _add_force_flag(an, "learn.gif")
 
+
+def _add_bench_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``bench`` subcommand: the compiled core against the reference."""
     b = sub.add_parser("bench", help="measure the compiled core against the numpy reference")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.add_argument(
@@ -315,6 +354,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     b.add_argument("--map", default="paper-fig3", help="map to simulate (default: paper-fig3)")
 
+
+def _add_draw_parser(sub: argparse._SubParsersAction) -> None:
+    """The ``draw`` subcommand: a picture of a map."""
     d = sub.add_parser("draw", help="a picture of a map")
     d.add_argument("map", help="a built-in map name or a map file")
     d.add_argument(
@@ -326,7 +368,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     d.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     _add_force_flag(d, "FIG.png")
-    return p
 
 
 def _add_resume_flag(p: argparse.ArgumentParser) -> None:
