@@ -60,6 +60,41 @@ def test_out_of_range_parameters_are_refused(changes):
         from_mapping(changes)
 
 
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"speed": 0}, "speed: must be > 0, got 0.0"),
+        ({"init_scale": -1}, "init_scale: must be > 0, got -1.0"),
+        ({"bypass_steps": 0}, "bypass_steps: must be >= 1, got 0"),
+        ({"max_steps": 0}, "max_steps: must be >= 1, got 0"),
+        ({"eta": 1.5}, "eta: must lie in (0, 1], got 1.5"),
+        ({"gamma": 0}, "gamma: must lie in (0, 1], got 0.0"),
+        ({"negative_reward": -2}, "negative_reward: is a magnitude and must be >= 0, got -2.0"),
+        ({"stuck_check": -1}, "stuck_check: must be >= 0, got -1"),
+        ({"n_candidates": 2}, "n_candidates: must be >= 3, got 2"),
+        ({"n_candidates": 0}, "n_candidates: must be >= 1, got 0"),
+        ({"ring_range": 0}, "ring_range: must be > 0, got 0.0"),
+        ({"stall_window": -1}, "stall_window: must be >= 0, got -1"),
+        ({"gradual_r0": 0}, "gradual_r0: must be > 0, got 0.0"),
+        ({"gradual_dr": -0.5}, "gradual_dr: must be >= 0, got -0.5"),
+        (
+            {"bypass_min_steps": 10, "bypass_max_steps": 5},
+            "bypass_max_steps: must be >= bypass_min_steps (10)",
+        ),
+        # several out of range: the first in validate's order is named
+        ({"stall_window": -1, "speed": 0}, "speed: must be > 0, got 0.0"),
+        ({"eta": 2, "max_steps": 0}, "max_steps: must be >= 1, got 0"),
+        ({"gradual_dr": -1, "sensor_range": 0.01}, "sensor_range: must be >= speed"),
+        ({"gradual_r0": -1, "bypass": "x"}, "gradual_r0: must be > 0, got -1.0"),
+        ({"bypass": "x", "sigma": 100}, "bypass: must be one of"),
+    ],
+)
+def test_out_of_range_messages_name_the_first_bad_field(changes, message):
+    with pytest.raises(ConfigError) as err:
+        from_mapping(changes)
+    assert str(err.value).startswith(f"config: {message}")
+
+
 def test_gamma_one_and_eta_one_are_allowed():
     c = from_mapping({"gamma": 1, "eta": 1})
     assert c.gamma == 1.0 and isinstance(c.gamma, float)

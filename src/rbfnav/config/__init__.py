@@ -14,7 +14,7 @@ import inspect
 import itertools
 import math
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, fields, replace
 from functools import cache
 from pathlib import Path
@@ -196,53 +196,76 @@ def _check(ok: bool, name: str, message: str, source: str) -> None:
         raise ConfigError(message, source=source, field=name)
 
 
-def validate(config: Config, source: str = "config") -> Config:
-    """Return ``config`` if every field is in range, else raise :class:`ConfigError`."""
-    c = config
-    for f in fields(Config):
-        _coerce(f.name, getattr(c, f.name), source)
-    positive = (
-        "speed",
-        "robot_radius",
-        "sensor_range",
-        "grid_spacing",
-        "sigma",
-        "reward",
-        "stuck_threshold",
-        "init_scale",
-    )
-    for name in positive:
-        _check(getattr(c, name) > 0, name, f"must be > 0, got {getattr(c, name)}", source)
-    counts = (
-        "reflex_steps",
-        "learning_interval",
-        "n_candidates",
-        "stuck_escape_steps",
-        "bypass_steps",
-        "bypass_min_steps",
-    )
-    for name in counts:
-        _check(getattr(c, name) >= 1, name, f"must be >= 1, got {getattr(c, name)}", source)
-    if c.max_steps is not None:
-        _check(c.max_steps >= 1, "max_steps", f"must be >= 1, got {c.max_steps}", source)
-    _check(0 < c.eta <= 1, "eta", f"must lie in (0, 1], got {c.eta}", source)
-    _check(0 < c.gamma <= 1, "gamma", f"must lie in (0, 1], got {c.gamma}", source)
-    _check(
-        c.negative_reward >= 0,
-        "negative_reward",
-        f"is a magnitude and must be >= 0, got {c.negative_reward}",
-        source,
-    )
-    _check(c.stuck_check >= 0, "stuck_check", f"must be >= 0, got {c.stuck_check}", source)
-    _check(c.n_candidates >= 3, "n_candidates", f"must be >= 3, got {c.n_candidates}", source)
-    _check(c.ring_margin >= 0, "ring_margin", f"must be >= 0, got {c.ring_margin}", source)
-    _check(c.replay_sweeps >= 0, "replay_sweeps", f"must be >= 0, got {c.replay_sweeps}", source)
-    _check(c.replay_memory >= 1, "replay_memory", f"must be >= 1, got {c.replay_memory}", source)
-    _check(c.start_offers >= 1, "start_offers", f"must be >= 1, got {c.start_offers}", source)
-    _check(c.ring_range > 0, "ring_range", f"must be > 0, got {c.ring_range}", source)
-    _check(c.memory_cell > 0, "memory_cell", f"must be > 0, got {c.memory_cell}", source)
-    _check(c.dyna_every >= 0, "dyna_every", f"must be >= 0, got {c.dyna_every}", source)
-    _check(c.stall_window >= 0, "stall_window", f"must be >= 0, got {c.stall_window}", source)
+def _above(low: float) -> tuple[Callable[[Any], bool], str]:
+    return (lambda v: v > low), f"must be > {low}"
+
+
+def _at_least(low: float) -> tuple[Callable[[Any], bool], str]:
+    return (lambda v: v >= low), f"must be >= {low}"
+
+
+def _unit(v: Any) -> bool:
+    return 0 < v <= 1
+
+
+#: The fields' own ranges, checked in this order: (field, test, what the test asks); an unset
+#: optional field (None) passes.
+_RANGES: tuple[tuple[str, Callable[[Any], bool], str], ...] = (
+    *(
+        (name, *_above(0))
+        for name in (
+            "speed",
+            "robot_radius",
+            "sensor_range",
+            "grid_spacing",
+            "sigma",
+            "reward",
+            "stuck_threshold",
+            "init_scale",
+        )
+    ),
+    *(
+        (name, *_at_least(1))
+        for name in (
+            "reflex_steps",
+            "learning_interval",
+            "n_candidates",
+            "stuck_escape_steps",
+            "bypass_steps",
+            "bypass_min_steps",
+            "max_steps",
+        )
+    ),
+    ("eta", _unit, "must lie in (0, 1]"),
+    ("gamma", _unit, "must lie in (0, 1]"),
+    ("negative_reward", _at_least(0)[0], "is a magnitude and must be >= 0"),
+    ("stuck_check", *_at_least(0)),
+    ("n_candidates", *_at_least(3)),
+    ("ring_margin", *_at_least(0)),
+    ("replay_sweeps", *_at_least(0)),
+    ("replay_memory", *_at_least(1)),
+    ("start_offers", *_at_least(1)),
+    ("ring_range", *_above(0)),
+    ("memory_cell", *_above(0)),
+    ("dyna_every", *_at_least(0)),
+    ("stall_window", *_at_least(0)),
+)
+#: Ranges checked after the relations between fields.
+_LATE_RANGES = (("gradual_r0", *_above(0)), ("gradual_dr", *_at_least(0)))
+
+
+def _check_ranges(
+    c: Config, ranges: Iterable[tuple[str, Callable[[Any], bool], str]], source: str
+) -> None:
+    """Raise for the first field, in ``ranges`` order, out of its own range."""
+    for name, ok, needs in ranges:
+        value = getattr(c, name)
+        if value is not None:
+            _check(ok(value), name, f"{needs}, got {value}", source)
+
+
+def _check_relations(c: Config, source: str) -> None:
+    """Raise for the first field out of range given another field."""
     _check(
         c.greedy_planning != "dyna" or c.dyna_every > 0,
         "greedy_planning",
@@ -267,9 +290,16 @@ def validate(config: Config, source: str = "config") -> Config:
         f"must be >= speed ({c.speed}) so that an obstacle is sensed before it is reached",
         source,
     )
-    if c.gradual_r0 is not None:
-        _check(c.gradual_r0 > 0, "gradual_r0", f"must be > 0, got {c.gradual_r0}", source)
-    _check(c.gradual_dr >= 0, "gradual_dr", f"must be >= 0, got {c.gradual_dr}", source)
+
+
+def validate(config: Config, source: str = "config") -> Config:
+    """Return ``config`` if every field is in range, else raise :class:`ConfigError`."""
+    c = config
+    for f in fields(Config):
+        _coerce(f.name, getattr(c, f.name), source)
+    _check_ranges(c, _RANGES, source)
+    _check_relations(c, source)
+    _check_ranges(c, _LATE_RANGES, source)
     variants.check(c, source)  # the option values and the combinations of the variant table
     _check(
         c.sigma <= 20 * c.grid_spacing and c.sigma >= 0.05 * c.grid_spacing,
