@@ -260,3 +260,5 @@ def test_greedy_planning_senses_and_plans_within_rollouts_and_changes_nothing():
     np.testing.assert_array_equal(learner.sim.memory.evidence, memory)
     with pytest.raises(ConfigError, match="greedy_planning='dyna' needs the robot's obstacle"):
         evaluate(world, learner.prbf, online, **kw)
+    with pytest.raises(ConfigError, match=r"the obstacle memory has shape \(3, 4\), this map"):
+        evaluate(world, learner.prbf, online, memory=np.zeros((3, 4)), **kw)

@@ -320,30 +320,10 @@ def evaluate(
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
-    online = config.greedy_planning != "off"
-    if online:
-        if memory is None:
-            raise ConfigError(
-                "greedy_planning='dyna' needs the robot's obstacle memory, and none came with "
-                "this value function (pass a learner's sim.memory.evidence; model files that "
-                "train writes keep it)",
-                field="greedy_planning",
-            )
-        weights = prbf.weights  # left as they are: the rollouts plan on a copy
-        prbf = prbf.copy()
-    sim = Simulation(world, config, prbf, remember=online)
-    if online and memory.shape != sim.memory.evidence.shape:
-        raise ConfigError(
-            f"the obstacle memory has shape {memory.shape}, this map and configuration "
-            f"need {sim.memory.evidence.shape}",
-            field="greedy_planning",
-        )
-    known = sim.set_obstacle_memory(memory) if online else None
+    sim, reset = _greedy_simulation(world, config, prbf, memory)
 
     def run(k: int, max_length: float):
-        if online:  # every rollout starts from what the robot knew when the evaluation began
-            sim.kit.weights[:] = weights
-            sim.restore_obstacle_memory(known)
+        reset()
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
         return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
@@ -360,6 +340,40 @@ def evaluate(
         clearance,
         progress_bar,
     )
+
+
+def _greedy_simulation(
+    world: World, config: Config, prbf: PRBF, memory: np.ndarray | None
+) -> tuple[Simulation, Callable[[], None]]:
+    """The :class:`Simulation` of :func:`evaluate`'s rollouts, and what to do before each.
+
+    With greedy planning, the rollouts plan on a copy of ``prbf`` from ``memory``, and each starts
+    again from what the robot knew when the evaluation began; without, there is nothing to reset.
+    """
+    if config.greedy_planning == "off":
+        return Simulation(world, config, prbf, remember=False), lambda: None
+    if memory is None:
+        raise ConfigError(
+            "greedy_planning='dyna' needs the robot's obstacle memory, and none came with "
+            "this value function (pass a learner's sim.memory.evidence; model files that "
+            "train writes keep it)",
+            field="greedy_planning",
+        )
+    weights = prbf.weights  # left as they are: the rollouts plan on a copy
+    sim = Simulation(world, config, prbf.copy(), remember=True)
+    if memory.shape != sim.memory.evidence.shape:
+        raise ConfigError(
+            f"the obstacle memory has shape {memory.shape}, this map and configuration "
+            f"need {sim.memory.evidence.shape}",
+            field="greedy_planning",
+        )
+    known = sim.set_obstacle_memory(memory)
+
+    def reset() -> None:
+        sim.kit.weights[:] = weights
+        sim.restore_obstacle_memory(known)
+
+    return sim, reset
 
 
 def _judged(
