@@ -517,7 +517,7 @@ def cmd_train(args) -> int:
         print(
             "rbfnav: building the compiled core: once per installation, about 20 s", file=sys.stderr
         )
-    warm_up(learner.world, learner.config, learner.prbf)
+    warm_up(learner.sim)
     outcome = trainer.run(progress_bar=not args.quiet)
     if outcome.interrupted:
         print(

@@ -17,6 +17,7 @@ V at many points (:func:`values`), distances to obstacles
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -103,6 +104,8 @@ class Simulation:
     and the environment need none. Without ``prbf`` (an agent of the
     Gymnasium environment chooses every heading) the simulation stops
     whenever a decision is due and never reads a value function.
+    ``validated=True`` says that the caller has validated ``config`` already (the learner, and
+    :func:`warm_up`, whose configuration comes from a simulation), so that it is validated once.
     """
 
     def __init__(
@@ -112,9 +115,10 @@ class Simulation:
         prbf: PRBF | None = None,
         *,
         remember: bool = False,
+        validated: bool = False,
     ):
         self.world = world
-        self.config = c = validate(config)
+        self.config = c = config if validated else validate(config)
         self.prbf = prbf
         self.parts = variants.select(c)
         self.variant = Variant(
@@ -343,12 +347,15 @@ def core_is_cached() -> bool:
     return core.is_cached()
 
 
-def warm_up(world: World, config: Config, prbf: PRBF) -> None:
-    """Compile (or load from the cache) every kernel a training episode runs, so that a progress
-    bar's clock starts after it; ``prbf``, the learner and its generator are left untouched."""
-    sim = Simulation(world, config.replace(max_steps=2), prbf.copy(), remember=True)
-    sim.episode(world.target, 0.0, np.random.default_rng(0), learn=True)
-    sim.after_episode()
+def warm_up(sim: Simulation) -> None:
+    """Compile (or load from the cache) every kernel a training episode of ``sim`` runs, so that a
+    progress bar's clock starts after it, on a two-step copy: ``sim`` (its weights and memory), and
+    the learner and generator that drive it, are left untouched."""
+    sim._need_value("warm_up")
+    short = replace(sim.config, max_steps=2)  # still valid: max_steps >= 1 is its only check
+    scratch = Simulation(sim.world, short, sim.prbf.copy(), remember=True, validated=True)
+    scratch.episode(sim.world.target, 0.0, np.random.default_rng(0), learn=True)
+    scratch.after_episode()
 
 
 # --- the pieces the simulation is built from ---------------------------------------------

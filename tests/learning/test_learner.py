@@ -159,6 +159,43 @@ def test_unreachable_target_is_refused():
         TDLearner(cornered, Config())
 
 
+def test_a_learner_validates_its_configuration_once_up_to_its_first_episode(monkeypatch):
+    """Building a learner, warming the core up and the first episode check the configuration
+    once (they did five times), and the warm-up leaves the learner as it was."""
+    import rbfnav.config
+    import rbfnav.learning.learner
+    import rbfnav.sim
+    from rbfnav import load_map
+    from rbfnav.config import load_preset, validate
+
+    config = load_preset("fast-online").replace(max_steps=500)  # replay, Dyna, the ring
+    calls = []
+
+    def counted(c, source="config"):
+        calls.append(c)
+        return validate(c, source)
+
+    for module in (rbfnav.config, rbfnav.learning.learner, rbfnav.sim):
+        monkeypatch.setattr(module, "validate", counted)
+    learner = TDLearner(load_map("paper-fig3"), config, seed=0)
+    weights, rng = learner.prbf.weights.copy(), learner.rng.bit_generator.state
+    memory = learner.sim.memory.evidence.copy()
+    rbfnav.sim.warm_up(learner.sim)
+    np.testing.assert_array_equal(learner.prbf.weights, weights)
+    np.testing.assert_array_equal(learner.sim.memory.evidence, memory)
+    assert learner.rng.bit_generator.state == rng
+    learner.episode()
+    assert calls == [config]
+
+
+def test_a_simulation_built_on_its_own_still_refuses_a_bad_configuration():
+    from rbfnav import ConfigError, load_map
+    from rbfnav.sim import Simulation
+
+    with pytest.raises(ConfigError, match="eta: must lie in"):
+        Simulation(load_map("paper-fig3"), Config(eta=2.0))
+
+
 # --- beyond the paper ---------------------------------------------------------------------------
 
 

@@ -80,7 +80,7 @@ class TDLearner:
         #: Where training has been, when starts are chosen for novelty (exploring starts).
         self.novelty = Novelty(world) if self.config.start_offers > 1 else None
         #: The robot, its value function and its memory in the compiled core.
-        self.sim = Simulation(world, self.config, self.prbf, remember=True)
+        self.sim = Simulation(world, self.config, self.prbf, remember=True, validated=True)
 
     def episode(
         self, start: tuple[float, float] | None = None, *, learn: bool = True
