@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -18,6 +19,14 @@ def direct_value(x, y, w, c, sigma):
     return (w * phi).sum() / phi.sum()
 
 
+#: The header of ``episodes.csv`` as every release so far has written it (written out here, not
+#: read from the code, so that a test sees a change of the columns or their order).
+EPISODES_CSV_HEADER = (
+    "episode,start_x,start_y,steps,path_length,success,learning_steps,reflexes,bypasses,escapes,"
+    "start_radius"
+)
+
+
 def run(
     world: World,
     prbf: PRBF,
@@ -30,7 +39,7 @@ def run(
 ) -> EpisodeResult:
     """One episode in a fresh simulation (the path copied out of its buffer)."""
     r = Simulation(world, config, prbf).episode(start, heading, rng, learn=learn)
-    return r._replace(path=r.path.copy())
+    return replace(r, path=r.path.copy())
 
 
 def sense(world: World, config: Config, x: float, y: float, psi: float) -> float:

@@ -9,8 +9,8 @@ import pytest
 
 from rbfnav import load_model
 from rbfnav.cli import main
-from rbfnav.learning.training import EPISODE_COLUMNS
 from tests.fixtures import cli_help
+from tests.helpers import EPISODES_CSV_HEADER
 
 ROS_EXTRA = "target: [2.5, 2.0]\n"
 
@@ -75,7 +75,7 @@ def test_train_evaluate_plot(tmp_path):
     )
     assert (out / "model.npz").is_file()
     lines = (out / "episodes.csv").read_text().splitlines()
-    assert lines[0].split(",") == list(EPISODE_COLUMNS) and len(lines) == 13
+    assert lines[0] == EPISODES_CSV_HEADER and len(lines) == 13
     proc = run(
         "evaluate",
         out / "model.npz",

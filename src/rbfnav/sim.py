@@ -17,7 +17,7 @@ V at many points (:func:`values`), distances to obstacles
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -60,8 +60,10 @@ PART_CODES: dict[str, dict[str, int]] = {
 MAX_INDEX_CELLS = 64_000_000
 
 
-class EpisodeResult(NamedTuple):
-    """What one episode did."""
+@dataclass(frozen=True)
+class EpisodeCounts:
+    """What one episode did, in figures: all of an :class:`EpisodeResult` but its path, and the
+    middle of a training record (:class:`rbfnav.Episode`, the columns of ``episodes.csv``)."""
 
     steps: int
     """Simulation steps t_s taken."""
@@ -74,6 +76,12 @@ class EpisodeResult(NamedTuple):
     bypasses: int
     escapes: int
     """Stuck checks that fired (section 4.1)."""
+
+
+@dataclass(frozen=True)
+class EpisodeResult(EpisodeCounts):
+    """What one episode did, and its path."""
+
     path: np.ndarray
     """Position after every simulation step, the start first (a view of the simulation's buffer)."""
 
@@ -511,4 +519,4 @@ def obstacle_index(segs: np.ndarray, circles: np.ndarray, bounds, cell: float) -
     )
 
 
-__all__ = ["Drive", "EpisodeResult", "Simulation"]
+__all__ = ["Drive", "EpisodeCounts", "EpisodeResult", "Simulation"]

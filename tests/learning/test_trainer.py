@@ -1,10 +1,15 @@
 """The Trainer: training into a folder, with checkpoints, a stop, resuming and the model."""
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 
 from rbfnav import Config, ConfigError, TDLearner, Trainer, load_map, load_model
-from rbfnav.learning.training import load_checkpoint
+from rbfnav.learning.learner import Episode
+from rbfnav.learning.training import EPISODE_COLUMNS, load_checkpoint
+from rbfnav.sim import EpisodeCounts
+from tests.helpers import EPISODES_CSV_HEADER
 
 
 def _learner(seed=3):
@@ -25,6 +30,21 @@ def test_a_run_writes_its_checkpoints_and_its_model(tmp_path):
     trainer = Trainer(_learner(), tmp_path / "b", 6, checkpoint_every=2)
     trainer.run(callback=lambda r, p: seen.append(_done(tmp_path / "b")))
     assert seen == [None, None, 2, 2, 4, 4]  # the callback runs before the episode's checkpoint
+
+
+def test_episodes_csv_keeps_its_columns_one_row_per_record(tmp_path):
+    """The columns of episodes.csv, in order, are the fields of a record, whose figures are the
+    simulation's (EpisodeCounts); success is written as 0 or 1."""
+    trainer = Trainer(_learner(), tmp_path, 3)
+    trainer.run()
+    header, *rows = (tmp_path / "episodes.csv").read_text().splitlines()
+    assert header == EPISODES_CSV_HEADER == ",".join(EPISODE_COLUMNS)
+    assert [f.name for f in fields(Episode)] == header.split(",")
+    assert {f.name for f in fields(EpisodeCounts)} < set(header.split(","))
+    assert len(rows) == len(trainer.learner.history) == 3
+    for row, record in zip(rows, trainer.learner.history, strict=True):
+        want = {**record.as_row(), "success": int(record.success)}
+        assert row.split(",") == [str(v) for v in want.values()]
 
 
 def _done(folder):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
@@ -18,29 +18,26 @@ from ..config import Config, validate
 from ..maps.starts import FreeSpace, Novelty, sampler
 from ..maps.world import World
 from ..progress import bar as progress
-from ..sim import Simulation
+from ..sim import EpisodeCounts, Simulation
 from .prbf import PRBF
 
 
 @dataclass(frozen=True)
-class Episode:
-    """What one episode did."""
+class _Start:
+    """Which training episode, and where it started."""
 
     episode: int
     """0-based index of the episode in training."""
     start_x: float
     start_y: float
-    steps: int
-    """Simulation steps t_s taken."""
-    path_length: float
-    """Metres travelled."""
-    success: bool
-    """True when the robot reached the target disc within the step cap."""
-    learning_steps: int
-    reflexes: int
-    bypasses: int
-    escapes: int
-    """Stuck checks that fired (section 4.1)."""
+
+
+@dataclass(frozen=True)
+class Episode(EpisodeCounts, _Start):
+    """What one episode did: its index and start, the simulation's figures
+    (:class:`rbfnav.sim.EpisodeCounts`), then the start disc; the columns of ``episodes.csv``,
+    in this order (a dataclass puts its last base's fields first)."""
+
     start_radius: float
     """Radius of the start disc (gradual learning), inf for uniform starts."""
 
@@ -100,18 +97,13 @@ class TDLearner:
             if self.novelty is not None:
                 self.novelty.visit(run.path)
             self.sim.after_episode()
+        counts = {f.name: getattr(run, f.name) for f in fields(EpisodeCounts)}
         record = Episode(
-            k,
-            float(start[0]),
-            float(start[1]),
-            run.steps,
-            run.path_length,
-            run.success,
-            run.learning_steps,
-            run.reflexes,
-            run.bypasses,
-            run.escapes,
-            radius,
+            episode=k,
+            start_x=float(start[0]),
+            start_y=float(start[1]),
+            **counts,
+            start_radius=radius,
         )
         if learn:
             self.episodes_done += 1

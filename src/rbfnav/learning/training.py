@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import io
+from dataclasses import fields
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -20,20 +21,8 @@ from ..files import atomic_write
 from .learner import Episode, TDLearner
 from .model import Model, load_model, planning_memory, save_model
 
-#: The columns of ``episodes.csv``, one row per training episode.
-EPISODE_COLUMNS = (
-    "episode",
-    "start_x",
-    "start_y",
-    "steps",
-    "path_length",
-    "success",
-    "learning_steps",
-    "reflexes",
-    "bypasses",
-    "escapes",
-    "start_radius",
-)
+#: The columns of ``episodes.csv``, one row per training episode: the fields of :class:`Episode`.
+EPISODE_COLUMNS = tuple(f.name for f in fields(Episode))
 
 
 class Resumed(NamedTuple):
