@@ -330,11 +330,11 @@ def test_a_run_made_before_an_option_existed_still_matches_its_cache(tmp_path):
     data = json.loads(path.read_text())
     del data["key"]["contender"]["config"]["greedy_planning"]  # as written before the option
     path.write_text(json.dumps(data))
-    key = peers._key(basic, peers.resolve_maps(["paper-fig3"])[0], 0, TINY)
-    assert peers._cached(path, key) is not None
+    key = peers.runner._key(basic, peers.resolve_maps(["paper-fig3"])[0], 0, TINY)
+    assert peers.runner._cached(path, key) is not None
     data["key"]["contender"]["config"]["eta"] = 0.5  # a field that differs: no match
     path.write_text(json.dumps(data))
-    assert peers._cached(path, key) is None
+    assert peers.runner._cached(path, key) is None
 
 
 def test_ours_spec_adds_a_contender(tmp_path):
@@ -385,9 +385,9 @@ def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
 
 
 def test_eval_every_one_checks_after_every_episode(fig3):
-    run = peers.OurLearner("fast", peers._preset_changes("fast"), 3000, eval_every=1).run(
-        fig3, 0, TINY
-    )
+    run = peers.OurLearner(
+        "fast", peers.contenders._preset_changes("fast"), 3000, eval_every=1
+    ).run(fig3, 0, TINY)
     # a check per episode until met, one before
     assert run.reached and run.episodes_to_criterion == len(run.curve) - 1
     assert "eval_every" in peers.OurLearner("x", {}, eval_every=1).spec()

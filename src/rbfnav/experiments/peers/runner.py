@@ -1,0 +1,187 @@
+"""Running the peers benchmark: its maps, one result file per run (reused when its key matches), the summary after every run."""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ...config import Config
+from ...errors import ConfigError
+from ...files import atomic_write
+from ...maps import builtin_names, builtin_path, load_map
+from ...maps.world import World
+from .contenders import Contender, default_contenders
+from .report import summarise_peers, summary_markdown
+from .results import PeerRun, PeerSettings
+
+FORMAT = 2
+"""Version of the result files' layout; a file of another version is recomputed."""
+
+
+@dataclass(frozen=True)
+class MapEntry:
+    """A map of the benchmark."""
+
+    label: str
+    """Its name in the results and file names (a built-in name, or a file's stem)."""
+    spec: str
+    """As given: a built-in name or a path."""
+    sha256: str
+    """Of the map file's bytes (part of the cache key)."""
+    world: World
+
+
+def resolve_maps(specs: Sequence[str]) -> list[MapEntry]:
+    """Load every map (a :class:`rbfnav.MapError` for a bad one) and give each a unique label."""
+    entries = []
+    for spec in specs:
+        world = load_map(spec)
+        path = builtin_path(spec) if spec in builtin_names() else Path(spec)
+        label = spec if spec in builtin_names() else re.sub(r"[^A-Za-z0-9_.+-]", "_", path.stem)
+        if any(e.label == label for e in entries):
+            raise ConfigError(f"two maps would both be called {label!r}", source="--maps")
+        entries.append(MapEntry(label, spec, hashlib.sha256(path.read_bytes()).hexdigest(), world))
+    return entries
+
+
+def _key(contender: Contender, entry: MapEntry, seed: int, settings: PeerSettings) -> dict:
+    return {
+        "format": FORMAT,
+        "contender": contender.spec(),
+        "map": entry.label,
+        "map_sha256": entry.sha256,
+        "seed": seed,
+        **settings.key(),
+    }
+
+
+def run_path(out: Path, map_label: str, contender: str, seed: int) -> Path:
+    """The result file of one run."""
+    return Path(out) / "runs" / f"{map_label}__{contender}__seed{seed}.json"
+
+
+def _with_defaults(key: dict) -> dict:
+    """A stored key with the :class:`Config` fields it predates filled in at their defaults (a
+    new option's default is the behaviour before it, as the identity tests hold), so that adding
+    an option leaves the runs made before it standing."""
+    contender = key.get("contender")
+    if isinstance(contender, dict) and isinstance(contender.get("config"), dict):
+        full = json.loads(json.dumps(Config().to_dict()))
+        key = {**key, "contender": {**contender, "config": {**full, **contender["config"]}}}
+    return key
+
+
+def _cached(path: Path, key: dict) -> PeerRun | None:
+    try:
+        data = json.loads(path.read_text())
+        if _with_defaults(data.get("key") or {}) != json.loads(json.dumps(key)):
+            return None
+        return PeerRun.from_dict(data)
+    except (OSError, ValueError, TypeError):
+        return None
+
+
+def _write_json(path: Path, data: Any) -> None:
+    text = json.dumps(data, indent=1) + "\n"
+    atomic_write(path, lambda f: f.write(text.encode()))
+
+
+def check_selection(contenders: Sequence[Contender], only: Sequence[str] | None) -> list[str]:
+    """The names to run (all when ``only`` is None); a :class:`ConfigError` for unknown or doubled names."""
+    names = [c.name for c in contenders]
+    for name in names:
+        if names.count(name) > 1:
+            raise ConfigError(f"two contenders are called {name!r}")
+    if only is None:
+        return names
+    for name in only:
+        if name not in names:
+            raise ConfigError(
+                f"unknown contender {name!r}: choose from {', '.join(names)}", source="--only"
+            )
+    return [n for n in names if n in only]
+
+
+def run_peers(
+    maps: Sequence[str],
+    seeds: int,
+    out: str | Path,
+    contenders: Sequence[Contender] | None = None,
+    *,
+    only: Sequence[str] | None = None,
+    settings: PeerSettings | None = None,
+    force: bool = False,
+    on_update: Callable[[dict, list[dict]], None] | None = None,
+) -> dict:
+    """Run the benchmark into ``out`` and return the summary (also written as summary.json and .md).
+
+    A contender in ``only`` (all when None) is run for every map and seed
+    unless ``out`` already holds its result with the same settings (or
+    ``force``); the others are taken from ``out`` when there and left out
+    otherwise. The summary is rewritten, and ``on_update(summary, runs)`` called
+    (``runs``: every result as plain data, with its curve),
+    after every finished run, so an interrupted benchmark keeps what it did.
+    """
+    settings = settings or PeerSettings()
+    contenders = list(contenders if contenders is not None else default_contenders())
+    if seeds < 1:
+        raise ConfigError(f"must be >= 1, got {seeds}", source="--seeds")
+    selected = set(check_selection(contenders, only))
+    entries = resolve_maps(maps)
+    if any(c.kind == "sb3" and c.name in selected for c in contenders) and (
+        importlib.util.find_spec("stable_baselines3") is None
+    ):
+        raise ConfigError("the SB3 peers need Stable-Baselines3: pip install 'rbfnav[peers]'")
+    out = Path(out)
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+
+    jobs = []  # (contender, map entry, seed, path, key, cached result)
+    for c in contenders:
+        for entry in entries:
+            for seed in range(seeds):
+                key = _key(c, entry, seed, settings)
+                path = run_path(out, entry.label, c.name, seed)
+                cached = None if force and c.name in selected else _cached(path, key)
+                jobs.append((c, entry, seed, path, key, cached))
+    runs: dict[tuple[str, str, int], PeerRun] = {
+        (c.name, e.label, s): r for c, e, s, _, _, r in jobs if r is not None
+    }
+    todo = [j for j in jobs if j[5] is None and j[0].name in selected]
+
+    def update() -> dict:
+        summary = summarise_peers(list(runs.values()), contenders, entries, seeds, settings)
+        _write_json(out / "summary.json", summary)
+        text = summary_markdown(summary)
+        atomic_write(out / "summary.md", lambda f: f.write(text.encode()))
+        if on_update is not None:
+            on_update(summary, [r.to_dict() for r in runs.values()])
+        return summary
+
+    summary = update()
+    bar = settings.bar(total=len(todo), desc="peers", unit="run")
+    try:
+        for c, entry, seed, path, key, _ in todo:
+            bar.set_description(f"peers: {c.name} on {entry.label}, seed {seed}")
+            run = c.run(entry.world, seed, settings)
+            run.map, run.key = entry.label, key
+            _write_json(path, run.to_dict())
+            runs[(c.name, entry.label, seed)] = run
+            summary = update()
+            bar.update()
+            steps = (
+                "not reached" if run.steps_to_criterion is None else f"{run.steps_to_criterion:,}"
+            )
+            rate = "" if run.success_rate is None else f", success {run.success_rate:.2f}"
+            bar.write(
+                f"{c.name} on {entry.label}, seed {seed}: steps to criterion {steps}"
+                f"{rate}, {run.seconds:.0f} s"
+            )
+    finally:
+        bar.close()
+    return summary
