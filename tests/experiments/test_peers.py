@@ -263,7 +263,11 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert "| ppo | 3 / 3 | 3 | 20,000 | 10,000 | 3.00 | 1.5 | 19 / 20 | 1.00 | 33.3 | 10.0 |" in md
     assert "| sac | 0 / 3 | not reached | not reached in 100,000 |" in md
     assert "| > 167 | > 50.0 |" in md
-    assert "| geodesic | met | 0 | 0 (no learning) | 0 | 3.00 | 2,000 | 2.0 |" in md
+    # a missing value reads n/a (experiments.report): no ratio for a contender that is not a peer
+    assert (
+        "| geodesic | met | 0 | 0 (no learning) | 0 | 3.00 | 2,000 | 2.0 | 1.00 | n/a | n/a |" in md
+    )
+    assert "|  |" not in md
     assert "| ppo | 0.25 | 1.00 | inf | 1.10 |" in md
     assert (
         "*ours* = bypass-random" in md

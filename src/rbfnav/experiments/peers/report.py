@@ -2,22 +2,26 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable, Sequence
+from operator import attrgetter
+from typing import TYPE_CHECKING, Any
 
+from ..protocol import finite_median, median_none_as_inf, summarise
+from ..report import (
+    MISSING,
+    episodes,
+    fixed,
+    or_inf,
+    seconds,
+    significant,
+    table,
+    whole,
+)
 from .results import FIRST_TRIP, PeerRun, PeerSettings
 
 if TYPE_CHECKING:
     from .contenders import Contender
     from .runner import MapEntry
-
-from collections.abc import Sequence
-from typing import Any
-
-from ..protocol import (
-    finite_median,
-    median_none_as_inf,
-    summarise,
-)
 
 
 def _map_info(m: MapEntry | str) -> dict[str, str]:
@@ -70,6 +74,78 @@ def _ratio(peer: dict, ours: dict | None) -> dict[str, Any]:
     return entry
 
 
+def _median_reached(runs: Sequence[PeerRun], value: Callable[[PeerRun], float]) -> float | None:
+    """The median of ``value`` over the runs, a run that did not reach the criterion counting as
+    larger than any that did (None when the median falls among them)."""
+    return summarise([value(r) if r.reached else None for r in runs])["median"]
+
+
+def _ms(decision_seconds: float | None) -> float | None:
+    return None if decision_seconds is None else 1e3 * decision_seconds
+
+
+def _row(label: str, c: Contender, mine: Sequence[PeerRun], settings: PeerSettings) -> dict:
+    """One contender's runs on one map (sorted by seed) as a row of the summary."""
+    to_crit = [r.steps_to_criterion for r in mine]
+    stats = summarise(to_crit)
+    trips = [_trip_ratio(r) for r in mine]
+    return {
+        "map": label,
+        "contender": c.name,
+        "kind": c.kind,
+        "budget": c.budget,
+        "seeds": len(mine),
+        "reached": sum(r.reached for r in mine),
+        "steps_to_criterion": to_crit,
+        "median_steps": stats["median"],
+        "q1_steps": stats["q1"],
+        "q3_steps": stats["q3"],
+        "median_sim_steps": _median_reached(mine, lambda r: r.sim_steps),
+        "median_seconds": finite_median([r.seconds for r in mine]),
+        "median_train_seconds": finite_median([r.train_seconds for r in mine]),
+        "final_success": finite_median([r.success_rate for r in mine]),
+        "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
+        "final_complete": all(r.complete for r in mine),
+        "median_episodes": summarise([r.episodes_to_criterion for r in mine])["median"],
+        "median_metres": _median_reached(mine, lambda r: r.metres),
+        "first_trips": trips,
+        "first_trip": median_none_as_inf(trips),
+        "median_decision_ms": finite_median([_ms(r.decision_seconds) for r in mine]),
+        "checkpoints": _curve_points(mine, settings.checkpoints),
+    }
+
+
+def _map_rows(
+    label: str, runs: Sequence[PeerRun], contenders: Sequence[Contender], settings: PeerSettings
+) -> list[dict]:
+    """The rows of one map: one per contender with runs there, in the contenders' order."""
+    rows = []
+    for c in contenders:
+        mine = sorted(
+            (r for r in runs if r.map == label and r.contender == c.name), key=attrgetter("seed")
+        )
+        if mine:
+            rows.append(_row(label, c, mine, settings))
+    return rows
+
+
+def _compare(rows: Sequence[dict], reference: str) -> tuple[str | None, dict, dict]:
+    """One map's *ours* (the contender of our learner with the smallest median steps, None when
+    none has one) and each SB3 peer's ratios to it and to ``reference``; the ratios are also set
+    in the peers' rows (``vs_ours``, ``vs_reference``)."""
+    ours = [r for r in rows if r["kind"] == "ours" and r["median_steps"] is not None]
+    top = min(ours, key=lambda r: r["median_steps"]) if ours else None
+    ref = next((r for r in rows if r["kind"] == "ours" and r["contender"] == reference), None)
+    ratios: dict[str, dict] = {}
+    ratios_ref: dict[str, dict] = {}
+    for r in rows:
+        if r["kind"] == "sb3":
+            ratios[r["contender"]] = r["vs_ours"] = _ratio(r, top)
+            if ref is not None:
+                ratios_ref[r["contender"]] = r["vs_reference"] = _ratio(r, ref)
+    return (top["contender"] if top else None), ratios, ratios_ref
+
+
 def summarise_peers(
     runs: Sequence[PeerRun],
     contenders: Sequence[Contender],
@@ -89,73 +165,12 @@ def summarise_peers(
     it is among the contenders.
     """
     settings = settings or PeerSettings()
-    labels = [m if isinstance(m, str) else m.label for m in maps]
-    rows, ratios, ratios_ref, best = [], {}, {}, {}
-    for label in labels:
-        for c in contenders:
-            mine = sorted(
-                (r for r in runs if r.map == label and r.contender == c.name), key=lambda r: r.seed
-            )
-            if not mine:
-                continue
-            to_crit = [r.steps_to_criterion for r in mine]
-            stats = summarise(to_crit)
-            rows.append(
-                {
-                    "map": label,
-                    "contender": c.name,
-                    "kind": c.kind,
-                    "budget": c.budget,
-                    "seeds": len(mine),
-                    "reached": sum(r.reached for r in mine),
-                    "steps_to_criterion": to_crit,
-                    "median_steps": stats["median"],
-                    "q1_steps": stats["q1"],
-                    "q3_steps": stats["q3"],
-                    "median_sim_steps": summarise(
-                        [r.sim_steps if r.reached else None for r in mine]
-                    )["median"],
-                    "median_seconds": finite_median([r.seconds for r in mine]),
-                    "median_train_seconds": finite_median([r.train_seconds for r in mine]),
-                    "final_success": finite_median([r.success_rate for r in mine]),
-                    "final_path_ratio": finite_median([r.path_ratio_median for r in mine]),
-                    "final_complete": all(r.complete for r in mine),
-                    "median_episodes": summarise([r.episodes_to_criterion for r in mine])["median"],
-                    "median_metres": summarise([r.metres if r.reached else None for r in mine])[
-                        "median"
-                    ],
-                    "first_trips": [_trip_ratio(r) for r in mine],
-                    "first_trip": median_none_as_inf([_trip_ratio(r) for r in mine]),
-                    "median_decision_ms": finite_median(
-                        [
-                            None if r.decision_seconds is None else 1e3 * r.decision_seconds
-                            for r in mine
-                        ]
-                    ),
-                    "checkpoints": _curve_points(mine, settings.checkpoints),
-                }
-            )
-        ours = [
-            r
-            for r in rows
-            if r["map"] == label and r["kind"] == "ours" and r["median_steps"] is not None
-        ]
-        top = min(ours, key=lambda r: r["median_steps"]) if ours else None
-        best[label] = top["contender"] if top else None
-        ref = next(
-            (
-                r
-                for r in rows
-                if r["map"] == label and r["kind"] == "ours" and r["contender"] == reference
-            ),
-            None,
-        )
-        ratios[label], ratios_ref[label] = {}, {}
-        for r in rows:
-            if r["map"] == label and r["kind"] == "sb3":
-                ratios[label][r["contender"]] = r["vs_ours"] = _ratio(r, top)
-                if ref is not None:
-                    ratios_ref[label][r["contender"]] = r["vs_reference"] = _ratio(r, ref)
+    rows: list[dict] = []
+    best, ratios, ratios_ref = {}, {}, {}
+    for label in (m if isinstance(m, str) else m.label for m in maps):
+        here = _map_rows(label, runs, contenders, settings)
+        best[label], ratios[label], ratios_ref[label] = _compare(here, reference)
+        rows += here
     return {
         "criterion": settings.criterion.to_dict(),
         "sb3_eval_every": settings.sb3_eval_every,
@@ -174,44 +189,32 @@ def summarise_peers(
     }
 
 
-def _steps(v: float | None, budget: int) -> str:
-    return f"not reached in {budget:,}" if v is None else f"{v:,.0f}"
-
-
-def _num(v: float | None, fmt: str) -> str:
-    return "" if v is None else format(v, fmt)
-
-
-def _secs(v: float | None) -> str:
-    return "" if v is None else format(v, ".1f" if v < 10 else ",.0f")
+def _to_criterion(v: float | None, budget: int | None = None) -> str:
+    """Steps or metres to the criterion, whole; None: not reached (in ``budget`` steps, if given)."""
+    if v is not None:
+        return whole(v)
+    return "not reached" if budget is None else f"not reached in {whole(budget)}"
 
 
 def _ratio_text(vs: dict | None) -> str:
+    """A peer's steps over ours (see :func:`_ratio`); missing for a contender that is not a peer."""
     if vs is None:
-        return ""
+        return MISSING
     if vs["ratio"] is not None:
         return format(vs["ratio"], ".1f" if vs["ratio"] < 100 else ",.0f")
     if vs["at_least"] is not None:
         return "> " + format(vs["at_least"], ".1f" if vs["at_least"] < 100 else ",.0f")
     if vs.get("before_learning"):
-        return f"n/a ({vs['ours']} met it before learning)"
-    return "n/a (ours did not reach)" if vs["ours"] is None else f"n/a ({vs['ours']} did not reach)"
+        return f"{MISSING} ({vs['ours']} met it before learning)"
+    who = "ours" if vs["ours"] is None else vs["ours"]
+    return f"{MISSING} ({who} did not reach)"
 
 
-def _ms(v: float | None) -> str:
-    return "" if v is None else format(v, ".3g" if v < 100 else ",.0f")
-
-
-def _cell_ratio(v: float | None, runs: int = 1) -> str:
-    return "" if not runs else ("inf" if v is None else f"{v:.2f}")
-
-
-def summary_markdown(summary: dict) -> str:
-    """The summary as two markdown tables per map: to the criterion, and the learning curve."""
+def _intro(summary: dict) -> list[str]:
+    """The title and the paragraph that states the criterion and how the tables count."""
     c = summary["criterion"]
-    episodes = summary.get("checkpoints", [])
     p90 = c.get("path_ratio_p90")
-    lines = [
+    return [
         "# Peers benchmark",
         "",
         f"Criterion {c.get('name', '')}: success rate >= {c['success_rate']}, median path ratio <= "
@@ -226,65 +229,88 @@ def summary_markdown(summary: dict) -> str:
         "metres driven in the first training episode (from the same blocked start per seed for "
         "every contender) over its geodesic, a failure as inf.",
     ]
+
+
+def _criterion_cells(r: dict) -> list[str]:
+    """A row's cells of the table to the criterion."""
+    if r["budget"] > 0:
+        reached = f"{r['reached']} / {r['seeds']}"
+        to_crit = episodes(r["median_episodes"])
+        steps = _to_criterion(r["median_steps"], r["budget"])
+        metres = _to_criterion(r["median_metres"])
+        wall = f"{seconds(r['median_train_seconds'])} / {seconds(r['median_seconds'])}"
+    else:  # does not learn
+        reached = "met" if r["reached"] else "not met"
+        to_crit = "0" if r["reached"] else "never (no learning)"
+        steps, metres = "0 (no learning)", "0"
+        wall = seconds(r["median_seconds"])
+    return [
+        r["contender"],
+        reached,
+        to_crit,
+        steps,
+        metres,
+        or_inf(r.get("first_trip")),
+        significant(r.get("median_decision_ms")),
+        wall,
+        fixed(r["final_success"]),
+        _ratio_text(r.get("vs_ours")),
+        _ratio_text(r.get("vs_reference")),
+    ]
+
+
+def _curve_table(rows: Sequence[dict], episodes_at: Sequence[int]) -> list[str]:
+    """The learning curve: success and median path ratio after each checkpoint's episodes."""
+    head = ["contender"] + [f"success after {e}" for e in episodes_at]
+    head += [f"path ratio after {e}" for e in episodes_at]
+    cells = []
+    for r in rows:
+        pts = [r["checkpoints"].get(str(e), {"runs": 0}) for e in episodes_at]
+        succ = [fixed(p.get("success")) for p in pts]
+        ratio = [or_inf(p.get("path_ratio")) if p["runs"] else MISSING for p in pts]
+        cells.append([r["contender"], *succ, *ratio])
+    return [
+        "",
+        f"Greedy policy after 1 to {episodes_at[-1]} training episodes (full evaluations; a "
+        "contender that does not learn is the same after any number):",
+        "",
+        *table(head, cells),
+    ]
+
+
+def _map_section(summary: dict, label: str, rows: Sequence[dict]) -> list[str]:
+    """One map's tables and its *ours*."""
+    head = [
+        "contender",
+        "reached / seeds",
+        "episodes to criterion",
+        "steps to criterion",
+        "metres to criterion",
+        "first trip",
+        "ms per decision",
+        "median wall s (learning / all)",
+        "last success",
+        "steps vs ours",
+        f"steps vs {summary['reference']}",
+    ]
+    lines = ["", f"## {label}", "", *table(head, [_criterion_cells(r) for r in rows])]
+    if summary.get("checkpoints"):
+        lines += _curve_table(rows, summary["checkpoints"])
+    best = summary["best_ours"].get(label)
+    lines += [
+        "",
+        f"*ours* = {best}, the fastest of our learner's contenders that reached"
+        if best
+        else "*ours*: none of our learner's contenders reached the criterion",
+    ]
+    return lines
+
+
+def summary_markdown(summary: dict) -> str:
+    """The summary as two markdown tables per map: to the criterion, and the learning curve."""
+    lines = _intro(summary)
     for m in summary["maps"]:
-        label = m["label"]
-        rows = [r for r in summary["rows"] if r["map"] == label]
-        if not rows:
-            continue
-        lines += [
-            "",
-            f"## {label}",
-            "",
-            "| contender | reached / seeds | episodes to criterion | steps to criterion "
-            "| metres to criterion | first trip | ms per decision | median wall s (learning / all) | last success "
-            f"| steps vs ours | steps vs {summary['reference']} |",
-            "|---|---|---|---|---|---|---|---|---|---|---|",
-        ]
-        for r in rows:
-            learns = r["budget"] > 0
-            if not learns:
-                reached = "met" if r["reached"] else "not met"
-                to_crit = "0" if r["reached"] else "never (no learning)"
-                steps, metres = "0 (no learning)", "0"
-                wall = _secs(r["median_seconds"])
-            else:
-                reached = f"{r['reached']} / {r['seeds']}"
-                steps = _steps(r["median_steps"], r["budget"])
-                to_crit = (
-                    "not reached" if r["median_episodes"] is None else f"{r['median_episodes']:g}"
-                )
-                metres = (
-                    "not reached" if r["median_metres"] is None else f"{r['median_metres']:,.0f}"
-                )
-                wall = f"{_secs(r['median_train_seconds'])} / {_secs(r['median_seconds'])}"
-            vs, vs_ref = _ratio_text(r.get("vs_ours")), _ratio_text(r.get("vs_reference"))
-            ms = r.get("median_decision_ms")
-            lines.append(
-                f"| {r['contender']} | {reached} | {to_crit} | {steps} | {metres} "
-                f"| {_cell_ratio(r.get('first_trip'))} | {_ms(ms)} | {wall} "
-                f"| {_num(r['final_success'], '.2f')} | {vs} | {vs_ref} |"
-            )
-        if episodes:
-            head = " | ".join(f"success after {e}" for e in episodes)
-            head2 = " | ".join(f"path ratio after {e}" for e in episodes)
-            lines += [
-                "",
-                f"Greedy policy after 1 to {episodes[-1]} training episodes (full evaluations; a "
-                "contender that does not learn is the same after any number):",
-                "",
-                f"| contender | {head} | {head2} |",
-                "|---|" + "---|" * (2 * len(episodes)),
-            ]
-            for r in rows:
-                pts = [r["checkpoints"].get(str(e), {"runs": 0}) for e in episodes]
-                succ = " | ".join(_num(p.get("success"), ".2f") for p in pts)
-                ratio = " | ".join(_cell_ratio(p.get("path_ratio"), p["runs"]) for p in pts)
-                lines.append(f"| {r['contender']} | {succ} | {ratio} |")
-        best = summary["best_ours"].get(label)
-        lines += [
-            "",
-            f"*ours* = {best}, the fastest of our learner's contenders that reached"
-            if best
-            else "*ours*: none of our learner's contenders reached the criterion",
-        ]
+        rows = [r for r in summary["rows"] if r["map"] == m["label"]]
+        if rows:
+            lines += _map_section(summary, m["label"], rows)
     return "\n".join(lines) + "\n"
