@@ -90,16 +90,13 @@ class SB3Peer:
         import gymnasium as gym
         import stable_baselines3
         import torch
-        from stable_baselines3.common.callbacks import BaseCallback
 
         torch.set_num_threads(settings.torch_threads)
         t0 = time.perf_counter()
-        every = settings.sb3_eval_every
         evaluator = EnvEvaluator(
             world, self.env_id, settings.criterion, self.env_kwargs, settings.eval_chunk
         )
         first = evaluator.starts[seed % len(evaluator.starts)]
-        geo = evaluator.geodesic
         env = gym.make(self.env_id, map=world, **self.env_kwargs)
         env.reset(seed=seed)
         env = _first_start(env, first)
@@ -115,60 +112,113 @@ class SB3Peer:
             unit="step",
             leave=False,
         )
-
-        def policy(obs: np.ndarray):
-            return model.predict(obs, deterministic=True)[0]
-
-        budget = self.budget
-        crit = settings.criterion
-        last_checkpoint = max(settings.checkpoints, default=0)
-        state = {"ended": True, "finished": 0, "metres": 0.0, "partial": 0.0}
-
-        def evaluate(early_stop: bool) -> Evaluation:
-            te = time.perf_counter()
-            ev = evaluator.evaluation(policy, early_stop=early_stop)
-            run.eval_seconds += time.perf_counter() - te
-            return ev
-
-        class Stopper(BaseCallback):
-            def _on_step(self) -> bool:
-                steps = self.num_timesteps
-                done = bool(np.asarray(self.locals.get("dones", [False])).any())
-                info = self.locals.get("infos", [{}])[0]
-                run.episodes += int(state["ended"])  # this step began an episode
-                state["ended"] = done
-                state["partial"] = 0.0 if done else float(info.get("path_length", 0.0))
-                if not run.reached:
-                    run.sim_steps += int(info.get("sim_steps", 0))
-                    run.metres = state["metres"] + float(info.get("path_length", 0.0))
-                if done:
-                    state["finished"] += 1
-                    state["metres"] = run.metres
-                    reached = not info.get("TimeLimit.truncated", False)
-                    run.trip(reached, float(info.get("path_length", 0.0)), first, geo)
-                    if state["finished"] in settings.checkpoints:
-                        ev = evaluate(early_stop=False)
-                        run.checkpoints.append(checkpoint(state["finished"], steps, ev, crit))
-                if steps % 1000 == 0:
-                    bar.update(steps - bar.n)
-                if not run.reached and (steps % every == 0 or steps >= budget):
-                    c = crit.judge(evaluate(early_stop=True))
-                    run.curve.append(curve_entry(steps, c))
-                    bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
-                    if c.met:
-                        run.met(steps)
-                over = run.reached and state["finished"] >= last_checkpoint
-                return not over and steps < budget
-
+        watch = _SB3Watch(run, settings, evaluator, model, first, bar)
         try:
-            model.learn(total_timesteps=self.budget, callback=Stopper())
+            model.learn(total_timesteps=self.budget, callback=watch.callback())
         finally:
             bar.close()
             evaluator.close()
             env.close()
         run.steps = int(model.num_timesteps)
-        run.trip(False, state["partial"], first, geo)  # the first episode did not end in the run
+        # the first episode did not end in the run
+        run.trip(False, watch.partial, first, evaluator.geodesic)
         return run.finish(t0)
+
+
+class _SB3Watch:
+    """What :meth:`SB3Peer.run` follows at every environment step of SB3's training: episodes,
+    metres and the first trip, the checkpoints' full evaluations, the checks against the
+    criterion, and when to stop."""
+
+    def __init__(
+        self,
+        run: PeerRun,
+        settings: PeerSettings,
+        evaluator: EnvEvaluator,
+        model: Any,
+        first: tuple[float, float],
+        bar: Any,
+    ):
+        self.run = run
+        self.settings = settings
+        self.evaluator = evaluator
+        self.model = model
+        self.first = first
+        """Where the first training episode begins."""
+        self.bar = bar
+        self.last_checkpoint = max(settings.checkpoints, default=0)
+        self.ended = True
+        """The last step ended an episode (so the next one begins one)."""
+        self.finished = 0
+        """Episodes ended."""
+        self.metres = 0.0
+        """Metres driven in the episodes ended before the criterion was met."""
+        self.partial = 0.0
+        """Metres driven in the episode under way."""
+
+    def callback(self) -> Any:
+        """An SB3 callback that calls :meth:`step` after every environment step."""
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        watch = self
+
+        class Stopper(BaseCallback):
+            def _on_step(self) -> bool:
+                return watch.step(self.num_timesteps, self.locals)
+
+        return Stopper()
+
+    def policy(self, obs: np.ndarray):
+        return self.model.predict(obs, deterministic=True)[0]
+
+    def evaluate(self, early_stop: bool) -> Evaluation:
+        te = time.perf_counter()
+        ev = self.evaluator.evaluation(self.policy, early_stop=early_stop)
+        self.run.eval_seconds += time.perf_counter() - te
+        return ev
+
+    def step(self, steps: int, local: dict[str, Any]) -> bool:
+        """Book environment step number ``steps`` (SB3's ``locals``), evaluate when due; False
+        when training is over (the criterion met and the last checkpoint passed, or the budget
+        spent)."""
+        run = self.run
+        done = bool(np.asarray(local.get("dones", [False])).any())
+        info = local.get("infos", [{}])[0]
+        self._book(done, info)
+        if done:
+            self._episode_end(steps, info)
+        if steps % 1000 == 0:
+            self.bar.update(steps - self.bar.n)
+        if not run.reached and (steps % self.settings.sb3_eval_every == 0 or steps >= run.budget):
+            self._judge(steps)
+        over = run.reached and self.finished >= self.last_checkpoint
+        return not over and steps < run.budget
+
+    def _book(self, done: bool, info: dict[str, Any]) -> None:
+        run = self.run
+        run.episodes += int(self.ended)  # this step began an episode
+        self.ended = done
+        self.partial = 0.0 if done else float(info.get("path_length", 0.0))
+        if not run.reached:
+            run.sim_steps += int(info.get("sim_steps", 0))
+            run.metres = self.metres + float(info.get("path_length", 0.0))
+
+    def _episode_end(self, steps: int, info: dict[str, Any]) -> None:
+        run = self.run
+        self.finished += 1
+        self.metres = run.metres
+        reached = not info.get("TimeLimit.truncated", False)
+        run.trip(reached, float(info.get("path_length", 0.0)), self.first, self.evaluator.geodesic)
+        if self.finished in self.settings.checkpoints:
+            ev = self.evaluate(early_stop=False)
+            run.checkpoints.append(checkpoint(self.finished, steps, ev, self.settings.criterion))
+
+    def _judge(self, steps: int) -> None:
+        c = self.settings.criterion.judge(self.evaluate(early_stop=True))
+        self.run.curve.append(curve_entry(steps, c))
+        self.bar.set_postfix(success=f"{c.success_rate:.2f}", refresh=False)
+        if c.met:
+            self.run.met(steps)
 
 
 @dataclass(frozen=True)

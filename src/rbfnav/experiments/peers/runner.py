@@ -9,7 +9,7 @@ import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from ...config import Config
 from ...errors import ConfigError
@@ -78,9 +78,13 @@ def _with_defaults(key: dict) -> dict:
 
 
 def _cached(path: Path, key: dict) -> PeerRun | None:
+    """The run stored at ``path`` if its key is ``key``; None when there is none, or it is torn,
+    not a run, or of other settings (the run is then done again)."""
     try:
         data = json.loads(path.read_text())
-        if _with_defaults(data.get("key") or {}) != json.loads(json.dumps(key)):
+        if not isinstance(data, dict) or not isinstance(data.get("key"), dict):
+            return None
+        if _with_defaults(data["key"]) != json.loads(json.dumps(key)):
             return None
         return PeerRun.from_dict(data)
     except (OSError, ValueError, TypeError):
@@ -108,6 +112,71 @@ def check_selection(contenders: Sequence[Contender], only: Sequence[str] | None)
     return [n for n in names if n in only]
 
 
+class _Job(NamedTuple):
+    """One run of the benchmark: a contender on a map with a seed, and its result file."""
+
+    contender: Contender
+    entry: MapEntry
+    seed: int
+    path: Path
+    key: dict
+    cached: PeerRun | None
+    """The result in ``path`` if it matches ``key`` (and is not to be redone)."""
+
+
+def _checked(
+    contenders: Sequence[Contender], maps: Sequence[str], seeds: int, only: Sequence[str] | None
+) -> tuple[set[str], list[MapEntry]]:
+    """The names of the contenders to run and the maps; a :class:`ConfigError` for bad input."""
+    if seeds < 1:
+        raise ConfigError(f"must be >= 1, got {seeds}", source="--seeds")
+    selected = set(check_selection(contenders, only))
+    entries = resolve_maps(maps)
+    if any(c.kind == "sb3" and c.name in selected for c in contenders) and (
+        importlib.util.find_spec("stable_baselines3") is None
+    ):
+        raise ConfigError("the SB3 peers need Stable-Baselines3: pip install 'rbfnav[peers]'")
+    return selected, entries
+
+
+def _jobs(
+    contenders: Sequence[Contender],
+    entries: Sequence[MapEntry],
+    seeds: int,
+    out: Path,
+    settings: PeerSettings,
+    redo: set[str],
+) -> list[_Job]:
+    """Every (contender, map, seed), contender by contender; the cache is not read for ``redo``."""
+    jobs = []
+    for c in contenders:
+        for entry in entries:
+            for seed in range(seeds):
+                key = _key(c, entry, seed, settings)
+                path = run_path(out, entry.label, c.name, seed)
+                cached = None if c.name in redo else _cached(path, key)
+                jobs.append(_Job(c, entry, seed, path, key, cached))
+    return jobs
+
+
+def _run(job: _Job, settings: PeerSettings) -> PeerRun:
+    """Run one job and write its result file (whole or not at all: the file is the journal)."""
+    run = job.contender.run(job.entry.world, job.seed, settings)
+    run.map, run.key = job.entry.label, job.key
+    _write_json(job.path, run.to_dict())
+    return run
+
+
+def _outcome(job: _Job, run: PeerRun) -> str:
+    """One line on a finished run."""
+    steps = "not reached" if run.steps_to_criterion is None else f"{run.steps_to_criterion:,}"
+    rate = "" if run.success_rate is None else f", success {run.success_rate:.2f}"
+    return (
+        f"{job.contender.name} on {job.entry.label}, seed {job.seed}: steps to criterion {steps}"
+        f"{rate}, {run.seconds:.0f} s"
+    )
+
+
 def run_peers(
     maps: Sequence[str],
     seeds: int,
@@ -130,29 +199,14 @@ def run_peers(
     """
     settings = settings or PeerSettings()
     contenders = list(contenders if contenders is not None else default_contenders())
-    if seeds < 1:
-        raise ConfigError(f"must be >= 1, got {seeds}", source="--seeds")
-    selected = set(check_selection(contenders, only))
-    entries = resolve_maps(maps)
-    if any(c.kind == "sb3" and c.name in selected for c in contenders) and (
-        importlib.util.find_spec("stable_baselines3") is None
-    ):
-        raise ConfigError("the SB3 peers need Stable-Baselines3: pip install 'rbfnav[peers]'")
+    selected, entries = _checked(contenders, maps, seeds, only)
     out = Path(out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
-
-    jobs = []  # (contender, map entry, seed, path, key, cached result)
-    for c in contenders:
-        for entry in entries:
-            for seed in range(seeds):
-                key = _key(c, entry, seed, settings)
-                path = run_path(out, entry.label, c.name, seed)
-                cached = None if force and c.name in selected else _cached(path, key)
-                jobs.append((c, entry, seed, path, key, cached))
-    runs: dict[tuple[str, str, int], PeerRun] = {
-        (c.name, e.label, s): r for c, e, s, _, _, r in jobs if r is not None
+    jobs = _jobs(contenders, entries, seeds, out, settings, selected if force else set())
+    runs = {
+        (j.contender.name, j.entry.label, j.seed): j.cached for j in jobs if j.cached is not None
     }
-    todo = [j for j in jobs if j[5] is None and j[0].name in selected]
+    todo = [j for j in jobs if j.cached is None and j.contender.name in selected]
 
     def update() -> dict:
         summary = summarise_peers(list(runs.values()), contenders, entries, seeds, settings)
@@ -166,22 +220,14 @@ def run_peers(
     summary = update()
     bar = settings.bar(total=len(todo), desc="peers", unit="run")
     try:
-        for c, entry, seed, path, key, _ in todo:
-            bar.set_description(f"peers: {c.name} on {entry.label}, seed {seed}")
-            run = c.run(entry.world, seed, settings)
-            run.map, run.key = entry.label, key
-            _write_json(path, run.to_dict())
-            runs[(c.name, entry.label, seed)] = run
+        for job in todo:
+            bar.set_description(
+                f"peers: {job.contender.name} on {job.entry.label}, seed {job.seed}"
+            )
+            run = runs[(job.contender.name, job.entry.label, job.seed)] = _run(job, settings)
             summary = update()
             bar.update()
-            steps = (
-                "not reached" if run.steps_to_criterion is None else f"{run.steps_to_criterion:,}"
-            )
-            rate = "" if run.success_rate is None else f", success {run.success_rate:.2f}"
-            bar.write(
-                f"{c.name} on {entry.label}, seed {seed}: steps to criterion {steps}"
-                f"{rate}, {run.seconds:.0f} s"
-            )
+            bar.write(_outcome(job, run))
     finally:
         bar.close()
     return summary
