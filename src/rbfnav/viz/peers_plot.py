@@ -64,6 +64,59 @@ def _legend_right(fig, axes, width: float = 2.2) -> None:
     fig.legend(list(seen.values()), list(seen.keys()), fontsize=8, loc="center right")
 
 
+def _level_lines(top, bottom, run: dict, spec: dict, colour) -> None:
+    """A contender that does not learn: its success rate and median path ratio as dashed levels."""
+    kw = {"color": colour, "ls": (0, (5, 3)), "lw": 1.0}
+    top.axhline(run["success_rate"], label=_baseline_label(spec), **kw)
+    if run["path_ratio_median"] is not None:
+        bottom.axhline(min(run["path_ratio_median"], _RATIO_TOP), **kw)
+
+
+def _learning_bands(top, bottom, grid: np.ndarray, mine: Sequence[dict], name: str, **kw) -> None:
+    """A learner's success rate (top) and median path ratio (bottom) on ``grid``: the median over
+    its runs, and a band from the lowest to the highest; ``kw``: colour, line style and width."""
+    for ax, column in ((top, 1), (bottom, 2)):
+        values = np.vstack([_curve_on(grid, r, column) for r in mine])
+        if column == 2:
+            values = np.minimum(values, _RATIO_TOP)
+        med, low, high = _band(values)
+        ax.plot(grid, med, **kw, label=name if column == 1 else None)
+        ax.fill_between(grid, low, high, color=kw["color"], alpha=0.15, lw=0)
+
+
+def _step_grid(here: Sequence[dict]) -> np.ndarray:
+    """Log-spaced environment steps over the checks of the learners' runs."""
+    learned = [p[0] for r in here if r["budget"] > 0 for p in r["curve"] if p[0] > 0]
+    lo, hi = (min(learned), max(learned)) if learned else (1.0, 10.0)
+    return np.geomspace(lo, max(hi, lo * 1.01), 400)
+
+
+def _finish_panels(top, bottom, label: str, xlabel: str) -> None:
+    """A map's column: its title, the axes' limits, the log step axis and the grid."""
+    top.set_title(label)
+    top.set_ylim(-0.02, 1.02)
+    bottom.set_ylim(0.95, _RATIO_TOP + 0.05)
+    bottom.set_xscale("log")
+    bottom.set_xlabel(xlabel)
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3, which="both")
+
+
+def _success_column(top, bottom, here: Sequence[dict], specs: dict, colours: dict, styles: dict):
+    """One map's runs ``here``: every contender's curve or level, in the contenders' order."""
+    grid = _step_grid(here)
+    for name, spec in specs.items():
+        mine = [r for r in here if r["contender"] == name]
+        if not mine:
+            continue
+        if not spec.get("budget"):  # does not learn
+            _level_lines(top, bottom, mine[0], spec, colours[name])
+            continue
+        lw = 2.2 if spec["kind"] == "ours" else 1.6
+        style = {"color": colours[name], "ls": styles.get(name, "-"), "lw": lw}
+        _learning_bands(top, bottom, grid, mine, name, **style)
+
+
 def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     """Write ``path`` from a :func:`peers.summarise_peers` summary and the runs (``PeerRun.to_dict()``,
     with their curves): one column per map; top, each
@@ -92,50 +145,36 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
     for col, label in enumerate(maps):
         top, bottom = axes[0][col], axes[1][col]
         here = [r for r in runs if r["map"] == label]
-        learned = [p[0] for r in here if r["budget"] > 0 for p in r["curve"] if p[0] > 0]
-        lo, hi = (min(learned), max(learned)) if learned else (1.0, 10.0)
-        grid = np.geomspace(lo, max(hi, lo * 1.01), 400)
-        for name, spec in specs.items():
-            mine = [r for r in here if r["contender"] == name]
-            if not mine:
-                continue
-            colour = colours[name]
-            if not spec.get("budget"):  # does not learn
-                kw = {"color": colour, "ls": (0, (5, 3)), "lw": 1.0}
-                top.axhline(mine[0]["success_rate"], label=_baseline_label(spec), **kw)
-                if mine[0]["path_ratio_median"] is not None:
-                    bottom.axhline(min(mine[0]["path_ratio_median"], _RATIO_TOP), **kw)
-                continue
-            ls = styles.get(name, "-")
-            lw = 2.2 if spec["kind"] == "ours" else 1.6
-            for ax, column in ((top, 1), (bottom, 2)):
-                values = np.vstack([_curve_on(grid, r, column) for r in mine])
-                if column == 2:
-                    values = np.minimum(values, _RATIO_TOP)
-                med, low, high = _band(values)
-                ax.plot(
-                    grid,
-                    med,
-                    color=colour,
-                    ls=ls,
-                    lw=lw,
-                    label=name if column == 1 else None,
-                )
-                ax.fill_between(grid, low, high, color=colour, alpha=0.15, lw=0)
+        _success_column(top, bottom, here, specs, colours, styles)
         top.axhline(crit["success_rate"], color="0.3", ls=":", lw=1)
         bottom.axhline(crit["path_ratio_median"], color="0.3", ls=":", lw=1)
-        top.set_title(label)
-        top.set_ylim(-0.02, 1.02)
-        bottom.set_ylim(0.95, _RATIO_TOP + 0.05)
-        bottom.set_xscale("log")
-        bottom.set_xlabel("environment steps (learning steps for our learner)")
-        for ax in (top, bottom):
-            ax.grid(alpha=0.3, which="both")
+        _finish_panels(top, bottom, label, "environment steps (learning steps for our learner)")
     axes[0][0].set_ylabel("success rate of the greedy evaluation")
     axes[1][0].set_ylabel("median path ratio (failures as inf)")
     _legend_right(fig, axes[0])
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _checkpoint_lines(top, bottom, row: dict, episodes: Sequence[int], spec: dict, colour) -> None:
+    """One row of the summary: its success rate (top) and median path ratio (bottom) after each
+    checkpoint a run got to; a dashed line without markers for a contender that does not learn."""
+    points = [row["checkpoints"].get(str(e), {"runs": 0}) for e in episodes]
+    there = [(e, p) for e, p in zip(episodes, points, strict=True) if p["runs"]]
+    if not there:
+        return
+    learns = bool(spec.get("budget"))
+    kw = {"color": colour, "lw": 2.4 if spec.get("kind") == "ours" else 1.5}
+    kw["ls"] = "-" if learns else (0, (5, 3))
+    xs = [e for e, _ in there]
+    succ = [p["success"] for _, p in there]
+    ratio = [
+        _RATIO_TOP if p["path_ratio"] is None else min(p["path_ratio"], _RATIO_TOP)
+        for _, p in there
+    ]
+    marker = "o" if learns else None
+    top.plot(xs, succ, marker=marker, ms=3, label=row["contender"], **kw)
+    bottom.plot(xs, ratio, marker=marker, ms=3, **kw)
 
 
 def plot_checkpoints(summary: dict, path: str | Path) -> None:
@@ -161,31 +200,10 @@ def plot_checkpoints(summary: dict, path: str | Path) -> None:
     for col, label in enumerate(maps):
         top, bottom = axes[0][col], axes[1][col]
         for row in (r for r in summary["rows"] if r["map"] == label):
-            points = [row["checkpoints"].get(str(e), {"runs": 0}) for e in episodes]
-            if not any(p["runs"] for p in points):
-                continue
-            learns = bool(specs.get(row["contender"], {}).get("budget"))
-            ours = specs.get(row["contender"], {}).get("kind") == "ours"
-            kw = {"color": colours[row["contender"]], "lw": 2.4 if ours else 1.5}
-            kw["ls"] = "-" if learns else (0, (5, 3))
-            xs = [e for e, p in zip(episodes, points, strict=True) if p["runs"]]
-            succ = [p["success"] for p in points if p["runs"]]
-            ratio = [
-                _RATIO_TOP if p["path_ratio"] is None else min(p["path_ratio"], _RATIO_TOP)
-                for p in points
-                if p["runs"]
-            ]
-            marker = "o" if learns else None
-            top.plot(xs, succ, marker=marker, ms=3, label=row["contender"], **kw)
-            bottom.plot(xs, ratio, marker=marker, ms=3, **kw)
-        top.set_title(label)
-        top.set_ylim(-0.02, 1.02)
-        bottom.set_ylim(0.95, _RATIO_TOP + 0.05)
-        bottom.set_xscale("log")
+            spec = specs.get(row["contender"], {})
+            _checkpoint_lines(top, bottom, row, episodes, spec, colours[row["contender"]])
+        _finish_panels(top, bottom, label, "training episodes")
         bottom.set_xticks(episodes, [str(e) for e in episodes])
-        bottom.set_xlabel("training episodes")
-        for ax in (top, bottom):
-            ax.grid(alpha=0.3, which="both")
     axes[0][0].set_ylabel("greedy success rate (full evaluation)")
     axes[1][0].set_ylabel(f"median path ratio (failures as inf, drawn at {_RATIO_TOP:g})")
     _legend_right(fig, axes[0])
