@@ -326,7 +326,58 @@ def build_parser() -> argparse.ArgumentParser:
     )
     d.add_argument("--target", type=_pair, metavar="X,Y", help="target point (overrides the map's)")
     _add_force_flag(d, "FIG.png")
+    _add_peers_parser(sub)
     return p
+
+
+def _add_peers_parser(sub) -> None:
+    """``rbfnav peers``: the peers benchmark (docs/peers.md)."""
+    pe = sub.add_parser(
+        "peers",
+        help="the peers benchmark: planners, SB3's PPO, SAC and DQN and our learner, one criterion",
+        description="The peers benchmark (docs/peers.md): every contender (map-free and "
+        "map-knowing planners, Stable-Baselines3's PPO, SAC and DQN, our learner and its presets) "
+        "learns on each map with each seed until it meets the criterion or spends its budget. "
+        "One result file per run in OUT/runs/, reused when its settings match, so that the same "
+        "command resumes an interrupted benchmark; then OUT/summary.json, summary.md, success.png "
+        "and checkpoints.png. The SB3 contenders need pip install 'rbfnav[peers]'.",
+    )
+    pe.add_argument(
+        "--maps",
+        nargs="+",
+        metavar="MAP",
+        default=["paper-fig3", "paper-fig5"],
+        help="built-in map names or map files (default: paper-fig3 paper-fig5)",
+    )
+    pe.add_argument(
+        "--seeds", type=int, default=3, metavar="N", help="training seeds 0..N-1 (default: 3)"
+    )
+    pe.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    pe.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="run only these contenders (the others are taken from DIR if there)",
+    )
+    pe.add_argument(
+        "--ours",
+        nargs="+",
+        action="extend",
+        default=[],
+        metavar="NAME=CONFIG.yaml",
+        help="more contenders of our learner: a YAML file of rbfnav.Config fields",
+    )
+    pe.add_argument(
+        "--report",
+        action="store_true",
+        help="run nothing: rewrite the summary and pictures from the results in DIR",
+    )
+    pe.add_argument(
+        "--force",
+        action="store_true",
+        help="rerun the selected contenders even if DIR holds their results",
+    )
+    pe.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
 def _add_resume_flag(p: argparse.ArgumentParser) -> None:
@@ -791,6 +842,48 @@ def cmd_bench(args) -> int:
     return 0
 
 
+def cmd_peers(args) -> int:
+    """Run what DIR lacks of the benchmark, then write its summary and pictures."""
+    import time
+
+    from .experiments import peers
+    from .viz.peers_plot import plot_checkpoints, plot_success
+
+    out = args.out
+    if out.exists() and not out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(out))
+
+    def pictures(summary: dict, runs: list[dict]) -> None:
+        plot_success(summary, runs, out / "success.png")
+        plot_checkpoints(summary, out / "checkpoints.png")
+
+    t0 = time.perf_counter()
+    contenders = peers.default_contenders() + [peers.parse_ours(s) for s in args.ours]
+    try:
+        summary = peers.run_peers(
+            args.maps,
+            args.seeds,
+            out,
+            contenders,
+            only=[] if args.report else args.only,
+            settings=peers.PeerSettings(progress_bar=not args.no_progress),
+            force=args.force,
+            on_update=pictures,
+        )
+    except KeyboardInterrupt:
+        print(
+            f"rbfnav: interrupted; the finished runs are in {out / 'runs'}: the same command "
+            "goes on from them",
+            file=sys.stderr,
+        )
+        return 130
+    print(
+        f"{len(summary['runs'])} runs in {out}; this invocation took "
+        f"{time.perf_counter() - t0:.0f} s; table in {out / 'summary.md'}"
+    )
+    return 0
+
+
 COMMANDS = {
     "maps": cmd_maps,
     "train": cmd_train,
@@ -802,6 +895,7 @@ COMMANDS = {
     "ablate": cmd_ablate,
     "animate": cmd_animate,
     "draw": cmd_draw,
+    "peers": cmd_peers,
 }
 
 

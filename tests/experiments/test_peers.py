@@ -12,6 +12,7 @@ import pytest
 
 import rbfnav
 from rbfnav import Config, TDLearner, load_map
+from rbfnav.cli import main
 from rbfnav.experiments import peers
 from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
 from rbfnav.viz.peers_plot import plot_checkpoints, plot_success
@@ -366,14 +367,45 @@ def bad_inputs(tmp_path):
 
 
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
-    main = script().main
     out = tmp_path / "out"
     for argv, words in bad_inputs(tmp_path):
-        assert main([*argv, "--out", str(out)]) == 2, argv
+        assert main(["peers", *argv, "--out", str(out)]) == 2, argv
         err = capsys.readouterr().err
-        assert err.startswith("peers: error:") and words in err, (argv, err)
+        assert err.startswith("rbfnav: error:") and words in err, (argv, err)
         assert err.count("\n") == 1 and "Traceback" not in err
         assert not out.exists()
+    with pytest.raises(SystemExit) as exit_:  # argparse's own errors
+        main(["peers", "--seeds", "many", "--out", str(out)])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("rbfnav peers: error:") and err.count("\n") == 1
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    assert main(["peers", "--out", str(afile)]) == 2
+    assert "is not a folder" in capsys.readouterr().err
+
+
+def test_peers_is_a_command_and_the_benchmark_script_forwards_to_it(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["peers", "--help"])
+    assert exit_.value.code == 0
+    help_text = capsys.readouterr().out
+    assert help_text.startswith("usage: rbfnav peers") and "docs/peers.md" in help_text
+    for flag in ("--maps", "--seeds", "--out", "--only", "--ours", "--report", "--force"):
+        assert flag in help_text
+    assert script().main(["--only", "nobody", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.startswith("rbfnav: error: --only: unknown contender")
+
+
+def test_ctrl_c_exits_130_and_says_how_to_go_on(tmp_path, monkeypatch, capsys):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(peers, "run_peers", interrupted)
+    out = tmp_path / "o"
+    assert main(["peers", "--maps", "paper-fig3", "--out", str(out), "--no-progress"]) == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "the same command goes on" in err and str(out) in err
 
 
 @pytest.mark.slow
