@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import matplotlib
@@ -475,3 +480,70 @@ def test_report_runs_nothing_and_rewrites_the_summary(tmp_path):
     assert {"replanner", "tangentbug", "sac-ring", "sac-ring-zoo"} <= {
         c["name"] for c in summary["contenders"]
     }
+
+
+def test_a_torn_or_foreign_run_file_is_not_taken_as_a_result(tmp_path):
+    key = {"format": peers.FORMAT, "seed": 0}
+    run = hand_made("basic", "ours", 0, 1000, 300_000)
+    run.key = key
+    path = tmp_path / "run.json"
+    text = json.dumps(run.to_dict(), indent=1)
+    path.write_text(text)
+    assert peers.runner._cached(path, key) == run
+    partial = {k: v for k, v in run.to_dict().items() if k != "success_rate"}
+    for bad in (text[: len(text) // 2], "", "[]", "null", '{"key": 1}', json.dumps(partial)):
+        path.write_text(bad)
+        assert peers.runner._cached(path, key) is None, bad
+
+
+#: A benchmark of cheap contenders: 6 runs of about a second each (and the pictures after each).
+CHEAP = ["--maps", "paper-fig3", "--seeds", "2", "--no-progress"]
+CHEAP += ["--only", "geodesic", "untrained", "fast"]
+
+
+def _timeless(value):
+    """``value`` without its wall times (seconds, milliseconds per decision)."""
+    if isinstance(value, dict):
+        return {k: _timeless(v) for k, v in value.items() if "seconds" not in k and "_ms" not in k}
+    if isinstance(value, list):
+        return [_timeless(v) for v in value]
+    return value
+
+
+@pytest.mark.slow
+def test_a_benchmark_killed_with_sigkill_resumes_to_the_uninterrupted_summary(tmp_path):
+    """The run files are the benchmark's journal: each is written whole or not at all, a torn one
+    is run again, and the same command after a kill -9 writes the uninterrupted summary."""
+    whole = tmp_path / "whole"
+    assert main(["peers", *CHEAP, "--out", str(whole)]) == 0
+    out = tmp_path / "cut"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rbfnav.cli", "peers", *CHEAP, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    runs = out / "runs"
+    t0 = time.monotonic()
+    while len(list(runs.glob("*.json"))) < 2:  # two finished runs
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < 120
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate(timeout=60)
+    files = sorted(runs.glob("*.json"))
+    assert proc.returncode == -signal.SIGKILL and 2 <= len(files) < 6
+    assert all(json.loads(f.read_text())["key"] for f in files)  # none torn
+    # what a kill in the middle of a plain write would leave: a torn file, and a stray temporary
+    torn = runs / "paper-fig3__geodesic__seed1.json"
+    torn.write_text(torn.read_text()[:200])
+    (runs / ".paper-fig3__fast__seed0.json.x.tmp").write_text('{"contender": "fast", ')
+    assert main(["peers", *CHEAP, "--out", str(out)]) == 0
+    assert json.loads(torn.read_text())["contender"] == "geodesic"  # run again
+    assert sorted(p.name for p in runs.glob("*.json")) == sorted(
+        p.name for p in (whole / "runs").glob("*.json")
+    )
+    summary, expected = (json.loads((d / "summary.json").read_text()) for d in (out, whole))
+    assert len(summary["runs"]) == 6
+    assert _timeless(summary) == _timeless(expected)

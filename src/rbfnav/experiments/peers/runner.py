@@ -203,28 +203,30 @@ def run_peers(
     out = Path(out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
     jobs = _jobs(contenders, entries, seeds, out, settings, selected if force else set())
-    runs = {
-        (j.contender.name, j.entry.label, j.seed): j.cached for j in jobs if j.cached is not None
-    }
-    todo = [j for j in jobs if j.cached is None and j.contender.name in selected]
+    # by job number: the runs are listed in the jobs' order however many were cached, so that a
+    # resumed benchmark writes the summary of an uninterrupted one
+    runs = {k: j.cached for k, j in enumerate(jobs) if j.cached is not None}
+    todo = [k for k, j in enumerate(jobs) if j.cached is None and j.contender.name in selected]
 
     def update() -> dict:
-        summary = summarise_peers(list(runs.values()), contenders, entries, seeds, settings)
+        done = [runs[k] for k in sorted(runs)]
+        summary = summarise_peers(done, contenders, entries, seeds, settings)
         _write_json(out / "summary.json", summary)
         text = summary_markdown(summary)
         atomic_write(out / "summary.md", lambda f: f.write(text.encode()))
         if on_update is not None:
-            on_update(summary, [r.to_dict() for r in runs.values()])
+            on_update(summary, [r.to_dict() for r in done])
         return summary
 
     summary = update()
     bar = settings.bar(total=len(todo), desc="peers", unit="run")
     try:
-        for job in todo:
+        for k in todo:
+            job = jobs[k]
             bar.set_description(
                 f"peers: {job.contender.name} on {job.entry.label}, seed {job.seed}"
             )
-            run = runs[(job.contender.name, job.entry.label, job.seed)] = _run(job, settings)
+            run = runs[k] = _run(job, settings)
             summary = update()
             bar.update()
             bar.write(_outcome(job, run))
