@@ -10,6 +10,11 @@ which goes first, and reports the medians and their ratios.
 
     python benchmarks/compare_revisions.py 49f6054 --rounds 8
 
+With ``--processes`` each measurement runs in a fresh process of its own instead (the two
+revisions still turn about): the figures to quote when code that numba compiles differently in
+one process than in another, or two copies of the core loaded side by side, could bias the
+in-process rounds (check with ``HEAD --rounds 4``: identical code must measure near 1).
+
 With ``--identity`` it instead runs the seeded snapshot of ``tests/fixtures/identity.py`` with
 both revisions, in this one process, and compares them bit for bit (the SHA-256 of the weights
 included): the check that a refactoring changed no result, on one machine and one set of library
@@ -60,6 +65,18 @@ def measure(pkg, steps: int, learning_steps: int) -> dict:
     }
 
 
+def measure_in_process(path: Path, name: str, steps: int, learning_steps: int) -> dict:
+    """:func:`measure` of the package ``name`` found in ``path``, in a fresh Python process."""
+    code = (
+        "import importlib, json, sys; "
+        f"sys.path.insert(0, {str(path)!r}); sys.path.insert(0, {str(ROOT)!r}); "
+        "from benchmarks.compare_revisions import measure; "
+        f"print(json.dumps(measure(importlib.import_module({name!r}), {steps}, {learning_steps})))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def identical(old, new, rev: str) -> int:
     """Both revisions' seeded snapshots, bit for bit: 0 when every entry is the same."""
     sys.path.insert(0, str(ROOT))
@@ -85,6 +102,9 @@ def main() -> None:
     p.add_argument(
         "--identity", action="store_true", help="compare seeded results bit for bit instead"
     )
+    p.add_argument(
+        "--processes", action="store_true", help="each measurement in a fresh process of its own"
+    )
     args = p.parse_args()
     sys.path.insert(0, str(ROOT / "src"))
     import rbfnav
@@ -93,13 +113,24 @@ def main() -> None:
         old = load_revision(args.rev, Path(tmp))
         if args.identity:
             sys.exit(identical(old, rbfnav, args.rev))
-        measure(old, 20_000, 500)  # compile or load both before timing
-        measure(rbfnav, 20_000, 500)
+        if args.processes:
+            where = {"reference": (Path(tmp), old.__name__), "current": (ROOT / "src", "rbfnav")}
+
+            def one(label: str, steps: int, learning_steps: int) -> dict:
+                return measure_in_process(*where[label], steps, learning_steps)
+        else:
+            pkgs = {"reference": old, "current": rbfnav}
+
+            def one(label: str, steps: int, learning_steps: int) -> dict:
+                return measure(pkgs[label], steps, learning_steps)
+
+        one("reference", 20_000, 500)  # compile or load both before timing
+        one("current", 20_000, 500)
         runs = {"reference": [], "current": []}
         for k in range(args.rounds):
-            order = [("reference", old), ("current", rbfnav)]
-            for label, pkg in order if k % 2 == 0 else order[::-1]:
-                runs[label].append(measure(pkg, args.steps, args.learning_steps))
+            order = ["reference", "current"]
+            for label in order if k % 2 == 0 else order[::-1]:
+                runs[label].append(one(label, args.steps, args.learning_steps))
                 print(f"round {k + 1} {label:<9} {runs[label][-1]}", file=sys.stderr, flush=True)
     med = {
         label: {key: float(np.median([r[key] for r in rs])) for key in rs[0]}

@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import matplotlib
@@ -12,6 +17,7 @@ import pytest
 
 import rbfnav
 from rbfnav import Config, TDLearner, load_map
+from rbfnav.cli import main
 from rbfnav.experiments import peers
 from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
 from rbfnav.viz.peers_plot import plot_checkpoints, plot_success
@@ -263,7 +269,11 @@ def test_summary_and_ratios_on_hand_made_results(tmp_path):
     assert "| ppo | 3 / 3 | 3 | 20,000 | 10,000 | 3.00 | 1.5 | 19 / 20 | 1.00 | 33.3 | 10.0 |" in md
     assert "| sac | 0 / 3 | not reached | not reached in 100,000 |" in md
     assert "| > 167 | > 50.0 |" in md
-    assert "| geodesic | met | 0 | 0 (no learning) | 0 | 3.00 | 2,000 | 2.0 |" in md
+    # a missing value reads n/a (experiments.report): no ratio for a contender that is not a peer
+    assert (
+        "| geodesic | met | 0 | 0 (no learning) | 0 | 3.00 | 2,000 | 2.0 | 1.00 | n/a | n/a |" in md
+    )
+    assert "|  |" not in md
     assert "| ppo | 0.25 | 1.00 | inf | 1.10 |" in md
     assert (
         "*ours* = bypass-random" in md
@@ -330,11 +340,11 @@ def test_a_run_made_before_an_option_existed_still_matches_its_cache(tmp_path):
     data = json.loads(path.read_text())
     del data["key"]["contender"]["config"]["greedy_planning"]  # as written before the option
     path.write_text(json.dumps(data))
-    key = peers._key(basic, peers.resolve_maps(["paper-fig3"])[0], 0, TINY)
-    assert peers._cached(path, key) is not None
+    key = peers.runner._key(basic, peers.resolve_maps(["paper-fig3"])[0], 0, TINY)
+    assert peers.runner._cached(path, key) is not None
     data["key"]["contender"]["config"]["eta"] = 0.5  # a field that differs: no match
     path.write_text(json.dumps(data))
-    assert peers._cached(path, key) is None
+    assert peers.runner._cached(path, key) is None
 
 
 def test_ours_spec_adds_a_contender(tmp_path):
@@ -362,14 +372,45 @@ def bad_inputs(tmp_path):
 
 
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys):
-    main = script().main
     out = tmp_path / "out"
     for argv, words in bad_inputs(tmp_path):
-        assert main([*argv, "--out", str(out)]) == 2, argv
+        assert main(["peers", *argv, "--out", str(out)]) == 2, argv
         err = capsys.readouterr().err
-        assert err.startswith("peers: error:") and words in err, (argv, err)
+        assert err.startswith("rbfnav: error:") and words in err, (argv, err)
         assert err.count("\n") == 1 and "Traceback" not in err
         assert not out.exists()
+    with pytest.raises(SystemExit) as exit_:  # argparse's own errors
+        main(["peers", "--seeds", "many", "--out", str(out)])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("rbfnav peers: error:") and err.count("\n") == 1
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    assert main(["peers", "--out", str(afile)]) == 2
+    assert "is not a folder" in capsys.readouterr().err
+
+
+def test_peers_is_a_command_and_the_benchmark_script_forwards_to_it(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["peers", "--help"])
+    assert exit_.value.code == 0
+    help_text = capsys.readouterr().out
+    assert help_text.startswith("usage: rbfnav peers") and "docs/peers.md" in help_text
+    for flag in ("--maps", "--seeds", "--out", "--only", "--ours", "--report", "--force"):
+        assert flag in help_text
+    assert script().main(["--only", "nobody", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.startswith("rbfnav: error: --only: unknown contender")
+
+
+def test_ctrl_c_exits_130_and_says_how_to_go_on(tmp_path, monkeypatch, capsys):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(peers, "run_peers", interrupted)
+    out = tmp_path / "o"
+    assert main(["peers", "--maps", "paper-fig3", "--out", str(out), "--no-progress"]) == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "the same command goes on" in err and str(out) in err
 
 
 @pytest.mark.slow
@@ -385,9 +426,9 @@ def test_the_replanner_contender_drives_until_the_criterion_or_the_budget(fig3):
 
 
 def test_eval_every_one_checks_after_every_episode(fig3):
-    run = peers.OurLearner("fast", peers._preset_changes("fast"), 3000, eval_every=1).run(
-        fig3, 0, TINY
-    )
+    run = peers.OurLearner(
+        "fast", peers.contenders._preset_changes("fast"), 3000, eval_every=1
+    ).run(fig3, 0, TINY)
     # a check per episode until met, one before
     assert run.reached and run.episodes_to_criterion == len(run.curve) - 1
     assert "eval_every" in peers.OurLearner("x", {}, eval_every=1).spec()
@@ -439,3 +480,70 @@ def test_report_runs_nothing_and_rewrites_the_summary(tmp_path):
     assert {"replanner", "tangentbug", "sac-ring", "sac-ring-zoo"} <= {
         c["name"] for c in summary["contenders"]
     }
+
+
+def test_a_torn_or_foreign_run_file_is_not_taken_as_a_result(tmp_path):
+    key = {"format": peers.FORMAT, "seed": 0}
+    run = hand_made("basic", "ours", 0, 1000, 300_000)
+    run.key = key
+    path = tmp_path / "run.json"
+    text = json.dumps(run.to_dict(), indent=1)
+    path.write_text(text)
+    assert peers.runner._cached(path, key) == run
+    partial = {k: v for k, v in run.to_dict().items() if k != "success_rate"}
+    for bad in (text[: len(text) // 2], "", "[]", "null", '{"key": 1}', json.dumps(partial)):
+        path.write_text(bad)
+        assert peers.runner._cached(path, key) is None, bad
+
+
+#: A benchmark of cheap contenders: 6 runs of about a second each (and the pictures after each).
+CHEAP = ["--maps", "paper-fig3", "--seeds", "2", "--no-progress"]
+CHEAP += ["--only", "geodesic", "untrained", "fast"]
+
+
+def _timeless(value):
+    """``value`` without its wall times (seconds, milliseconds per decision)."""
+    if isinstance(value, dict):
+        return {k: _timeless(v) for k, v in value.items() if "seconds" not in k and "_ms" not in k}
+    if isinstance(value, list):
+        return [_timeless(v) for v in value]
+    return value
+
+
+@pytest.mark.slow
+def test_a_benchmark_killed_with_sigkill_resumes_to_the_uninterrupted_summary(tmp_path):
+    """The run files are the benchmark's journal: each is written whole or not at all, a torn one
+    is run again, and the same command after a kill -9 writes the uninterrupted summary."""
+    whole = tmp_path / "whole"
+    assert main(["peers", *CHEAP, "--out", str(whole)]) == 0
+    out = tmp_path / "cut"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "rbfnav.cli", "peers", *CHEAP, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    runs = out / "runs"
+    t0 = time.monotonic()
+    while len(list(runs.glob("*.json"))) < 2:  # two finished runs
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < 120
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate(timeout=60)
+    files = sorted(runs.glob("*.json"))
+    assert proc.returncode == -signal.SIGKILL and 2 <= len(files) < 6
+    assert all(json.loads(f.read_text())["key"] for f in files)  # none torn
+    # what a kill in the middle of a plain write would leave: a torn file, and a stray temporary
+    torn = runs / "paper-fig3__geodesic__seed1.json"
+    torn.write_text(torn.read_text()[:200])
+    (runs / ".paper-fig3__fast__seed0.json.x.tmp").write_text('{"contender": "fast", ')
+    assert main(["peers", *CHEAP, "--out", str(out)]) == 0
+    assert json.loads(torn.read_text())["contender"] == "geodesic"  # run again
+    assert sorted(p.name for p in runs.glob("*.json")) == sorted(
+        p.name for p in (whole / "runs").glob("*.json")
+    )
+    summary, expected = (json.loads((d / "summary.json").read_text()) for d in (out, whole))
+    assert len(summary["runs"]) == 6
+    assert _timeless(summary) == _timeless(expected)
