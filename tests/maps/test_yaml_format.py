@@ -96,3 +96,16 @@ def test_bad_maps_raise_map_errors_naming_the_file(tmp_path, case):
 def test_missing_file_is_a_map_error(tmp_path):
     with pytest.raises(MapError, match="no such map"):
         load_map(tmp_path / "nope.yaml")
+
+
+def test_the_c_loader_reads_every_built_in_map_as_the_python_one_does():
+    from importlib import resources
+
+    import yaml
+
+    from rbfnav.maps.yaml_format import SAFE_LOADER
+
+    for path in (resources.files("rbfnav.maps") / "builtin").iterdir():
+        if path.name.endswith(".yaml"):
+            text = path.read_text()
+            assert yaml.load(text, Loader=SAFE_LOADER) == yaml.safe_load(text), path.name

@@ -35,6 +35,12 @@ MAX_POLYGON_POINTS = 100_000
 MAX_OBSTACLES = 100_000
 
 
+#: PyYAML's safe loader in C (libyaml, in PyYAML's wheels) where it is there: a map of 10,000
+#: obstacles parses in under a second instead of 8.5 s; the same data, and the pure-Python
+#: loader where PyYAML was built without libyaml.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def parse_yaml_text(path: Path) -> Any:
     """Read and parse a YAML file, turning every failure into a :class:`MapError`."""
     try:
@@ -44,7 +50,7 @@ def parse_yaml_text(path: Path) -> Any:
             f"cannot read: {getattr(exc, 'strerror', None) or exc}", source=str(path)
         ) from None
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
