@@ -262,3 +262,34 @@ def test_greedy_planning_senses_and_plans_within_rollouts_and_changes_nothing():
         evaluate(world, learner.prbf, online, **kw)
     with pytest.raises(ConfigError, match=r"the obstacle memory has shape \(3, 4\), this map"):
         evaluate(world, learner.prbf, online, memory=np.zeros((3, 4)), **kw)
+
+
+@pytest.mark.parametrize("name", ["paper-fig4", "paper-fig6-traps", "depot", "tb3-world"])
+def test_the_banded_geodesic_is_the_whole_rasters(name):
+    from rbfnav.policy.evaluation import BandedGeodesic, Geodesic, blocked_starts
+
+    world = load_map(name)
+    starts = blocked_starts(world, Config(), 40, 0)
+    whole, band = Geodesic(world, 0.1), BandedGeodesic(world, 0.1)
+    band.MARGIN = 1.0  # small first boxes, so that most starts need a box to grow
+    a = np.array([whole(*s) for s in starts])
+    b = np.array([band(*s) for s in starts])
+    assert 1 <= len(band.bands) < len(starts)  # boxes are reused for the starts they hold
+    if name != "tb3-world":  # where every first box sufficed
+        assert band.marches > len(band.bands)  # some boxes grew
+    assert np.array_equal(np.isnan(a), np.isnan(b))
+    assert np.nanmax(np.abs(a - b) / a) < 1e-3  # 1.7e-4 at most on the built-in maps
+
+
+@pytest.mark.parametrize("name", ["paper-fig4", "paper-fig6-traps", "depot", "tb3-world"])
+def test_a_5_cm_raster_keeps_the_optimum_within_1_5_percent(name):
+    # the raster of a large ROS map at 0.05 m: benchmarks/geodesic_error.py measures it on every
+    # built-in map (1.26% at most, tb3-world) and on coarser rasters
+    from rbfnav.policy.evaluation import Geodesic, blocked_starts
+
+    world = load_map(name)
+    starts = blocked_starts(world, Config(), 100, 0)
+    fine, coarse = Geodesic(world, 0.1), Geodesic(world.with_raster_resolution(0.05), 0.1)
+    a = np.array([fine(*s) for s in starts])
+    b = np.array([coarse(*s) for s in starts])
+    assert np.nanmax(np.abs(a - b) / a) < 0.015

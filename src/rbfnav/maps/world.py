@@ -209,6 +209,7 @@ class World:
         self.grid = grid
         self.name = name
         self.source = source
+        self._raster_h: float | None = None
         self._validate()
 
     # --- validation ------------------------------------------------------
@@ -334,6 +335,8 @@ class World:
         every obstacle covers cell centres across its whole width, nor than :data:`COARSEST`. Collisions never use the
         raster (they are exact), only start sampling, fast marching and the map planners.
         """
+        if self._raster_h is not None:
+            return self._raster_h
         xmin, ymin, xmax, ymax = self.bounds
         area = (xmax - xmin) * (ymax - ymin)
         if self.grid is None:
@@ -348,6 +351,16 @@ class World:
         coarse = math.sqrt(area / FINE_CELLS)
         thinnest = min((ob.thickness() for ob in self.obstacles), default=math.inf)
         return max(fine, min(coarse, thinnest / 2, COARSEST))
+
+    def with_raster_resolution(self, h: float) -> World:
+        """The same world with a raster of ``h`` metres (the one of a larger map, say): to
+        measure what a coarser raster changes, e.g. in the geodesic optimum."""
+        if not (math.isfinite(h) and h > 0):
+            raise MapError(f"a raster's cell must be a finite number > 0, got {h}")
+        twin = World.from_dict(self.to_dict(), self.grid_array())
+        twin._raster_h = float(h)
+        twin._validate()
+        return twin
 
     @cached_property
     def raster(self) -> Raster:

@@ -22,7 +22,7 @@ from ..config import Config
 from ..errors import ConfigError
 from ..learning.prbf import PRBF
 from ..maps.starts import FreeSpace
-from ..maps.world import World
+from ..maps.world import FINE_CELLS, Raster, World
 from ..progress import bar
 from ..sim import Simulation, cast
 
@@ -181,17 +181,29 @@ class Geodesic:
 
     With ``inflate`` > 0 the obstacles are first grown by that many metres
     (outside the target disc): the shortest way for a body that keeps that
-    clearance.
+    clearance. ``cells`` = (i0, i1, j0, j1): only that block of the world's raster (columns
+    i0..i1-1, rows j0..j1-1), whose edge then counts as a wall (:class:`BandedGeodesic`).
     """
 
-    def __init__(self, world: World, inflate: float = 0.0):
-        r = world.raster
+    def __init__(
+        self, world: World, inflate: float = 0.0, cells: tuple[int, int, int, int] | None = None
+    ):
+        full = world.raster
+        i0, i1, j0, j1 = cells or (0, full.shape[1], 0, full.shape[0])
+        r = Raster(
+            full.occupied[j0:j1, i0:i1],
+            full.x0 + i0 * full.hx,
+            full.y0 + j0 * full.hy,
+            full.hx,
+            full.hy,
+        )
         xs, ys = r.centres()
         tx, ty = world.target
         phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
         blocked = r.occupied
         if inflate > 0:
-            blocked = blocked | ((world.raster_clearance < inflate) & (phi > 0))
+            near = world.raster_clearance[j0:j1, i0:i1] < inflate
+            blocked = blocked | (near & (phi > 0))
         d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
         dist = np.ma.filled(d.astype(np.float64), np.nan)
         self.distance = np.maximum(dist, 0.0)
@@ -209,14 +221,106 @@ class Geodesic:
         return float(v)
 
 
-_GEODESICS: weakref.WeakKeyDictionary[World, dict[float, Geodesic]] = weakref.WeakKeyDictionary()
+class BandedGeodesic:
+    """:class:`Geodesic`'s distance on a large map, by fast marching in a box around each start
+    and the target, grown until it is the whole map's answer.
+
+    A path of length at most D from p to the target disc (centre t, radius r_t) stays inside
+    the ellipse |q - p| + |q - t| <= D + r_t. So when the distance D found in a box is finite
+    and the box holds that ellipse (as far as it lies in the world), the shortest path of the
+    whole map lies in the box too, and D is the whole map's distance (on the same raster). Else
+    the box grows to the ellipse's bounding box (or doubles, while p is unreachable in it) and
+    the march runs again. A box that answered is kept and reused for the starts it holds.
+    """
+
+    #: Metres around the start and the target of a first box.
+    MARGIN = 5.0
+
+    def __init__(self, world: World, inflate: float = 0.0):
+        self.world = world
+        self.inflate = inflate
+        self.bands: list[tuple[tuple[float, float, float, float], Geodesic]] = []
+        self.marches = 0
+
+    def __call__(self, x: float, y: float) -> float:
+        """Geodesic distance from (x, y) (NaN where unreachable), as :class:`Geodesic` gives it."""
+        for box, band in self.bands:
+            if _inside(box, x, y) and self._settled(box, x, y, v := band(x, y)):
+                return v
+        tx, ty = self.world.target
+        m = self.MARGIN
+        box = self._clip((min(x, tx) - m, min(y, ty) - m, max(x, tx) + m, max(y, ty) + m))
+        while True:
+            band = Geodesic(self.world, self.inflate, self._cells(box))
+            self.marches += 1
+            v = band(x, y)
+            if self._settled(box, x, y, v) or box == self.world.bounds:
+                self.bands.append((box, band))
+                return v
+            if math.isfinite(v):
+                box = self._clip(_union(box, self._ellipse_box(x, y, v)))
+            else:
+                w, h = box[2] - box[0], box[3] - box[1]
+                box = self._clip((box[0] - w / 2, box[1] - h / 2, box[2] + w / 2, box[3] + h / 2))
+
+    def _ellipse_box(self, x: float, y: float, d: float) -> tuple[float, float, float, float]:
+        """The bounding box of every point a path of length ``d`` from (x, y) to the target disc
+        can pass through, with a raster cell to spare."""
+        tx, ty = self.world.target
+        a = (d + self.world.target_radius) / 2
+        f = math.hypot(tx - x, ty - y) / 2
+        b = math.sqrt(max(a * a - f * f, 0.0))
+        theta = math.atan2(ty - y, tx - x)
+        c, s = math.cos(theta), math.sin(theta)
+        wx = math.sqrt((a * c) ** 2 + (b * s) ** 2)
+        wy = math.sqrt((a * s) ** 2 + (b * c) ** 2)
+        cx, cy = (x + tx) / 2, (y + ty) / 2
+        e = 2 * self.world.raster_resolution()
+        return (cx - wx - e, cy - wy - e, cx + wx + e, cy + wy + e)
+
+    def _settled(self, box, x: float, y: float, d: float) -> bool:
+        """Whether ``d``, found in ``box``, is the whole map's distance from (x, y)."""
+        if not math.isfinite(d):
+            return False
+        need = self._clip(self._ellipse_box(x, y, d))
+        return box[0] <= need[0] and box[1] <= need[1] and box[2] >= need[2] and box[3] >= need[3]
+
+    def _clip(self, box):
+        xmin, ymin, xmax, ymax = self.world.bounds
+        return (max(box[0], xmin), max(box[1], ymin), min(box[2], xmax), min(box[3], ymax))
+
+    def _cells(self, box) -> tuple[int, int, int, int]:
+        """The raster's block that covers ``box``."""
+        r = self.world.raster
+        ny, nx = r.shape
+        i0 = max(0, math.floor((box[0] - r.x0) / r.hx))
+        j0 = max(0, math.floor((box[1] - r.y0) / r.hy))
+        i1 = min(nx, math.ceil((box[2] - r.x0) / r.hx))
+        j1 = min(ny, math.ceil((box[3] - r.y0) / r.hy))
+        return i0, i1, j0, j1
 
 
-def geodesic(world: World, inflate: float = 0.0) -> Geodesic:
-    """The world's :class:`Geodesic` (obstacles grown by ``inflate``), computed once per world."""
+def _inside(box, x: float, y: float) -> bool:
+    return box[0] <= x <= box[2] and box[1] <= y <= box[3]
+
+
+def _union(a, b):
+    return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+
+
+_GEODESICS: weakref.WeakKeyDictionary[World, dict[float, Geodesic | BandedGeodesic]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def geodesic(world: World, inflate: float = 0.0) -> Geodesic | BandedGeodesic:
+    """The world's geodesic distance (obstacles grown by ``inflate``), made once per world: on
+    the whole raster for a world whose raster is fine (every built-in map), in bands around the
+    starts asked for (:class:`BandedGeodesic`) on a larger one."""
     cache = _GEODESICS.setdefault(world, {})
     if inflate not in cache:
-        cache[inflate] = Geodesic(world, inflate)
+        large = world.raster.occupied.size > FINE_CELLS
+        cache[inflate] = BandedGeodesic(world, inflate) if large else Geodesic(world, inflate)
     return cache[inflate]
 
 
