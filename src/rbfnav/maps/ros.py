@@ -41,8 +41,10 @@ _KEYS = {
     "name",
 }
 _REQUIRED = ("image", "resolution", "origin", "occupied_thresh", "free_thresh")
-#: Largest image accepted (pixels); bigger ones are refused before decoding.
-MAX_PIXELS = 25_000_000
+#: Largest image accepted (pixels); bigger ones are refused before decoding. 8000 x 8000, a
+#: 400 m square at 0.05 m: as many cells as the largest raster (``world.MAX_RASTER_CELLS``), which
+#: such a map's raster is (at its own resolution).
+MAX_PIXELS = 64_000_000
 
 
 def _read_image(path: Path, source: str) -> np.ndarray:

@@ -21,6 +21,7 @@ import shapely
 from scipy import ndimage
 
 from ..errors import MapError
+from ..progress import bar
 
 #: Fine raster cell size (metres) used for start sampling and fast marching.
 FINE_RESOLUTION = 0.02
@@ -373,9 +374,13 @@ class World:
         xs = xmin + (np.arange(nx) + 0.5) * hx
         ys = ymin + (np.arange(ny) + 0.5) * hy
         occ = np.empty((ny, nx), dtype=bool)
-        for j0 in range(0, ny, 256):  # in bands, to bound memory
+        rows = bar(
+            range(0, ny, 256), desc="rastering the map", unit="band", delay=1.0, leave=False
+        )  # shown only when it takes more than a second: a map of tens of millions of cells
+        for j0 in rows:  # in bands, to bound memory
             X, Y = np.meshgrid(xs, ys[j0 : j0 + 256])
             occ[j0 : j0 + 256] = self.occupied(X, Y)
+        rows.close()
         return Raster(occ, xmin, ymin, hx, hy)
 
     @cached_property
