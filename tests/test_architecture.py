@@ -55,7 +55,11 @@ def _layer(module: str) -> int | None:
 
 
 def _type_checking(node: ast.AST) -> bool:
-    return isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)
+    """Whether ``node`` is ``if TYPE_CHECKING:`` (or ``typing.TYPE_CHECKING``): its body never runs."""
+    return isinstance(node, ast.If) and ast.unparse(node.test) in (
+        "TYPE_CHECKING",
+        "typing.TYPE_CHECKING",
+    )
 
 
 def _imports(path: Path, module: str | None = None) -> set[str]:
@@ -68,6 +72,8 @@ def _imports(path: Path, module: str | None = None) -> set[str]:
     def visit(node: ast.AST) -> None:
         for child in ast.iter_child_nodes(node):
             if _type_checking(child):
+                for other in child.orelse:  # the else branch does run
+                    visit(ast.Module(body=[other], type_ignores=[]))
                 continue
             if isinstance(child, ast.Import):
                 names.update(a.name for a in child.names)
@@ -84,12 +90,18 @@ def _imports(path: Path, module: str | None = None) -> set[str]:
 
 def _targets(path: Path, module: str | None = None) -> set[str]:
     """The ``rbfnav`` modules ``path`` imports (a name imported from a module counts as that
-    module; the package root, every module's parent, is always loaded first and does not count)."""
+    module; a public name taken from the package root counts as the module that defines it; the
+    root itself, every module's parent, is always loaded first and does not count)."""
     out = set()
     for n in _imports(path, module):
         if not n.startswith("rbfnav."):
             continue
         parts = n.split(".")
+        if len(parts) == 2 and not _exists(parts):  # `from .. import TDLearner`
+            home = getattr(getattr(rbfnav, parts[1], None), "__module__", None)
+            if home is not None and home.startswith("rbfnav."):
+                out.add(home)
+            continue
         # `from .learning import prbf` names a module; `from .errors import MapError` a name
         while len(parts) > 2 and not _exists(parts):
             parts = parts[:-1]
@@ -147,10 +159,14 @@ def test_the_checks_see_what_they_should(tmp_path):
     fake.write_text(
         "from typing import TYPE_CHECKING\n"
         "if TYPE_CHECKING:\n    from ..policy.envs import NavigationEnv\n"
-        "def f():\n    import numba\n    from ..learning import learner\n    return learner\n"
+        "else:\n    from ..viz import plotting\n"
+        "def f():\n    import numba\n    from ..learning import learner\n"
+        "    from .. import PRBFAgent\n    return learner\n"
     )
     name = "rbfnav.maps.mutant"
     assert "rbfnav.learning.learner (learning)" in _upward(fake, name)
+    assert "rbfnav.viz.plotting (viz)" in _upward(fake, name)  # the else branch runs
+    assert "rbfnav.policy.agent (policy)" in _upward(fake, name)  # a public name of the root
     assert "numba" in _imports(fake, name)
     assert "rbfnav.policy.envs" not in _targets(fake, name)
 

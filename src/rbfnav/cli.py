@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shlex
 import sys
 import tempfile
 import traceback
@@ -445,14 +446,21 @@ def _study_folder(args) -> tuple[Path, bool]:
     return args.out, False
 
 
-def _interrupted_study(out: Path, what: str) -> int:
+def _interrupted_study(out: Path, what: list[str], args: argparse.Namespace) -> int:
+    """Say how to resume the study ``rbfnav WHAT`` stopped in ``out``: the same job list, on the
+    same backend (exit status 130)."""
     from .experiments.journal import NAME, finished
 
-    path = out / NAME
-    done = finished(out)
+    words = [*map(str, what), "--resume", str(out)]
+    if args.jobs is not None:
+        words += ["--jobs", str(args.jobs)]
+    if args.backend != "local":
+        words += ["--backend", args.backend]
+    if args.address:
+        words += ["--address", args.address]
     print(
-        f"rbfnav: interrupted; {done} finished jobs are in {path}: resume with "
-        f"rbfnav {what} --resume {out}",
+        f"rbfnav: interrupted; {finished(out)} finished jobs are in {out / NAME}: resume with "
+        f"rbfnav {shlex.join(words)}",
         file=sys.stderr,
     )
     return 130
@@ -746,12 +754,10 @@ def cmd_reproduce(args) -> int:
             resume=resume,
         )
     except KeyboardInterrupt:
-        same = (
-            f"reproduce {args.figure} --seeds {args.seeds} --reading {args.reading} "
-            f"--criterion {args.criterion} --max-episodes {args.max_episodes} "
-            f"--eval-every {args.eval_every} --eval-starts {args.eval_starts}"
-        )
-        return _interrupted_study(out, same)
+        same = ["reproduce", args.figure, "--seeds", args.seeds, "--reading", args.reading]
+        same += ["--criterion", args.criterion, "--max-episodes", args.max_episodes]
+        same += ["--eval-every", args.eval_every, "--eval-starts", args.eval_starts]
+        return _interrupted_study(out, same, args)
     for e in summary["experiments"]:
         med = (
             "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
@@ -790,7 +796,7 @@ def cmd_sweep(args) -> int:
             resume=resume,
         )
     except KeyboardInterrupt:
-        return _interrupted_study(out, f"sweep {args.spec}")
+        return _interrupted_study(out, ["sweep", args.spec], args)
     ran = len(rows) - before
     kept = f" ({before} more from the journal)" if before else ""
     print(f"ran {ran} jobs{kept}; wrote {out / 'results.csv'} and {out / 'summary.md'}")
@@ -819,8 +825,8 @@ def cmd_ablate(args) -> int:
             resume=resume,
         )
     except KeyboardInterrupt:
-        seeds = "" if args.seeds is None else f" --seeds {args.seeds}"
-        return _interrupted_study(out, f"ablate {args.spec}{seeds}")
+        seeds = [] if args.seeds is None else ["--seeds", args.seeds]
+        return _interrupted_study(out, ["ablate", args.spec, *seeds], args)
     print(
         f"ran {len(cells)} cells; wrote {out / 'results.csv'}, {out / 'summary.json'} "
         f"and {out / 'summary.md'}"
@@ -922,9 +928,10 @@ def cmd_peers(args) -> int:
             on_update=pictures,
         )
     except KeyboardInterrupt:
+        again = "the same command without --force" if args.force else "the same command"
         print(
-            f"rbfnav: interrupted; the finished runs are in {out / 'runs'}: the same command "
-            "goes on from them",
+            f"rbfnav: interrupted; the finished runs are in {out / 'runs'}: {again} goes on "
+            "from them",
             file=sys.stderr,
         )
         return 130

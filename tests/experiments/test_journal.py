@@ -166,3 +166,29 @@ def test_reproduce_resumes_after_kill_9_to_the_same_summary_and_pictures(tmp_pat
     for name in ("fig3.png", "learning_curve.png"):
         pa, pb = (np.asarray(Image.open(d / name)) for d in (whole, out))
         assert np.array_equal(pa, pb), name
+
+
+def _square(job: dict) -> dict:
+    return {"n": job["n"], "square": job["n"] ** 2}
+
+
+def test_run_study_keeps_the_jobs_order_runs_the_longest_first_and_resumes(tmp_path):
+    from rbfnav.experiments.study import Study, run_study
+
+    ran: list[int] = []
+
+    def record(job: dict) -> dict:
+        ran.append(job["n"])
+        return _square(job)
+
+    study = Study("squares", [{"n": k} for k in range(5)], record, cost=lambda j: j["n"] % 3)
+    rows = run_study(study, tmp_path / "s", n_jobs=1, progress_bar=False)
+    assert [r["n"] for r in rows] == [0, 1, 2, 3, 4]  # the jobs' order
+    assert ran == [2, 1, 4, 0, 3]  # the longest guessed first, ties in the jobs' order
+    cut_journal(tmp_path / "s", 2)
+    ran.clear()
+    again = run_study(study, tmp_path / "s", resume=True, n_jobs=1, progress_bar=False)
+    assert again == rows and ran == [4, 0, 3]  # only what the journal lacked
+    with pytest.raises(ConfigError, match="no journal"):
+        run_study(study, tmp_path / "nowhere", resume=True, progress_bar=False)
+    assert not (tmp_path / "nowhere").exists()  # nothing made for a mistyped folder

@@ -109,12 +109,14 @@ def test_a_large_world_gets_a_coarser_raster_that_keeps_its_thinnest_obstacle(tm
 
     w = load_map(generate.circles_yaml(tmp_path, 200.0))
     assert w.raster_resolution() == pytest.approx(0.1)  # 4 M cells over 200 x 200 m
-    # walls 0.1 m thick in a 100 m world: the cell is at most half their width
-    walls = [Rectangle((10.0 * k, 5.0), (10.0 * k + 0.1, 95.0)) for k in range(1, 9)]
+    # walls 6 cm thick in a 100 m world: the cell budget alone would give 5 cm, the walls 3 cm
+    walls = [Rectangle((10.0 * k, 5.0), (10.0 * k + 0.06, 95.0)) for k in range(1, 9)]
     thin = World((0, 0, 100, 100), (95, 50), obstacles=walls)
+    assert World((0, 0, 100, 100), (95, 50)).raster_resolution() == pytest.approx(0.05)
     h = thin.raster_resolution()
-    assert h == pytest.approx(0.05) and (100 / h) ** 2 > FINE_CELLS
+    assert h == pytest.approx(0.03) and thin.raster_cells() > FINE_CELLS
     r = thin.raster
+    assert r.occupied.size == thin.raster_cells()
     xs, _ = r.centres()
     for wall in walls:  # each wall covers a column of cell centres along its whole length
         cols = np.flatnonzero((xs > wall.min[0]) & (xs < wall.max[0]))

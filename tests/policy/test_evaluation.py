@@ -293,3 +293,21 @@ def test_a_5_cm_raster_keeps_the_optimum_within_1_5_percent(name):
     a = np.array([fine(*s) for s in starts])
     b = np.array([coarse(*s) for s in starts])
     assert np.nanmax(np.abs(a - b) / a) < 0.015
+
+
+def test_the_banded_geodesic_of_an_unreachable_start_marches_the_whole_map_once():
+    from rbfnav.policy.evaluation import BandedGeodesic, Geodesic
+
+    # a walled-off box in the corner of a 30 m world
+    walls = [Rectangle((1.0, 1.0), (4.0, 1.2)), Rectangle((1.0, 3.8), (4.0, 4.0))]
+    walls += [Rectangle((1.0, 1.0), (1.2, 4.0)), Rectangle((3.8, 1.0), (4.0, 4.0))]
+    world = World((0, 0, 30, 30), (8, 8), obstacles=walls)
+    band = BandedGeodesic(world, 0.1)
+    band.MARGIN = 1.0
+    assert math.isnan(band(2.5, 2.5)) and math.isnan(Geodesic(world, 0.1)(2.5, 2.5))
+    marches = band.marches
+    assert marches >= 2  # the first box, doubled until it was the whole map
+    assert math.isnan(band(2.5, 2.6)) and band.marches == marches  # the whole map's band again
+    outside = band(10.0, 10.0)
+    assert band.marches == marches and outside == pytest.approx(Geodesic(world, 0.1)(10, 10))
+    assert len(band.bands) == 1  # the boxes inside the whole map's were dropped

@@ -383,7 +383,7 @@ def overlay(
 
 
 def preset_names() -> list[str]:
-    """The names of the shipped presets (``src/rbfnav/presets/*.yaml``)."""
+    """The names of the shipped presets (``src/rbfnav/config/presets/*.yaml``)."""
     return sorted(p.stem for p in PRESETS_DIR.glob("*.yaml"))
 
 

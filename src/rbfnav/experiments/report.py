@@ -24,9 +24,17 @@ def fixed(v: float | None, digits: int = 2) -> str:
     return MISSING if _absent(v) else f"{v:.{digits}f}"
 
 
+def _short(v: float) -> str:
+    """A whole number as it is (1234567), else its shortest form (``%g``; one decimal from
+    100,000 on, where ``%g`` would turn to powers of ten)."""
+    if float(v).is_integer():
+        return f"{v:.0f}"
+    return f"{v:.1f}" if abs(v) >= 1e5 else f"{v:g}"
+
+
 def general(v: float | None) -> str:
-    """A number in its shortest form (``%g``): counts that may be medians, thresholds."""
-    return MISSING if _absent(v) else f"{v:g}"
+    """A number in its shortest form: counts that may be medians (12.5), thresholds."""
+    return MISSING if _absent(v) else _short(v)
 
 
 def whole(v: float | None) -> str:
@@ -36,12 +44,16 @@ def whole(v: float | None) -> str:
 
 def or_inf(v: float | None, digits: int = 2) -> str:
     """A path ratio where ``None`` stands for infinite (failures count as infinitely long)."""
-    return "inf" if v is None or (isinstance(v, float) and math.isinf(v)) else f"{v:.{digits}f}"
+    if v is None or (isinstance(v, float) and math.isinf(v)):
+        return "inf"
+    return MISSING if math.isnan(v) else f"{v:.{digits}f}"
 
 
 def episodes(v: float | None) -> str:
     """Episodes (or steps) to a criterion; ``None``: it was not reached."""
-    return "not reached" if v is None else f"{v:g}"
+    if v is None:
+        return "not reached"
+    return MISSING if math.isnan(v) else _short(v)
 
 
 def seconds(v: float | None) -> str:

@@ -57,7 +57,8 @@ def run_study(
     an earlier run finished are taken from the journal, which must be of the same study and jobs.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    if not resume:  # a resumed study's folder must hold its journal: none is made for it
+        out.mkdir(parents=True, exist_ok=True)
     journal = Journal(out, study.name, study.jobs, resume=resume)
     todo = journal.pending()
     if study.cost is not None:

@@ -223,12 +223,11 @@ class World:
             self._fail("world bounds must be finite", "size")
         if not (xmax > xmin and ymax > ymin):
             self._fail("world width and height must be > 0", "size")
-        h = self.raster_resolution()
-        cells = ((xmax - xmin) / h) * ((ymax - ymin) / h)
-        if cells > MAX_RASTER_CELLS:
+        if (cells := float(self.raster_cells())) > MAX_RASTER_CELLS:
             self._fail(
                 f"world of {xmax - xmin:g} x {ymax - ymin:g} m is too large: its "
-                f"{h:g} m raster would need {cells:.3g} cells (limit {MAX_RASTER_CELLS})",
+                f"{self.raster_resolution():g} m raster would need {cells:.3g} cells (limit "
+                f"{MAX_RASTER_CELLS})",
                 "size",
             )
         if not all(math.isfinite(t) for t in self.target):
@@ -333,25 +332,36 @@ class World:
         has at most :data:`FINE_CELLS` cells, as on every built-in map. A larger world's raster
         is coarser: a ROS map's own cells; for a world of shapes, cells as fine as
         :data:`FINE_CELLS` allows, but never coarser than half its thinnest obstacle, so that
-        every obstacle covers cell centres across its whole width, nor than :data:`COARSEST`. Collisions never use the
-        raster (they are exact), only start sampling, fast marching and the map planners.
+        every obstacle covers cell centres across its whole width, nor than :data:`COARSEST`.
+        Collisions never use the raster (they are exact), only start sampling, fast marching
+        and the map planners. Worked out once per world.
         """
-        if self._raster_h is not None:
-            return self._raster_h
-        xmin, ymin, xmax, ymax = self.bounds
-        area = (xmax - xmin) * (ymax - ymin)
+        if self._raster_h is None:
+            self._raster_h = self._choose_resolution()
+        return self._raster_h
+
+    def _choose_resolution(self) -> float:
         if self.grid is None:
             fine = FINE_RESOLUTION
         else:
             h = self.grid.resolution
             fine = h / math.ceil(h / FINE_RESOLUTION - 1e-9)
-        if area / fine**2 <= FINE_CELLS:
+        if self.raster_cells(fine) <= FINE_CELLS:
             return fine
         if self.grid is not None:
             return self.grid.resolution
-        coarse = math.sqrt(area / FINE_CELLS)
+        xmin, ymin, xmax, ymax = self.bounds
+        coarse = math.sqrt((xmax - xmin) * (ymax - ymin) / FINE_CELLS)
         thinnest = min((ob.thickness() for ob in self.obstacles), default=math.inf)
         return max(fine, min(coarse, thinnest / 2, COARSEST))
+
+    def raster_cells(self, h: float | None = None) -> int:
+        """The cells of the raster of ``h`` metres (default: the world's own) over the bounds."""
+        h = self.raster_resolution() if h is None else h
+        xmin, ymin, xmax, ymax = self.bounds
+        nx = max(1, math.ceil((xmax - xmin) / h - 1e-9))
+        ny = max(1, math.ceil((ymax - ymin) / h - 1e-9))
+        return nx * ny
 
     def with_raster_resolution(self, h: float) -> World:
         """The same world with a raster of ``h`` metres (the one of a larger map, say): to

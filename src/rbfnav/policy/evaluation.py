@@ -3,8 +3,9 @@
 Per rollout: success, steps, path length, the path ratio (path length over
 the geodesic shortest path from the start to the target disc), and the
 minimum clearance. The geodesic is computed by fast marching (scikit-fmm) on
-the world's fine raster (2 cm or finer) of the *point* robot's free space,
-not inflated by the robot's radius.
+the world's raster (2 cm or finer on every built-in map; a large map's is coarser, see
+``World.raster_resolution``) of the *point* robot's free space, or of the body's with
+``optimum='body'`` (obstacles grown by the robot's radius).
 """
 
 from __future__ import annotations
@@ -223,14 +224,17 @@ class Geodesic:
 
 class BandedGeodesic:
     """:class:`Geodesic`'s distance on a large map, by fast marching in a box around each start
-    and the target, grown until it is the whole map's answer.
+    and the target, grown until it gives the whole map's answer.
 
     A path of length at most D from p to the target disc (centre t, radius r_t) stays inside
     the ellipse |q - p| + |q - t| <= D + r_t. So when the distance D found in a box is finite
     and the box holds that ellipse (as far as it lies in the world), the shortest path of the
-    whole map lies in the box too, and D is the whole map's distance (on the same raster). Else
-    the box grows to the ellipse's bounding box (or doubles, while p is unreachable in it) and
-    the march runs again. A box that answered is kept and reused for the starts it holds.
+    whole map lies in the box too, and D is the whole raster's distance but for fast marching's
+    own stencil near the box's edge (on the built-in maps, forced to small boxes, within 1.7e-4
+    relative). Else the box grows to the ellipse's bounding box (or doubles, while p is
+    unreachable in it) and the march runs again, up to the whole map, whose answer stands (NaN:
+    unreachable). The boxes that answered are kept for the starts they hold; a box inside a
+    newer one is dropped.
     """
 
     #: Metres around the start and the target of a first box.
@@ -245,8 +249,10 @@ class BandedGeodesic:
     def __call__(self, x: float, y: float) -> float:
         """Geodesic distance from (x, y) (NaN where unreachable), as :class:`Geodesic` gives it."""
         for box, band in self.bands:
-            if _inside(box, x, y) and self._settled(box, x, y, v := band(x, y)):
-                return v
+            if _inside(box, x, y):
+                v = band(x, y)
+                if box == self.world.bounds or self._settled(box, x, y, v):
+                    return v
         tx, ty = self.world.target
         m = self.MARGIN
         box = self._clip((min(x, tx) - m, min(y, ty) - m, max(x, tx) + m, max(y, ty) + m))
@@ -255,6 +261,7 @@ class BandedGeodesic:
             self.marches += 1
             v = band(x, y)
             if self._settled(box, x, y, v) or box == self.world.bounds:
+                self.bands = [(b, g) for b, g in self.bands if not _within(b, box)]
                 self.bands.append((box, band))
                 return v
             if math.isfinite(v):
@@ -265,7 +272,7 @@ class BandedGeodesic:
 
     def _ellipse_box(self, x: float, y: float, d: float) -> tuple[float, float, float, float]:
         """The bounding box of every point a path of length ``d`` from (x, y) to the target disc
-        can pass through, with a raster cell to spare."""
+        can pass through, with two raster cells to spare (fast marching's stencil)."""
         tx, ty = self.world.target
         a = (d + self.world.target_radius) / 2
         f = math.hypot(tx - x, ty - y) / 2
@@ -275,15 +282,14 @@ class BandedGeodesic:
         wx = math.sqrt((a * c) ** 2 + (b * s) ** 2)
         wy = math.sqrt((a * s) ** 2 + (b * c) ** 2)
         cx, cy = (x + tx) / 2, (y + ty) / 2
-        e = 2 * self.world.raster_resolution()
+        e = 2 * max(self.world.raster.hx, self.world.raster.hy)
         return (cx - wx - e, cy - wy - e, cx + wx + e, cy + wy + e)
 
     def _settled(self, box, x: float, y: float, d: float) -> bool:
         """Whether ``d``, found in ``box``, is the whole map's distance from (x, y)."""
         if not math.isfinite(d):
             return False
-        need = self._clip(self._ellipse_box(x, y, d))
-        return box[0] <= need[0] and box[1] <= need[1] and box[2] >= need[2] and box[3] >= need[3]
+        return _within(self._clip(self._ellipse_box(x, y, d)), box)
 
     def _clip(self, box):
         xmin, ymin, xmax, ymax = self.world.bounds
@@ -304,6 +310,15 @@ def _inside(box, x: float, y: float) -> bool:
     return box[0] <= x <= box[2] and box[1] <= y <= box[3]
 
 
+def _within(inner, outer) -> bool:
+    return (
+        outer[0] <= inner[0]
+        and outer[1] <= inner[1]
+        and outer[2] >= inner[2]
+        and outer[3] >= inner[3]
+    )
+
+
 def _union(a, b):
     return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
 
@@ -319,7 +334,7 @@ def geodesic(world: World, inflate: float = 0.0) -> Geodesic | BandedGeodesic:
     starts asked for (:class:`BandedGeodesic`) on a larger one."""
     cache = _GEODESICS.setdefault(world, {})
     if inflate not in cache:
-        large = world.raster.occupied.size > FINE_CELLS
+        large = world.raster.occupied.size > FINE_CELLS  # as World.raster_resolution decides
         cache[inflate] = BandedGeodesic(world, inflate) if large else Geodesic(world, inflate)
     return cache[inflate]
 
@@ -482,7 +497,7 @@ def _greedy_simulation(
 
 def _judged(
     world: World,
-    geo: Geodesic,
+    geo: Geodesic | BandedGeodesic,
     starts: list[tuple[float, float]],
     run: Callable[[int, float], Any],
     max_failures: int | None,
@@ -545,7 +560,9 @@ def _judged(
     return Evaluation(rollouts, paths)
 
 
-def _rollout(world: World, geo: Geodesic, start, run, path: np.ndarray, clearance: bool) -> Rollout:
+def _rollout(
+    world: World, geo: Geodesic | BandedGeodesic, start, run, path: np.ndarray, clearance: bool
+) -> Rollout:
     """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes``,
     ``bypasses`` and ``decisions``."""
     g = geo(*start)

@@ -11,6 +11,7 @@ import numpy as np
 from ...config import Config
 from ...maps.world import World
 from ...policy.evaluation import (
+    BandedGeodesic,
     Evaluation,
     Geodesic,
     Rollout,
@@ -30,7 +31,7 @@ def _reset_seed(eval_seed: int, k: int) -> int:
     return int(np.random.SeedSequence([eval_seed, k, 0xE7A1]).generate_state(1)[0])
 
 
-def body_geodesic(world: World, config: Config, criterion: Criterion) -> Geodesic:
+def body_geodesic(world: World, config: Config, criterion: Criterion) -> Geodesic | BandedGeodesic:
     """The geodesic distance the criterion measures path ratios by (the body's or a point's)."""
     return geodesic(world, config.robot_radius if criterion.optimum == "body" else 0.0)
 
