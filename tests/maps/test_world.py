@@ -132,3 +132,19 @@ def test_a_large_ros_map_is_rastered_at_its_own_resolution(tmp_path):
     assert w.raster_resolution() == w.grid.resolution == 0.05
     assert w.raster.occupied.shape == w.grid.occupied.shape
     assert np.array_equal(w.raster.occupied, w.grid.occupied)
+
+
+@pytest.mark.parametrize("name", ["paper-fig5", "paper-fig6-traps", "depot", "circles"])
+def test_the_raster_is_the_exact_point_test_at_every_cell_centre(name, tmp_path):
+    from rbfnav.maps import generate
+
+    # circles are tested only near their boxes when rastering (cheap on 10,000 of them)
+    world = (
+        load_map(generate.circles_yaml(tmp_path, 60.0, radius=(0.05, 1.5)))
+        if name == "circles"
+        else load_map(name)
+    )
+    r = world.raster
+    xs, ys = r.centres()
+    X, Y = np.meshgrid(xs, ys)
+    assert np.array_equal(r.occupied, world.occupied(X, Y))

@@ -388,10 +388,30 @@ class World:
             range(0, ny, 256), desc="rastering the map", unit="band", delay=1.0, leave=False
         )  # shown only when it takes more than a second: a map of tens of millions of cells
         for j0 in rows:  # in bands, to bound memory
-            X, Y = np.meshgrid(xs, ys[j0 : j0 + 256])
-            occ[j0 : j0 + 256] = self.occupied(X, Y)
+            occ[j0 : j0 + 256] = self._occupied_cells(xs, ys[j0 : j0 + 256], hx, hy)
         rows.close()
         return Raster(occ, xmin, ymin, hx, hy)
+
+    def _occupied_cells(self, xs: np.ndarray, ys: np.ndarray, hx: float, hy: float) -> np.ndarray:
+        """:meth:`occupied` at every (xs[i], ys[j]), each circle tested only on the cells of its
+        bounding box and a cell more (beyond them no point can be inside it): the same result,
+        at a cost that grows with the cells the circles cover, not with cells times circles."""
+        X, Y = np.meshgrid(xs, ys)
+        xmin, ymin, xmax, ymax = self.bounds
+        occ = (X <= xmin) | (X >= xmax) | (Y <= ymin) | (Y >= ymax)
+        c = self.circles
+        near = (c[:, 1] + c[:, 2] + hy >= ys[0]) & (c[:, 1] - c[:, 2] - hy <= ys[-1])
+        for cx, cy, r in c[near]:
+            i0, i1 = np.searchsorted(xs, (cx - r - hx, cx + r + hx))
+            j0, j1 = np.searchsorted(ys, (cy - r - hy, cy + r + hy))
+            if i0 < i1 and j0 < j1:
+                sx, sy = X[j0:j1, i0:i1], Y[j0:j1, i0:i1]
+                occ[j0:j1, i0:i1] |= (sx - cx) ** 2 + (sy - cy) ** 2 <= r * r
+        if self._shapes is not None:
+            occ |= shapely.intersects_xy(self._shapes, X, Y)
+        if self.grid is not None:
+            occ |= self.grid.lookup(X, Y)
+        return occ
 
     @cached_property
     def raster_clearance(self) -> np.ndarray:
