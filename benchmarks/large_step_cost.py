@@ -1,0 +1,52 @@
+"""What a simulation step costs on the 1 km world, by learner: the set-up, then the seconds per step.
+
+    python benchmarks/large_step_cost.py [--size 1000] [--grid-spacing 0.8] [--steps 5000]
+
+The generated square world of ``--size`` metres with circles at 1 per 100 m²
+(``rbfnav.maps.generate.circles_yaml``), a value function of ``--grid-spacing`` (coarse enough
+for the network's 2 M-neuron limit) and sigma half of it. For the paper's learner and the
+``fast`` preset: the learner's set-up, then two episodes capped at ``--steps`` simulation steps
+(the first compiles or loads the core), each as microseconds per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+from rbfnav.config import Config, load_preset
+from rbfnav.learning.learner import TDLearner
+from rbfnav.maps import generate, load_map
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--size", type=float, default=1000.0)
+    p.add_argument("--grid-spacing", type=float, default=0.8)
+    p.add_argument("--steps", type=int, default=5000)
+    args = p.parse_args()
+    world = load_map(generate.circles_yaml(Path(tempfile.mkdtemp()), args.size))
+    h = args.grid_spacing
+    learners = {
+        "paper": Config(grid_spacing=h, sigma=h / 2, max_steps=args.steps),
+        "fast": load_preset("fast").replace(grid_spacing=h, sigma=h / 2, max_steps=args.steps),
+    }
+    for name, config in learners.items():
+        t = time.perf_counter()
+        learner = TDLearner(world, config, seed=0)
+        setup = time.perf_counter() - t
+        per_step = []
+        for _ in range(2):
+            t = time.perf_counter()
+            record, _ = learner.episode()
+            per_step.append((time.perf_counter() - t) / record.steps * 1e6)
+        print(
+            f"{name}: set-up {setup:.1f} s; first episode {per_step[0]:.1f} us/step, "
+            f"second {per_step[1]:.1f} us/step"
+        )
+
+
+if __name__ == "__main__":
+    main()
