@@ -1,6 +1,7 @@
 """Large maps: time and peak memory of one short run on generated worlds of growing size.
 
     python benchmarks/large_maps.py [--cases circles-50 circles-200 ...] [--out DIR]
+                                    [--grid-spacing H]
 
 Each case runs in a process of its own, so that its peak RSS is its own: the map is made
 (`rbfnav.maps.generate`) and loaded, the learner is built (`--preset fast-online`), trained
@@ -33,7 +34,7 @@ CASES = {
 }
 
 
-def _one(case: str, folder: Path) -> dict:
+def _one(case: str, folder: Path, grid_spacing: float | None = None) -> dict:
     """Run one case in this process; its phases' seconds and the peak RSS (MB)."""
     from rbfnav.config import load_preset
     from rbfnav.errors import RbfnavError
@@ -53,6 +54,8 @@ def _one(case: str, folder: Path) -> dict:
         t = time.perf_counter()
         world = load_map(path)
         config = load_preset("fast-online")
+        if grid_spacing is not None:  # a coarser network, within its 2 M-neuron limit
+            config = config.replace(grid_spacing=grid_spacing, sigma=grid_spacing / 2)
         learner = TDLearner(world, config, seed=0)
         out["setup_s"] = time.perf_counter() - t
         t = time.perf_counter()
@@ -81,17 +84,24 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
     p.add_argument("--out", type=Path, default=None, help="folder for the maps (default: temp)")
+    p.add_argument(
+        "--grid-spacing",
+        type=float,
+        default=None,
+        help="the network's spacing (sigma half of it; default: the preset's 0.1 m)",
+    )
     p.add_argument("--one", help=argparse.SUPPRESS)
     args = p.parse_args()
     folder = args.out or Path(tempfile.mkdtemp(prefix="rbfnav-large-"))
     folder.mkdir(parents=True, exist_ok=True)
     if args.one:
-        print(json.dumps(_one(args.one, folder)))
+        print(json.dumps(_one(args.one, folder, args.grid_spacing)))
         return
     rows = []
     for case in args.cases:
         run = subprocess.run(
-            [sys.executable, __file__, "--one", case, "--out", str(folder)],
+            [sys.executable, __file__, "--one", case, "--out", str(folder)]
+            + ([] if args.grid_spacing is None else ["--grid-spacing", str(args.grid_spacing)]),
             capture_output=True,
             text=True,
         )

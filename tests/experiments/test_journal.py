@@ -83,13 +83,20 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
     assert len(finished) == JOBS
 
 
-@pytest.mark.slow
-def test_ablate_resumes_too(tmp_path):
+def _ablation_spec(tmp_path, seeds: int):
+    """A tiny ablation: two variants on paper-fig3, ``seeds`` seeds, 4 episodes at most."""
     spec = tmp_path / "ab.yaml"
     spec.write_text(
-        "maps: [paper-fig3]\nseeds: 2\ncriterion: {max_episodes: 4, eval_every: 2, eval_starts: 4}\n"
+        f"maps: [paper-fig3]\nseeds: {seeds}\n"
+        "criterion: {max_episodes: 4, eval_every: 2, eval_starts: 4}\n"
         "variants:\n  paper: {max_steps: 1500}\n  bypass: {bypass: random, max_steps: 1500}\n"
     )
+    return spec
+
+
+@pytest.mark.slow
+def test_ablate_resumes_too(tmp_path):
+    spec = _ablation_spec(tmp_path, 2)
     whole, out = tmp_path / "whole", tmp_path / "part"
     assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "1"]) == 0
     # a study that stopped after its first job
@@ -121,11 +128,7 @@ def _kill_9_after_two_jobs(args: list[str], out) -> None:
 
 @pytest.mark.slow
 def test_ablate_resumes_after_kill_9(tmp_path):
-    spec = tmp_path / "ab.yaml"
-    spec.write_text(
-        "maps: [paper-fig3]\nseeds: 3\ncriterion: {max_episodes: 4, eval_every: 2, eval_starts: 4}\n"
-        "variants:\n  paper: {max_steps: 1500}\n  bypass: {bypass: random, max_steps: 1500}\n"
-    )
+    spec = _ablation_spec(tmp_path, 3)
     whole, out = tmp_path / "whole", tmp_path / "part"
     assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "1"]) == 0
     _kill_9_after_two_jobs(["ablate", str(spec), "--out", str(out), "--jobs", "2"], out)
