@@ -54,32 +54,43 @@ class FreeSpace:
         return ok
 
     @cached_property
-    def _cells(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Centres of the allowed cells and their distance to the target."""
-        r = self.world.raster
-        xs, ys = r.centres()
-        j, i = np.nonzero(self.mask)
-        cx, cy = xs[i], ys[j]
-        d = np.hypot(cx - self.world.target[0], cy - self.world.target[1])
-        return cx, cy, d
+    def _flat(self) -> np.ndarray:
+        """The allowed cells, as flat (row-major) indices into the raster: 8 bytes a cell, where
+        their centres and distances would take 24 (a large map has tens of millions)."""
+        return np.flatnonzero(self.mask)
+
+    def _centres(self, cells: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
+        """The centres of raster cells given by flat index."""
+        xs, ys = self.world.raster.centres()
+        return xs[cells % xs.size], ys[cells // xs.size]
+
+    @cached_property
+    def _distances(self) -> np.ndarray:
+        """Each allowed cell's distance to the target, made when a disc of starts asks for it."""
+        cx, cy = self._centres(self._flat)
+        return np.hypot(cx - self.world.target[0], cy - self.world.target[1])
 
     @property
     def max_distance(self) -> float:
         """Distance from the target to the farthest allowed cell."""
-        return float(self._cells[2].max())
+        return float(self._distances.max())
 
     def sample(self, rng: np.random.Generator, radius: float = math.inf) -> tuple[float, float]:
         """A uniform random start in the free space, within ``radius`` of the target."""
-        cx, cy, d = self._cells
-        idx = np.flatnonzero(d <= radius) if math.isfinite(radius) else None
-        if idx is not None and idx.size == 0:  # the disc is still inside the target: nearest ring
-            idx = np.flatnonzero(d <= d.min() + 2 * self.world.raster_resolution())
+        flat = self._flat
+        idx = None
+        if math.isfinite(radius):
+            d = self._distances
+            idx = np.flatnonzero(d <= radius)
+            if idx.size == 0:  # the disc is still inside the target: the nearest ring
+                idx = np.flatnonzero(d <= d.min() + 2 * self.world.raster_resolution())
         r = self.world.raster
         tx, ty = self.world.target
         for _ in range(10_000):
-            k = int(rng.integers(cx.size)) if idx is None else int(idx[rng.integers(idx.size)])
-            x = cx[k] + (rng.random() - 0.5) * r.hx
-            y = cy[k] + (rng.random() - 0.5) * r.hy
+            k = int(rng.integers(flat.size)) if idx is None else int(idx[rng.integers(idx.size)])
+            cx, cy = self._centres(flat[k])
+            x = cx + (rng.random() - 0.5) * r.hx
+            y = cy + (rng.random() - 0.5) * r.hy
             if (x - tx) ** 2 + (y - ty) ** 2 <= self.world.target_radius**2:
                 continue
             if self.world.clearance(x, y)[0] >= self.robot_radius + START_MARGIN:

@@ -1,0 +1,43 @@
+"""Start sampling keeps the allowed cells as flat indices: the same draws as from their centres."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rbfnav import load_map
+from rbfnav.maps.starts import START_MARGIN, FreeSpace
+
+
+def _from_centres(free: FreeSpace, rng: np.random.Generator, radius: float) -> tuple:
+    """A draw as it was made from the allowed cells' centres and distances (three arrays)."""
+    r = free.world.raster
+    xs, ys = r.centres()
+    j, i = np.nonzero(free.mask)
+    cx, cy = xs[i], ys[j]
+    tx, ty = free.world.target
+    d = np.hypot(cx - tx, cy - ty)
+    idx = np.flatnonzero(d <= radius) if math.isfinite(radius) else None
+    if idx is not None and idx.size == 0:
+        idx = np.flatnonzero(d <= d.min() + 2 * free.world.raster_resolution())
+    while True:
+        k = int(rng.integers(cx.size)) if idx is None else int(idx[rng.integers(idx.size)])
+        x = cx[k] + (rng.random() - 0.5) * r.hx
+        y = cy[k] + (rng.random() - 0.5) * r.hy
+        if (x - tx) ** 2 + (y - ty) ** 2 <= free.world.target_radius**2:
+            continue
+        if free.world.clearance(x, y)[0] >= free.robot_radius + START_MARGIN:
+            return float(x), float(y)
+
+
+@pytest.mark.parametrize("name", ["paper-fig6", "depot"])
+@pytest.mark.parametrize("radius", [math.inf, 0.2, 2.0])
+def test_the_draws_are_those_made_from_the_cells_centres(name, radius):
+    free = FreeSpace(load_map(name), 0.1)
+    a, b = np.random.default_rng(5), np.random.default_rng(5)
+    for _ in range(20):
+        assert free.sample(a, radius) == _from_centres(free, b, radius)
+    xs, ys = free.world.raster.centres()
+    j, i = np.nonzero(free.mask)
+    tx, ty = free.world.target
+    assert free.max_distance == float(np.hypot(xs[i] - tx, ys[j] - ty).max())
