@@ -270,10 +270,15 @@ class World:
         """True where a point lies outside the world or inside (or on) an obstacle."""
         x = np.asarray(x, dtype=np.float64)
         y = np.asarray(y, dtype=np.float64)
-        xmin, ymin, xmax, ymax = self.bounds
-        occ = (x <= xmin) | (x >= xmax) | (y <= ymin) | (y >= ymax)
+        occ = self._occupied_but_circles(x, y)
         for cx, cy, r in self.circles:
             occ |= (x - cx) ** 2 + (y - cy) ** 2 <= r * r
+        return occ
+
+    def _occupied_but_circles(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`occupied` by the walls, the other shapes and the grid (not the circles)."""
+        xmin, ymin, xmax, ymax = self.bounds
+        occ = (x <= xmin) | (x >= xmax) | (y <= ymin) | (y >= ymax)
         if self._shapes is not None:
             occ |= shapely.intersects_xy(self._shapes, x, y)
         if self.grid is not None:
@@ -397,8 +402,7 @@ class World:
         bounding box and a cell more (beyond them no point can be inside it): the same result,
         at a cost that grows with the cells the circles cover, not with cells times circles."""
         X, Y = np.meshgrid(xs, ys)
-        xmin, ymin, xmax, ymax = self.bounds
-        occ = (X <= xmin) | (X >= xmax) | (Y <= ymin) | (Y >= ymax)
+        occ = self._occupied_but_circles(X, Y)
         c = self.circles
         near = (c[:, 1] + c[:, 2] + hy >= ys[0]) & (c[:, 1] - c[:, 2] - hy <= ys[-1])
         for cx, cy, r in c[near]:
@@ -407,10 +411,6 @@ class World:
             if i0 < i1 and j0 < j1:
                 sx, sy = X[j0:j1, i0:i1], Y[j0:j1, i0:i1]
                 occ[j0:j1, i0:i1] |= (sx - cx) ** 2 + (sy - cy) ** 2 <= r * r
-        if self._shapes is not None:
-            occ |= shapely.intersects_xy(self._shapes, X, Y)
-        if self.grid is not None:
-            occ |= self.grid.lookup(X, Y)
         return occ
 
     @cached_property
