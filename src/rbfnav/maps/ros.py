@@ -60,11 +60,15 @@ def _read_image(path: Path, source: str) -> np.ndarray:
                     field="image",
                 )
             img.load()
+            # in place: an image of 64 M pixels is 512 MB as floats, and each copy as much again
             if img.mode in ("I;16", "I;16B", "I;16L", "I"):
-                a = np.asarray(img, dtype=np.float64)
-                return a / (65535.0 if a.max() > 255 else 255.0)
+                a = np.array(img, dtype=np.float64)
+                a /= 65535.0 if a.max() > 255 else 255.0
+                return a
             if img.mode == "L":
-                return np.asarray(img, dtype=np.float64) / 255.0
+                a = np.array(img, dtype=np.float64)
+                a /= 255.0
+                return a
             return np.asarray(img.convert("RGB"), dtype=np.float64).mean(axis=2) / 255.0
     except MapError:
         raise
@@ -133,8 +137,9 @@ def load_ros(
     if not isinstance(name, str):
         raise MapError(f"expected a string, got {name!r}", source=src, field="name")
 
-    pixels = _read_image(path.parent / data["image"], src)
-    p = pixels if negate else 1.0 - pixels
+    p = _read_image(path.parent / data["image"], src)
+    if not negate:
+        np.subtract(1.0, p, out=p)  # in place, as 1.0 - p would give it
     free = p < free_t
     occupied = ~free  # occupied (p > occupied_thresh) and unknown both block
     grid = OccupancyGrid(np.ascontiguousarray(occupied[::-1]), (ox, oy), res)
