@@ -9,7 +9,7 @@ pixels at 0.05 m (``corridors_ros``), a value function of ``--grid-spacing`` (co
 the network's 2 M-neuron limit) and sigma half of it. For each learner (the paper's, the ``fast``
 preset): the learner's set-up, then two episodes capped at ``--steps`` simulation steps (the
 first compiles or loads the core), each as microseconds per step, and the process's peak RSS
-after the set-up and after the episodes.
+after loading the map, after the set-up and after the episodes.
 """
 
 from __future__ import annotations
@@ -34,10 +34,11 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=5000)
     args = p.parse_args()
     folder = Path(tempfile.mkdtemp())
-    if args.ros:
-        world = load_map(generate.corridors_ros(folder, args.ros))
-    else:
-        world = load_map(generate.circles_yaml(folder, args.size))
+    made = generate.corridors_ros(folder, args.ros) if args.ros else None
+    made = made or generate.circles_yaml(folder, args.size)
+    t = time.perf_counter()
+    world = load_map(made)
+    print(f"map: loaded in {time.perf_counter() - t:.1f} s, peak RSS {_peak_mb():.0f} MB")
     h = args.grid_spacing
     learners = {
         "paper": Config(grid_spacing=h, sigma=h / 2, max_steps=args.steps),
