@@ -42,18 +42,20 @@ def test_maps_lists_the_builtins(capsys):
     ]
 
 
-def test_help_texts_are_the_stored_ones(monkeypatch, capsys):
-    """Every ``--help`` prints, byte for byte, what tests/fixtures/cli_help.json holds."""
+def test_every_parser_accepts_and_says_what_is_stored(capsys):
+    """Every flag and help string of ``rbfnav`` and its subcommands is what
+    tests/fixtures/cli_help.json holds, in order; and every ``--help`` prints them."""
     stored = cli_help.stored()
-    if stored["python"] != cli_help.python_version():
-        pytest.skip(f"help stored with Python {stored['python']}, whose argparse lays it out")
-    monkeypatch.setenv("COLUMNS", str(cli_help.COLUMNS))
-    assert list(cli_help.help_texts()) == list(stored["help"])  # the subcommands, in order
-    for name, text in stored["help"].items():
+    assert cli_help.contents() == stored
+    for name, parser in stored.items():
         with pytest.raises(SystemExit) as exit_:
             main([name, "--help"] if name else ["--help"])
         assert exit_.value.code == 0
-        assert capsys.readouterr().out == text, f"rbfnav {name} --help changed"
+        out = " ".join(capsys.readouterr().out.split())  # as laid out by this Python's argparse
+        for arg in parser["arguments"]:
+            assert all(flag in out for flag in arg["flags"]), f"rbfnav {name}: {arg['flags']}"
+            if arg["help"] and "%" not in arg["help"]:
+                assert " ".join(arg["help"].split()) in out, f"rbfnav {name}: {arg['help']}"
 
 
 @pytest.mark.slow
