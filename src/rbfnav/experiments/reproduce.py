@@ -260,13 +260,13 @@ def _greedy(learner: TDLearner, start, seed: int = 0) -> dict:
     run = Simulation(learner.world, learner.config, learner.prbf).episode(
         start, 0.0, rng, learn=False
     )
-    return {"path": run.path.tolist(), "success": run.success, "steps": run.steps}
+    return {"path": run.path.copy(), "success": run.success, "steps": run.steps}
 
 
 def _illustrate(job: dict) -> dict:
     """The data of one figure's panels (seed 0 of its scene's variant), in the scene's order, as
-    plain data for the journal (paths and weights at full precision, so that a resumed run draws
-    the same pictures, pixel for pixel: about 0.8 MB of journal per picture)."""
+    arrays, which the journal keeps as lists at full precision (so that a resumed run draws the
+    same pictures, pixel for pixel)."""
     fig = FIGURES[job["figure"]]
     scene = fig.scene
     world = load_map(fig.map)
@@ -280,7 +280,7 @@ def _illustrate(job: dict) -> dict:
         if panel.kind == "episode":
             record, path = learner.episode(start=panel.starts[0])
             data.update(
-                paths=[path.tolist()],
+                paths=[path],
                 successes=[record.success],
                 steps=[record.steps],
                 episode=learner.episodes_done,
@@ -293,7 +293,7 @@ def _illustrate(job: dict) -> dict:
                 steps=[r["steps"] for r in runs],
             )
         else:
-            data["weights"] = learner.prbf.weights.tolist()
+            data["weights"] = learner.prbf.weights.copy()
         panels.append(data)
     return {"figure": job["figure"], "reading": job["reading"], "panels": panels}
 
@@ -642,13 +642,13 @@ def jobs_of(
 
 
 def reproduction_study(
-    which: str, seeds: int, reading: str = DEFAULT, criterion: Criterion | None = None
+    names: list[str], readings: list[Reading], seeds: int, criterion: Criterion
 ) -> Study:
-    """The reproduction of ``which`` (a figure or ``all``) under ``reading`` (or ``all``) as a
-    :class:`~rbfnav.experiments.study.Study`."""
+    """The reproduction of the figures ``names`` under ``readings`` as a
+    :class:`~rbfnav.experiments.study.Study` (see :func:`jobs_of`)."""
     if seeds < 1:
         raise ConfigError(f"must be >= 1, got {seeds}", field="--seeds")
-    jobs = jobs_of(figure_names(which), reading_list(reading), seeds, criterion or CRITERIA["v2"])
+    jobs = jobs_of(names, readings, seeds, criterion)
     return Study("reproduction", jobs, _dispatch, desc="reproducing", cost=_expected_cost)
 
 
@@ -674,7 +674,7 @@ def reproduce(
     """
     criterion = criterion or CRITERIA["v2"]
     readings = reading_list(reading)
-    study = reproduction_study(which, seeds, reading, criterion)
+    study = reproduction_study(figure_names(which), readings, seeds, criterion)
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))
