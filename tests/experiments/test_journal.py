@@ -128,11 +128,11 @@ def _kill_9_after_two_jobs(args: list[str], out) -> None:
 
 @pytest.mark.slow
 def test_ablate_resumes_after_kill_9(tmp_path):
-    spec = _ablation_spec(tmp_path, 3)
+    spec = _ablation_spec(tmp_path, 6)  # 12 jobs: far more than finish between two polls
     whole, out = tmp_path / "whole", tmp_path / "part"
     assert main(["ablate", str(spec), "--out", str(whole), "--jobs", "1"]) == 0
     _kill_9_after_two_jobs(["ablate", str(spec), "--out", str(out), "--jobs", "2"], out)
-    assert 2 <= _lines(out / NAME) - 1 < 6 and not (out / "results.csv").exists()
+    assert 2 <= _lines(out / NAME) - 1 < 12 and not (out / "results.csv").exists()
     assert main(["ablate", str(spec), "--resume", str(out), "--jobs", "2"]) == 0
     assert results_table(out) == results_table(whole)
 
@@ -151,17 +151,18 @@ def test_reproduce_resumes_after_kill_9_to_the_same_summary_and_pictures(tmp_pat
     import numpy as np
     from PIL import Image
 
-    tiny = ["--seeds", "3", "--max-episodes", "4", "--eval-every", "2", "--eval-starts", "4"]
+    # 13 jobs (one illustration, 12 runs): far more than finish between two polls of the journal
+    tiny = ["--seeds", "6", "--max-episodes", "4", "--eval-every", "2", "--eval-starts", "4"]
     whole, out = tmp_path / "whole", tmp_path / "part"
     assert main(["reproduce", "fig3", *tiny, "--out", str(whole), "--jobs", "1"]) == 0
     _kill_9_after_two_jobs(["reproduce", "fig3", *tiny, "--out", str(out), "--jobs", "2"], out)
     done = _lines(out / NAME) - 1
-    assert 2 <= done < 7 and not (out / "summary.json").exists()
+    assert 2 <= done < 13 and not (out / "summary.json").exists()
     # another study's options are refused, naming the journal
     assert main(["reproduce", "fig3", *tiny[:-1], "5", "--resume", str(out)]) == 2
     assert "jobs.jsonl: was written for another study" in capsys.readouterr().err
     assert main(["reproduce", "fig3", *tiny, "--resume", str(out), "--jobs", "2"]) == 0
-    assert _lines(out / NAME) - 1 == 7  # one illustration and six runs
+    assert _lines(out / NAME) - 1 == 13  # one illustration and twelve runs
     a, b = (json.loads((d / "summary.json").read_text()) for d in (whole, out))
     assert _without_seconds(a) == _without_seconds(b)
     md = [(d / "summary.md").read_text().splitlines() for d in (whole, out)]
