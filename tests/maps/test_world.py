@@ -100,7 +100,7 @@ def test_every_built_in_map_keeps_its_fine_raster():
         else:  # a divisor of the map's cell, of at most 2 cm
             k = w.grid.resolution / h
             assert h <= FINE_RESOLUTION and abs(k - round(k)) < 1e-9
-        assert w.raster.occupied.size <= FINE_CELLS
+        assert w.raster.occupied.size <= FINE_CELLS and not w.large
 
 
 def test_a_large_world_gets_a_coarser_raster_that_keeps_its_thinnest_obstacle(tmp_path):
@@ -114,7 +114,7 @@ def test_a_large_world_gets_a_coarser_raster_that_keeps_its_thinnest_obstacle(tm
     thin = World((0, 0, 100, 100), (95, 50), obstacles=walls)
     assert World((0, 0, 100, 100), (95, 50)).raster_resolution() == pytest.approx(0.05)
     h = thin.raster_resolution()
-    assert h == pytest.approx(0.03) and thin.raster_cells() > FINE_CELLS
+    assert h == pytest.approx(0.03) and thin.raster_cells() > FINE_CELLS and thin.large
     r = thin.raster
     assert r.occupied.size == thin.raster_cells()
     xs, _ = r.centres()

@@ -59,9 +59,14 @@ class FreeSpace:
         their centres and distances would take 24 (a large map has tens of millions)."""
         return np.flatnonzero(self.mask)
 
+    @cached_property
+    def _axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """The raster's cell centres along x and along y."""
+        return self.world.raster.centres()
+
     def _centres(self, cells: np.ndarray | int) -> tuple[np.ndarray, np.ndarray]:
         """The centres of raster cells given by flat index."""
-        xs, ys = self.world.raster.centres()
+        xs, ys = self._axes
         return xs[cells % xs.size], ys[cells // xs.size]
 
     @cached_property

@@ -360,6 +360,12 @@ class World:
         thinnest = min((ob.thickness() for ob in self.obstacles), default=math.inf)
         return max(fine, min(coarse, thinnest / 2, COARSEST))
 
+    @property
+    def large(self) -> bool:
+        """Whether the world's raster has more than :data:`FINE_CELLS` cells: then it is coarser
+        than 2 cm (unless its obstacles forbid) and its geodesics are marched in bands."""
+        return self.raster_cells() > FINE_CELLS
+
     def raster_cells(self, h: float | None = None) -> int:
         """The cells of the raster of ``h`` metres (default: the world's own) over the bounds."""
         h = self.raster_resolution() if h is None else h

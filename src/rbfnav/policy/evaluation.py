@@ -23,7 +23,7 @@ from ..config import Config
 from ..errors import ConfigError
 from ..learning.prbf import PRBF
 from ..maps.starts import FreeSpace
-from ..maps.world import FINE_CELLS, Raster, World
+from ..maps.world import Raster, World
 from ..progress import bar
 from ..sim import Simulation, cast
 
@@ -334,8 +334,8 @@ def geodesic(world: World, inflate: float = 0.0) -> Geodesic | BandedGeodesic:
     starts asked for (:class:`BandedGeodesic`) on a larger one."""
     cache = _GEODESICS.setdefault(world, {})
     if inflate not in cache:
-        large = world.raster.occupied.size > FINE_CELLS  # as World.raster_resolution decides
-        cache[inflate] = BandedGeodesic(world, inflate) if large else Geodesic(world, inflate)
+        kind = BandedGeodesic if world.large else Geodesic
+        cache[inflate] = kind(world, inflate)
     return cache[inflate]
 
 
