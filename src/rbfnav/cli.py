@@ -446,6 +446,14 @@ def _study_folder(args) -> tuple[Path, bool]:
     return args.out, False
 
 
+def _command_line(name: str) -> str:
+    """The command a study's report says it was made by: this process's own command line when
+    it is ``rbfnav NAME ...``, else ``rbfnav NAME`` (called from Python)."""
+    if sys.argv[1:2] == [name]:
+        return " ".join(["rbfnav", *sys.argv[1:]])
+    return f"rbfnav {name}"
+
+
 def _interrupted_study(out: Path, what: list[str], args: argparse.Namespace) -> int:
     """Say how to resume the study ``rbfnav WHAT`` stopped in ``out``: the same job list, on the
     same backend (exit status 130)."""
@@ -734,11 +742,7 @@ def cmd_reproduce(args) -> int:
         eval_every=args.eval_every,
         eval_starts=args.eval_starts,
     )
-    command = (
-        "rbfnav reproduce " + " ".join(sys.argv[2:])
-        if sys.argv[1:2] == ["reproduce"]
-        else "rbfnav reproduce"
-    )
+    command = _command_line("reproduce")
     try:
         summary = reproduce(
             args.figure,
@@ -781,9 +785,7 @@ def cmd_sweep(args) -> int:
     from .experiments.journal import finished
 
     before = finished(out) if resume else 0
-    command = (
-        "rbfnav sweep " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["sweep"] else "rbfnav sweep"
-    )
+    command = _command_line("sweep")
     try:
         rows = sweep(
             args.spec,
@@ -812,7 +814,7 @@ def cmd_ablate(args) -> int:
         _positive(args.seeds, "--seeds")
     out, resume = _study_folder(args)
     spec = load_ablation(args.spec, args.seeds)
-    command = "rbfnav " + " ".join(sys.argv[1:]) if sys.argv[1:2] == ["ablate"] else "rbfnav ablate"
+    command = _command_line("ablate")
     try:
         cells = ablate(
             spec,
