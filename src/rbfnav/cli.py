@@ -16,6 +16,7 @@ import tempfile
 import traceback
 from dataclasses import fields
 from pathlib import Path
+from typing import Any
 
 from . import __version__, interrupts
 from .config import Config, field_docs, from_mapping, load_config, load_preset, preset_names
@@ -446,6 +447,17 @@ def _study_folder(args) -> tuple[Path, bool]:
     return args.out, False
 
 
+def _running(args: argparse.Namespace, resume: bool) -> dict[str, Any]:
+    """How a study runs, from its flags: the backend and its workers, a progress bar, resuming."""
+    return {
+        "backend": args.backend,
+        "n_jobs": args.jobs,
+        "address": args.address,
+        "progress_bar": True,
+        "resume": resume,
+    }
+
+
 def _command_line(name: str) -> str:
     """The command a study's report says it was made by: this process's own command line when
     it is ``rbfnav NAME ...``, else ``rbfnav NAME`` (called from Python)."""
@@ -749,13 +761,9 @@ def cmd_reproduce(args) -> int:
             out,
             seeds=args.seeds,
             reading=args.reading,
-            n_jobs=args.jobs,
-            backend=args.backend,
-            address=args.address,
             criterion=crit,
-            progress_bar=True,
             command=command,
-            resume=resume,
+            **_running(args, resume),
         )
     except KeyboardInterrupt:
         same = ["reproduce", args.figure, "--seeds", args.seeds, "--reading", args.reading]
@@ -787,16 +795,7 @@ def cmd_sweep(args) -> int:
     before = finished(out) if resume else 0
     command = _command_line("sweep")
     try:
-        rows = sweep(
-            args.spec,
-            out,
-            backend=args.backend,
-            n_jobs=args.jobs,
-            address=args.address,
-            progress_bar=True,
-            command=command,
-            resume=resume,
-        )
+        rows = sweep(args.spec, out, command=command, **_running(args, resume))
     except KeyboardInterrupt:
         return _interrupted_study(out, ["sweep", args.spec], args)
     ran = len(rows) - before
@@ -816,16 +815,7 @@ def cmd_ablate(args) -> int:
     spec = load_ablation(args.spec, args.seeds)
     command = _command_line("ablate")
     try:
-        cells = ablate(
-            spec,
-            out,
-            command,
-            backend=args.backend,
-            n_jobs=args.jobs,
-            address=args.address,
-            progress_bar=True,
-            resume=resume,
-        )
+        cells = ablate(spec, out, command, **_running(args, resume))
     except KeyboardInterrupt:
         seeds = [] if args.seeds is None else ["--seeds", args.seeds]
         return _interrupted_study(out, ["ablate", args.spec, *seeds], args)
