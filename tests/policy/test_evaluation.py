@@ -278,7 +278,7 @@ def test_the_banded_geodesic_is_the_whole_rasters(name):
     if name != "tb3-world":  # where every first box sufficed
         assert band.marches > len(band.bands)  # some boxes grew
     assert np.array_equal(np.isnan(a), np.isnan(b))
-    assert np.nanmax(np.abs(a - b) / a) < 1e-3  # 1.7e-4 at most on the built-in maps
+    assert np.nanmax(np.abs(a - b) / a) < 1e-3  # fast marching's stencil at a box's edge
 
 
 @pytest.mark.parametrize("name", ["paper-fig4", "paper-fig6-traps", "depot", "tb3-world"])

@@ -230,8 +230,8 @@ class BandedGeodesic:
     the ellipse |q - p| + |q - t| <= D + r_t. So when the distance D found in a box is finite
     and the box holds that ellipse (as far as it lies in the world), the shortest path of the
     whole map lies in the box too, and D is the whole raster's distance but for fast marching's
-    own stencil near the box's edge (on the built-in maps, forced to small boxes, within 1.7e-4
-    relative). Else the box grows to the ellipse's bounding box (or doubles, while p is
+    own stencil near the box's edge (on the built-in maps, with first boxes 1 m around the start
+    and the target, within 2.2e-6 relative for v2's starts: ``benchmarks/geodesic_error.py``). Else the box grows to the ellipse's bounding box (or doubles, while p is
     unreachable in it) and the march runs again, up to the whole map, whose answer stands (NaN:
     unreachable). The boxes that answered are kept for the starts they hold; a box inside a
     newer one is dropped.
