@@ -34,6 +34,8 @@ from .core.loop import (
     S_STEPS,
     S_X,
     S_Y,
+    STATE_SIZE,
+    UNSEEN,
     advance,
     new_state,
     run_episode,
@@ -145,8 +147,12 @@ class Simulation:
         #: The learning steps remembered for replay and the obstacle memory of Dyna planning
         #: (both empty unless ``remember`` and those options are on).
         net = network(prbf) if prbf is not None else _placeholder_network(world)
-        self.memory: Memory = new_memory(capacity, c.n_candidates, evidence, net.gnx * net.gny)
-        weights = prbf.weights if prbf is not None else np.zeros(net.centers.shape[0])
+        #: Whether the value function is a lazy PRBF (its weights set in tiles when touched).
+        self._lazy = prbf is not None and prbf.lazy
+        self.memory: Memory = new_memory(
+            capacity, c.n_candidates, evidence, net.gnx * net.gny, self._lazy
+        )
+        weights = prbf.weights if prbf is not None else np.zeros(net.gnx * net.gny + 1)
         self.kit = Kit(
             weights,
             net,
@@ -179,28 +185,37 @@ class Simulation:
         ``max_length`` metres (an evaluation that only needs to know a path is too long).
         """
         self._need_value("episode")
-        steps, length, success = run_episode(
-            float(start[0]),
-            float(start[1]),
-            float(heading),
-            self.kit,
-            learn,
-            rng,
-            self.path,
-            self.counters,
-            float(max_length),
-        )
+        st = np.empty(STATE_SIZE)
+        k, path, counters = self.kit, self.path, self.counters
+        x, y = float(start[0]), float(start[1])
+        m = float(max_length)
+        outcome = run_episode(x, y, float(heading), k, learn, rng, path, counters, m, st)
+        while outcome == UNSEEN:
+            self.set_weights_around(float(st[S_X]), float(st[S_Y]))
+            outcome = advance(st, counters, k, learn, rng, path, False)
         n = self.counters
+        steps = int(st[S_STEPS])
         return EpisodeResult(
-            int(steps),
-            float(length),
-            bool(success),
+            steps,
+            float(st[S_LENGTH]),
+            outcome == REACHED,
             int(n[0]),
             int(n[1]),
             int(n[2]),
             int(n[3]),
             self.path[: steps + 1],
         )
+
+    def set_weights_around(self, x: float, y: float) -> None:
+        """Set a lazy network's weights around (x, y): the tiles that a learning step within
+        a tile's side of there reads (Dyna's next plan then searches anew)."""
+        prbf = self.prbf
+        if prbf is None:
+            return
+        reach = float(value.value_reach(self.kit.net, self.prm.speed * self.prm.learning_interval))
+        side = prbf.tile * max(prbf.grid[2], prbf.grid[3])
+        if prbf.materialise(x, y, reach + side):
+            self.memory.plan.valid[0] = 0
 
     def after_episode(self) -> None:
         """The between-episode hooks of the variant, in order (replay, then Dyna planning)."""
@@ -225,6 +240,10 @@ class Simulation:
         """Make ``evidence`` the obstacle memory (no cell counted fresh) and bring Dyna's plan
         cache up to it; returns a snapshot for :meth:`restore_obstacle_memory`."""
         m = self.memory
+        if self._lazy:
+            cells = np.flatnonzero(evidence)
+            self._renew_memory(cells)
+            return (cells,)
         m.evidence[:] = evidence
         m.fresh[0] = 0
         if self.prbf is not None:
@@ -232,11 +251,39 @@ class Simulation:
         return (m.evidence.copy(), *(a.copy() for a in m.plan))
 
     def restore_obstacle_memory(self, snapshot: tuple[np.ndarray, ...]) -> None:
-        """Put back the obstacle memory (and its plan cache) of a :meth:`set_obstacle_memory`."""
+        """Put back the obstacle memory (and its plan cache) of a :meth:`set_obstacle_memory`
+        (of a lazy network: a new memory of the snapshot's cells, whose plan searches anew)."""
+        if self._lazy:
+            self._renew_memory(snapshot[0])
+            return
         m = self.memory
         for array, saved in zip((m.evidence, *m.plan), snapshot, strict=True):
             array[:] = saved
         m.fresh[0] = 0
+
+    def _renew_memory(self, cells: np.ndarray) -> None:
+        """A new obstacle memory (of a lazy network) holding ``cells`` (flat indices), none of
+        them fresh, with an empty plan cache; the old one's pages go back to the OS."""
+        old = self.memory
+        g = old.ev_geom
+        ny, nx = old.evidence.shape
+        m = new_memory(
+            old.xy.shape[0],
+            old.work.shape[0],
+            (g[0], g[1], g[2], nx, ny),
+            old.plan.init.shape[0],
+            True,
+        )
+        m.evidence.reshape(-1)[cells] = 1
+        if len(cells) > m.cells.shape[0]:
+            raise MapError(
+                f"the obstacle memory holds {len(cells)} cells, more than a lazy network lists "
+                f"({m.cells.shape[0]}); choose a coarser memory_cell"
+            )
+        m.cells[: len(cells)] = cells
+        m.ncells[0] = len(cells)
+        self.memory = m
+        self.kit = self.kit._replace(memory=m)
 
     # --- one decision at a time (the Gymnasium environment) ---------------------------
     def begin(self, start: tuple[float, float], heading: float) -> None:
@@ -338,7 +385,11 @@ class Simulation:
     def load_memory_state(self, state: dict) -> None:
         """Restore what :meth:`memory_state` returned; ValueError when it does not fit."""
         m = self.memory
-        m.evidence.reshape(-1)[np.asarray(state["evidence"], dtype=np.int64)] = 1
+        cells = np.asarray(state["evidence"], dtype=np.int64)
+        m.evidence.reshape(-1)[cells] = 1
+        if self._lazy:
+            self._renew_memory(np.flatnonzero(m.evidence))
+            m = self.memory
         n = len(state["xy"])
         if n > m.xy.shape[0]:
             raise ValueError("the remembered steps do not fit this configuration")
@@ -414,8 +465,13 @@ def network(prbf: PRBF) -> Net:
     x0, y0, hx, hy, nx, ny = prbf.grid
     inv = prbf.rate
     j = np.arange(-prbf.window, prbf.window + 1, dtype=np.float64)
+    xs, ys = prbf.axes
+    tx, ty = prbf.target
     return Net(
-        prbf.centers,
+        xs,
+        ys,
+        float(tx),
+        float(ty),
         inv,
         float(x0),
         float(y0),
@@ -427,15 +483,19 @@ def network(prbf: PRBF) -> Net:
         np.exp(-((j * hx) ** 2) * inv),
         np.exp(-((j * hy) ** 2) * inv),
         int(prbf.target_ties),
+        prbf.tile,
+        prbf.tiles,
     )
 
 
 def _placeholder_network(world: World) -> Net:
     """A 2 x 2 network for a simulation without a value function: typed, never read."""
     xmin, ymin, xmax, ymax = world.bounds
-    centers = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax], world.target])
+    tx, ty = world.target
     q = np.ones(3)
-    return Net(centers, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0)
+    xs, ys = np.array([xmin, xmax]), np.array([ymin, ymax])
+    none = np.zeros((0, 0), dtype=np.uint8)
+    return Net(xs, ys, tx, ty, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0, 1, none)
 
 
 def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

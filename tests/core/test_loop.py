@@ -100,11 +100,13 @@ def test_the_forward_lookahead_changes_no_episode():
             out = []
             for sim, fn in zip(sims, (loop.run_episode, reference), strict=True):
                 rng = np.random.default_rng([7, k])
-                steps, length, success = fn(
+                st = np.empty(loop.STATE_SIZE)
+                outcome = fn(
                     start[0], start[1], 0.3 * k, sim.kit, learn, rng, sim.path, sim.counters,
-                    math.inf,
+                    math.inf, st,
                 )  # fmt: skip
-                out.append((steps, length, success, sim.counters.tolist(), sim.path[: steps + 1]))
+                steps, length = int(st[loop.S_STEPS]), st[loop.S_LENGTH]
+                out.append((steps, length, outcome, sim.counters.tolist(), sim.path[: steps + 1]))
             (a, b) = out
             assert a[:4] == b[:4], (name, k)
             assert np.array_equal(a[4], b[4]), (name, k)

@@ -4,7 +4,10 @@ import math
 
 import numpy as np
 
+from rbfnav import load_map
+from rbfnav.config import load_preset
 from rbfnav.core import planning
+from rbfnav.sim import Simulation
 from tests.helpers import beyond
 
 
@@ -121,11 +124,11 @@ def _definition_cuts(sim):
     bits = np.zeros_like(memory.plan.cuts)
     for p in range(net.gnx * net.gny):
         i, j = p % net.gnx, p // net.gnx
-        x, y = net.centers[p]
+        x, y = net.cx[i], net.cy[j]
         for m, (di, dj) in enumerate(planning._MOVES):
             if not (0 <= i + di < net.gnx and 0 <= j + dj < net.gny):
                 continue
-            dx, dy = net.centers[(j + dj) * net.gnx + i + di] - (x, y)
+            dx, dy = net.cx[i + di] - x, net.cy[j + dj] - y
             length = math.hypot(dx, dy)
             u = (dx / length, dy / length, length)
             for bit, r in ((1, rho), (2, prm.plan_inner)):
@@ -210,3 +213,80 @@ def test_a_plan_that_builds_on_the_last_gives_the_weights_of_a_plan_from_scratch
     box = grown.prbf.nearest(2.5, 7.5)
     assert grown.prbf.weights[box] == 0.0  # nothing reaches inside the closed box
     assert reached < grown.prbf.centers.shape[0] - 1
+
+
+# --- lazy networks (weights set in tiles when touched) -----------------------------------------
+
+
+def _lazy_and_dense(name, config, tile=4):
+    from rbfnav.learning.prbf import PRBF
+
+    world = load_map(name)
+    return world, [
+        PRBF.for_world(world, config, np.random.default_rng(0), lazy=lazy, tile=tile)
+        for lazy in (False, True)
+    ]
+
+
+def test_a_lazy_network_with_every_tile_set_plans_the_dense_networks_bits():
+    config = load_preset("fast-online")
+    world, (dense, lazy) = _lazy_and_dense("depot", config)
+    lazy.materialise(0.0, 0.0, 1e9)
+    out = []
+    for prbf in (dense, lazy):
+        sim = Simulation(world, config, prbf, remember=True)
+        for k in range(3):  # episodes whose within-episode plans search anew and repair
+            sim.episode((1.0 + k, 1.0), 0.5, np.random.default_rng(k), learn=True)
+        sim.plan()
+        out.append((prbf.weights.copy(), sim.memory.plan.final.copy()))
+    assert np.array_equal(out[0][0], out[1][0])
+    assert np.array_equal(out[0][1], out[1][1])
+
+
+def test_a_lazy_learner_without_planning_runs_the_dense_learners_episodes_bit_for_bit():
+    from rbfnav.experiments.readings import load_reading
+    from rbfnav.maps.starts import FreeSpace
+
+    config = load_reading("paper").config().replace(grid_spacing=0.25, sigma=0.15)
+    world, nets = _lazy_and_dense("depot", config)
+    free = FreeSpace(world, config.robot_radius)
+    runs = []
+    for prbf in nets:
+        sim = Simulation(world, config, prbf, remember=True)
+        episodes = []
+        for k in range(6):
+            start = free.sample(np.random.default_rng(k))
+            r = sim.episode(start, 0.3 * k, np.random.default_rng([7, k]), learn=True)
+            episodes.append((r.steps, r.path_length, r.success, r.path.tobytes()))
+        runs.append(episodes)
+    dense, lazy = nets
+    assert runs[0] == runs[1]
+    assert 0 < lazy.tiles.sum() < lazy.tiles.size  # only where the robot went
+    set_ = np.zeros(len(lazy.weights), dtype=bool)
+    grid = set_[:-1].reshape(dense.shape)
+    for rows, cols in lazy.set_tiles():
+        grid[rows, cols] = True
+    set_[-1] = True
+    assert np.array_equal(dense.weights[set_], lazy.weights[set_])
+
+
+def test_a_lazy_plan_searches_only_the_set_tiles_and_enters_them_from_their_edges():
+    config = load_preset("fast-online")
+    world, (_, lazy) = _lazy_and_dense("depot", config)
+    x, y = 2.0, 2.0
+    lazy.materialise(x, y, 1.0)
+    sim = Simulation(world, config, lazy, remember=True)
+    reached = sim.plan()
+    members = planning.nodes(sim.kit.net)
+    assert reached == len(members) < lazy.tiles.size * 16  # every set neuron, from the edges
+    tx, ty = world.target
+    straight = np.maximum(
+        np.hypot(lazy.centers[members, 0] - tx, lazy.centers[members, 1] - ty)
+        - world.target_radius,
+        0.0,
+    )
+    final = sim.memory.plan.final[members]
+    # no obstacle sensed: a way is at least as long as the straight line, and within the graph's
+    # detour (king and knight moves: under 3 %) plus a move of it
+    assert (final >= straight - 1e-9).all()
+    assert (final <= straight * 1.03 + 0.5).all()

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from rbfnav import PRBF, Config
+from rbfnav import PRBF, Config, load_map
+from rbfnav.maps import builtin_names
 
 
 def test_centres_cover_the_world_and_the_target(empty_world):
@@ -52,3 +53,57 @@ def test_constant_and_random_initialisation(empty_world):
     b = PRBF.for_world(empty_world, Config(init="random"), np.random.default_rng(7))
     np.testing.assert_array_equal(a.weights, b.weights)
     assert 0 <= a.weights.min() and a.weights.max() <= 1 and a.weights.std() > 0.1
+
+
+# --- lazy networks: weights set in tiles when first touched ----------------------------------
+
+LAZY_CONFIGS = [
+    Config(),
+    Config(grid_spacing=0.1, sigma=0.05),
+    Config(init_scale=0.3, disc_init="reward"),
+    Config(init="constant", init_scale=0.5),
+]
+
+
+def _set_mask(prbf):
+    """Which weights of a lazy network are set (the target neuron always is)."""
+    _, _, _, _, nx, ny = prbf.grid
+    mask = np.zeros(len(prbf.weights), dtype=bool)
+    grid = mask[:-1].reshape(int(ny), int(nx))
+    for rows, cols in prbf.set_tiles():
+        grid[rows, cols] = True
+    mask[-1] = True
+    return mask
+
+
+@pytest.mark.parametrize("config", LAZY_CONFIGS, ids=["default", "fine", "scaled", "constant"])
+def test_a_lazy_network_sets_a_tile_to_the_dense_networks_bits(config):
+    for name in builtin_names():
+        world = load_map(name)
+        dense = PRBF.for_world(world, config, np.random.default_rng(0))
+        lazy = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=8)
+        assert lazy.lazy and not dense.lazy and lazy.tiles.sum() == 0
+        x, y = world.target
+        assert lazy.materialise(x, y, 1.0) > 0
+        assert lazy.materialise(x, y, 1.0) == 0  # set once
+        mask = _set_mask(lazy)
+        assert 1 < mask.sum() < len(mask)
+        assert np.array_equal(lazy.weights[mask], dense.weights[mask]), name
+        lazy.materialise(x, y, 1e9)
+        assert np.array_equal(lazy.weights, dense.weights), name
+        assert np.array_equal(lazy.centers, dense.centers)
+
+
+def test_a_lazy_copy_holds_the_set_tiles_and_nothing_else():
+    world = load_map("depot")
+    net = PRBF.for_world(world, Config(), np.random.default_rng(0), lazy=True, tile=4)
+    net.materialise(*world.target, 1.0)
+    net.weights[_set_mask(net)] += 0.25
+    other = net.copy()
+    assert np.array_equal(other.tiles, net.tiles) and other.tiles is not net.tiles
+    assert np.array_equal(other.weights, net.weights)  # unset weights are 0 in both
+    other.materialise(0.5, 0.5, 0.5)
+    assert other.tiles.sum() > net.tiles.sum()
+    other.set_weights(net)
+    assert np.array_equal(other.tiles, net.tiles)
+    assert np.array_equal(other.weights[_set_mask(net)], net.weights[_set_mask(net)])

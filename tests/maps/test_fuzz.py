@@ -148,5 +148,7 @@ def test_input_size_limits(tmp_path):
     text.write_text("size: [1.0e9, 10]\ntarget: [5, 5]\n")
     with pytest.raises(MapError, match=r"write 1\.0e"):
         load_map(text)
-    with pytest.raises(ConfigError, match="neurons"):
-        TDLearner(load_map("paper-fig3"), Config(grid_spacing=0.005, sigma=0.005))
+    with pytest.raises(ConfigError, match="neurons"):  # beyond even a lazy network's limit
+        TDLearner(load_map("paper-fig3"), Config(grid_spacing=0.0005, sigma=0.0005))
+    with pytest.raises(ConfigError, match="init 'random'"):  # lazy: drawn tile by tile, refused
+        TDLearner(load_map("paper-fig3"), Config(grid_spacing=0.005, sigma=0.005, init="random"))

@@ -20,7 +20,7 @@ from .behaviours import BYPASS, ESCAPE, NORMAL, follow_heading, follow_reach, on
 from .learning import discount, learning_step
 from .planning import block_wanted_move, within_episode
 from .sensors import cast_gathered, gather
-from .value import eq6
+from .value import covered, eq6, value_reach
 
 #: Gap (metres) kept between the robot's body and an obstacle after a clipped move.
 CONTACT_GAP = 1e-9
@@ -36,8 +36,9 @@ S_X, S_Y, S_PSI, S_MODE, S_REMAINING, S_SIDE, S_SINCE, S_PREV_K = 0, 1, 2, 3, 4,
 S_PENALISED, S_REF_X, S_REF_Y, S_LENGTH, S_STEPS, S_ELAPSED, S_MAX_LENGTH = 8, 9, 10, 11, 12, 13, 14
 S_STALL_X, S_STALL_Y, S_STALL_N, S_RELAXED, S_STALLS = 15, 16, 17, 18, 19
 STATE_SIZE = 20
-# What stopped :func:`advance`.
-DUE, REACHED, CAPPED = 0, 1, 2
+# What stopped :func:`advance`: UNSEEN is a learning step due where a lazy network's weights are
+# not all set (the caller sets them, :meth:`rbfnav.learning.prbf.PRBF.materialise`, and goes on).
+DUE, REACHED, CAPPED, UNSEEN = 0, 1, 2, 3
 
 
 @jit
@@ -99,7 +100,8 @@ def stall_rule(x, y, st, kit):
 def advance(st, counters, kit, learn, rng, path, stop_when_due):
     """Run simulation steps from state ``st`` until the target, the step cap (or the state's
     length cap, ``S_MAX_LENGTH``) or, with ``stop_when_due``, the moment the next learning step
-    is due; returns REACHED, CAPPED or DUE.
+    is due, or a learning step due where a lazy network's weights are not all set; returns
+    REACHED, CAPPED, DUE or UNSEEN.
 
     ``path`` receives the position after every simulation step (row = step
     count). ``st`` and ``counters`` ([learning steps, reflexes, bypasses,
@@ -147,11 +149,15 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     ahead = -math.inf  # a lower bound of the free distance along sensed_psi from (x, y)
     ux = uy = 0.0  # the heading's unit vector, set by the first reading (sensed_psi is NaN)
     tr2 = prm.target_radius * prm.target_radius
+    needs = value_reach(kit.net, prm.speed * prm.learning_interval)
     outcome = CAPPED
     while step < prm.max_steps and length <= max_length:
         if mode == NORMAL and since >= prm.learning_interval:
             if stop_when_due:
                 outcome = DUE
+                break
+            if not covered(x, y, needs, kit.net):
+                outcome = UNSEEN
                 break
             # --- a learning step t (points 1-4 of section 3) ---
             r = -prm.negative_reward if penalised else 0.0
@@ -241,8 +247,9 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
 
 
 @jit
-def run_episode(x, y, psi, kit, learn, rng, path, counters, max_length):
-    """One episode from (x, y) with heading psi; returns (steps, path length, success).
+def run_episode(x, y, psi, kit, learn, rng, path, counters, max_length, st):
+    """One episode from (x, y) with heading psi into the state ``st``; returns the outcome of
+    :func:`advance` (UNSEEN: go on with ``advance`` once the weights there are set).
 
     The episode also ends, unsuccessful, once its path is longer than ``max_length`` metres
     (``inf``: only the step cap).
@@ -253,9 +260,8 @@ def run_episode(x, y, psi, kit, learn, rng, path, counters, max_length):
     reflexes, bypasses, stuck escapes].
     """
     counters[:] = 0
-    st = new_state(x, y, psi, kit.prm)
+    st[:] = new_state(x, y, psi, kit.prm)
     st[S_MAX_LENGTH] = max_length
     path[0, 0] = x
     path[0, 1] = y
-    outcome = advance(st, counters, kit, learn, rng, path, False)
-    return int(st[S_STEPS]), st[S_LENGTH], outcome == REACHED
+    return advance(st, counters, kit, learn, rng, path, False)

@@ -89,6 +89,40 @@ def _neighbour(p, m, sign, net):
 
 
 @jit
+def is_set(p, net):
+    """Whether grid neuron ``p``'s weight is set: always in a dense network; in a lazy one,
+    when its tile is (a plan's graph is the set tiles' neurons)."""
+    if net.tiles.shape[0] == 0:
+        return True
+    return net.tiles[(p // net.gnx) // net.tile, (p % net.gnx) // net.tile] != 0
+
+
+@jit
+def nodes(net):
+    """The planning graph's neurons, in increasing order: every grid neuron of a dense network,
+    those of the set tiles of a lazy one."""
+    n = net.gnx * net.gny
+    tiles = net.tiles
+    if tiles.shape[0] == 0:
+        return np.arange(n)
+    t = net.tile
+    count = 0
+    for j in range(net.gny):
+        for tj in range(tiles.shape[1]):
+            if tiles[j // t, tj] != 0:
+                count += min(t, net.gnx - tj * t)
+    out = np.empty(count, dtype=np.int64)
+    k = 0
+    for j in range(net.gny):
+        for tj in range(tiles.shape[1]):
+            if tiles[j // t, tj] != 0:
+                for i in range(tj * t, min(tj * t + t, net.gnx)):
+                    out[k] = j * net.gnx + i
+                    k += 1
+    return out
+
+
+@jit
 def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
     """The bits of :attr:`PlanCache.cuts` that the obstacle cell (i, j) sets on the move
     from (x, y) by ``step`` along u: 1 if within ``rho`` of it, 2 if within ``inner``.
@@ -139,17 +173,23 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
             p = j * gnx + i
-            x = net.centers[p, 0]
-            y = net.centers[p, 1]
+            x = net.cx[i]
+            y = net.cy[j]
             for m in range(_MOVES.shape[0]):
                 q = _neighbour(p, m, 1, net)
                 if q < 0:
                     continue
-                dx = net.centers[q, 0] - x
-                dy = net.centers[q, 1] - y
+                dx = net.cx[q % gnx] - x
+                dy = net.cy[q // gnx] - y
                 length = math.hypot(dx, dy)
                 bits = _cut_bits(x, y, dx / length, dy / length, length, ci, cj, rho, inner, g)
-                if bits & 1 and not cache.cuts[p, m] & 1 and cache.parent[q] == p:
+                if (
+                    bits & 1
+                    and not cache.cuts[p, m] & 1
+                    and is_set(q, net)
+                    and is_set(p, net)
+                    and cache.parent[q] == p
+                ):
                     cache.mark[q] = 1
                 cache.cuts[p, m] |= bits
 
@@ -178,11 +218,22 @@ def sync_cuts(net, prm, memory):
     ev = memory.evidence
     cache = memory.plan
     done = cache.planned
+    rho = prm.robot_radius + prm.ring_margin
+    if net.tiles.shape[0] > 0:
+        # a lazy network: the cells listed since the last sync (a restored memory is a new one)
+        added = 0
+        for k in range(cache.synced[0], memory.ncells[0]):
+            c = memory.cells[k]
+            i, j = c % ev.shape[1], c // ev.shape[1]
+            _add_cell_cuts(i, j, net, rho, prm.plan_inner, memory)
+            done[j, i] = 1
+            added += 1
+        cache.synced[0] = memory.ncells[0]
+        return added
     if _lost_cells(done, ev):
         cache.cuts[:] = 0
         done[:] = 0
         cache.valid[0] = 0
-    rho = prm.robot_radius + prm.ring_margin
     added = 0
     for j in range(ev.shape[0]):
         for i in range(ev.shape[1]):
@@ -194,22 +245,26 @@ def sync_cuts(net, prm, memory):
 
 
 @jit
-def _dijkstra(heap, dist, parent, fixed, net, cuts, bit):
-    """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons not ``fixed``
-    (none when ``fixed`` is empty), an edge cut where ``cuts`` has ``bit`` set; each improved
-    distance's neuron is written to ``parent`` (when not empty)."""
+def _dijkstra(heap, dist, parent, first, net, cuts, bit):
+    """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons that ``first``
+    (when not empty: the first pass's distances) did not reach, an edge cut where ``cuts`` has
+    ``bit`` set; each improved distance's neuron is written to ``parent`` (when not empty). A
+    lazy network's graph ends at its set tiles."""
+    lazy = net.tiles.shape[0] > 0
     while len(heap) > 0:
         d, p = heapq.heappop(heap)
         if d > dist[p]:
             continue
-        x = net.centers[p, 0]
-        y = net.centers[p, 1]
+        x = net.cx[p % net.gnx]
+        y = net.cy[p // net.gnx]
         for m in range(_MOVES.shape[0]):
             q = _neighbour(p, m, 1, net)
-            if q < 0 or (fixed.shape[0] > 0 and fixed[q]):
+            if q < 0 or (first.shape[0] > 0 and first[q] < INF):
                 continue
-            dx = net.centers[q, 0] - x
-            dy = net.centers[q, 1] - y
+            if lazy and not is_set(q, net):
+                continue
+            dx = net.cx[q % net.gnx] - x
+            dy = net.cy[q // net.gnx] - y
             length = math.hypot(dx, dy)
             nd = d + length
             if nd >= dist[q]:
@@ -223,25 +278,46 @@ def _dijkstra(heap, dist, parent, fixed, net, cuts, bit):
 
 
 @jit
-def _sources(net, prm, init):
-    """The first pass's sources: 0 in the target disc and, for the neuron nearest the target
-    when outside it, its distance to the disc; inf elsewhere."""
+def _sources(net, prm, init, members, cuts):
+    """The first pass's sources among ``members`` (:func:`nodes`): 0 in the target disc and,
+    for the neuron nearest the target when outside it, its distance to the disc; inf elsewhere.
+
+    In a lazy network a neuron beside a tile not set is a source too: the way in from such a
+    neighbour u costs u's straight distance to the disc (what its initial weight stands for:
+    no obstacle sensed there, unknown space counts as free) plus the move's length.
+    """
     n = init.shape[0]
     tr = prm.target_radius
-    init[:] = INF
-    for p in range(n):
-        d = math.hypot(net.centers[p, 0] - prm.target_x, net.centers[p, 1] - prm.target_y) - tr
+    gnx = net.gnx
+    for p in members:
+        init[p] = INF
+    for p in members:
+        d = math.hypot(net.cx[p % gnx] - prm.target_x, net.cy[p // gnx] - prm.target_y) - tr
         if d <= 0.0:
             init[p] = 0.0
     k = nearest_neuron(prm.target_x, prm.target_y, net)
-    if k < n and init[k] > 0.0:
+    if k < n and is_set(k, net) and init[k] > 0.0:
         init[k] = max(
-            0.0, math.hypot(net.centers[k, 0] - prm.target_x, net.centers[k, 1] - prm.target_y) - tr
+            0.0,
+            math.hypot(net.cx[k % gnx] - prm.target_x, net.cy[k // gnx] - prm.target_y) - tr,
         )
+    if net.tiles.shape[0] == 0:
+        return
+    for p in members:
+        for m in range(_MOVES.shape[0]):
+            u = _neighbour(p, m, -1, net)  # the neuron whose move m reaches p
+            if u < 0 or is_set(u, net) or cuts[u, m] & 1:
+                continue
+            ux = net.cx[u % gnx]
+            uy = net.cy[u // gnx]
+            du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
+            nd = du + math.hypot(net.cx[p % gnx] - ux, net.cy[p // gnx] - uy)
+            if nd < init[p]:
+                init[p] = nd
 
 
 @jit
-def _repair(heap, net, cache):
+def _repair(heap, net, cache, members):
     """The first pass after new cuts: the neurons whose way (``parent`` chain) crosses a newly
     cut edge (marked by :func:`_add_cell_cuts`) lose their distance, and Dijkstra labels them
     again from their neighbours that kept theirs (into ``heap``).
@@ -251,11 +327,10 @@ def _repair(heap, net, cache):
     those labelled again get the shortest over the same edges as a search
     from scratch, from the same sums, so the distances are the same to the bit.
     """
-    n = net.gnx * net.gny
     dist, parent, mark = cache.dist, cache.parent, cache.mark
     lost = [0]
     lost.pop()
-    stack = [p for p in range(n) if mark[p] == 1]
+    stack = [p for p in members if mark[p] == 1]
     while len(stack) > 0:
         a = stack.pop()
         if mark[a] == 2:
@@ -264,7 +339,7 @@ def _repair(heap, net, cache):
         lost.append(a)
         for m in range(_MOVES.shape[0]):
             c = _neighbour(a, m, 1, net)
-            if c >= 0 and parent[c] == a and mark[c] != 2:
+            if c >= 0 and is_set(c, net) and parent[c] == a and mark[c] != 2:
                 stack.append(c)
     for a in lost:
         dist[a] = INF
@@ -274,10 +349,12 @@ def _repair(heap, net, cache):
         via = -1
         for m in range(_MOVES.shape[0]):
             p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
-            if p < 0 or mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
+            if p < 0 or not is_set(p, net):
                 continue
-            dx = net.centers[q, 0] - net.centers[p, 0]
-            dy = net.centers[q, 1] - net.centers[p, 1]
+            if mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
+                continue
+            dx = net.cx[q % net.gnx] - net.cx[p % net.gnx]
+            dy = net.cy[q // net.gnx] - net.cy[p // net.gnx]
             nd = dist[p] + math.hypot(dx, dy)
             if nd < best:
                 best = nd
@@ -292,51 +369,59 @@ def _repair(heap, net, cache):
 
 
 @jit
+def _graded_pass(heap, members, net, cache):
+    """plan_margin 'graded': the neurons the first pass did not reach get their distance (into
+    ``cache.work``) over edges that keep only the body clear, continuing from the reached
+    neurons beside them."""
+    first = cache.dist
+    for q in members:
+        if first[q] < INF:
+            continue
+        for m in range(_MOVES.shape[0]):
+            p = _neighbour(q, m, -1, net)
+            if p >= 0 and is_set(p, net) and first[p] < INF and cache.mark[p] == 0:
+                cache.mark[p] = 3
+                heapq.heappush(heap, (cache.work[p], p))
+    for p in members:
+        cache.mark[p] = 0
+    no_parent = np.empty(0, dtype=np.int64)
+    _dijkstra(heap, cache.work, no_parent, first, net, cache.cuts, 2)
+
+
+@jit
 def search(net, prm, memory):
     """The search of :func:`plan`, without writing the weights: brings ``memory.plan`` up to
     the obstacle memory (its distances and the weights they give); returns the neurons the
     first pass reached."""
-    n = net.gnx * net.gny
     step = prm.speed * prm.learning_interval
     cache = memory.plan
+    members = nodes(net)
     sync_cuts(net, prm, memory)
     heap = [(0.0, 0)]
     heap.pop()
-    no_parent = np.empty(0, dtype=np.int64)
-    no_fixed = np.empty(0, dtype=np.bool_)
+    no_first = np.empty(0)
     fresh_search = cache.valid[0] == 0
     if fresh_search:
-        _sources(net, prm, cache.init)
-        cache.dist[:] = cache.init
-        cache.parent[:] = -1
-        cache.mark[:] = 0
-        for p in range(n):
+        _sources(net, prm, cache.init, members, cache.cuts)
+        for p in members:
+            cache.dist[p] = cache.init[p]
+            cache.parent[p] = -1
+            cache.mark[p] = 0
+        for p in members:
             if cache.init[p] < INF:
                 heapq.heappush(heap, (cache.init[p], p))
     else:
-        _repair(heap, net, cache)
-    _dijkstra(heap, cache.dist, cache.parent, no_fixed, net, cache.cuts, 1)
+        _repair(heap, net, cache, members)
+    _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1)
     dist = cache.work
-    dist[:] = cache.dist
     reached = 0
-    for p in range(n):
+    for p in members:
+        dist[p] = cache.dist[p]
         if dist[p] < INF:
             reached += 1
-    if prm.plan_inner > 0.0 and reached < n:
-        # plan_margin 'graded': the neurons cut off by the margin get their distance over edges
-        # that keep only the body clear, continuing from the reached neurons beside them
-        fixed = dist < INF
-        for q in range(n):
-            if fixed[q]:
-                continue
-            for m in range(_MOVES.shape[0]):
-                p = _neighbour(q, m, -1, net)
-                if p >= 0 and fixed[p] and cache.mark[p] == 0:
-                    cache.mark[p] = 3
-                    heapq.heappush(heap, (dist[p], p))
-        cache.mark[:] = 0
-        _dijkstra(heap, dist, no_parent, fixed, net, cache.cuts, 2)
-    for p in range(n):
+    if prm.plan_inner > 0.0 and reached < members.shape[0]:
+        _graded_pass(heap, members, net, cache)
+    for p in members:
         if fresh_search or dist[p] != cache.final[p]:
             cache.final[p] = dist[p]
             cache.values[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
@@ -368,8 +453,12 @@ def plan(weights, net, prm, memory):
     scratch, bit for bit.
     """
     reached = search(net, prm, memory)
-    n = net.gnx * net.gny
-    weights[:n] = memory.plan.values
+    values = memory.plan.values
+    if net.tiles.shape[0] == 0:
+        weights[: net.gnx * net.gny] = values
+    else:
+        for p in nodes(net):
+            weights[p] = values[p]
     memory.fresh[0] = 0
     return reached
 

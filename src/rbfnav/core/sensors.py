@@ -240,6 +240,10 @@ def remember_point(memory, px, py):
     if 0 <= i < ev.shape[1] and 0 <= j < ev.shape[0] and ev[j, i] == 0:
         ev[j, i] = 1
         memory.fresh[0] += 1
+        k = memory.ncells[0]
+        if k < memory.cells.shape[0]:
+            memory.cells[k] = j * ev.shape[1] + i
+        memory.ncells[0] = k + 1
         return True
     return False
 

@@ -11,6 +11,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+#: Most obstacle cells a lazy network's obstacle memory lists (:attr:`Memory.cells`).
+MAX_LISTED_CELLS = 16_000_000
 #: Edges from each neuron of the planning graph (the king and knight moves of core/planning.py).
 N_MOVES = 16
 
@@ -116,6 +118,8 @@ class PlanCache(NamedTuple):
     """Work array of flags, 0 between plans."""
     valid: np.ndarray
     """(1,) 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts``."""
+    synced: np.ndarray
+    """(1,) of a lazy network's plans: the entries of ``Memory.cells`` that ``cuts`` stands for."""
 
 
 class Memory(NamedTuple):
@@ -130,7 +134,9 @@ class Memory(NamedTuple):
     ``ev_geom[2]`` metres wide from (``ev_geom[0]``, ``ev_geom[1]``), where a
     cell is 1 once a ring sensor's reading has put an obstacle point in it.
     An empty (0 x 0) grid records nothing. ``fresh[0]`` counts the cells
-    that became 1 since the last Dyna plan.
+    that became 1 since the last Dyna plan. ``cells[:ncells[0]]`` lists the cells (flat
+    indices) in the order they became 1, so that a lazy network's plans need not scan the grid;
+    ``ncells[0]`` beyond the list's length says it overflowed.
 
     ``plan`` is what the last Dyna plan left for the next one to build on
     (:class:`PlanCache`).
@@ -143,13 +149,21 @@ class Memory(NamedTuple):
     evidence: np.ndarray
     ev_geom: np.ndarray
     fresh: np.ndarray
+    cells: np.ndarray
+    ncells: np.ndarray
     plan: PlanCache
 
 
 class Net(NamedTuple):
-    """The PRBF network: grid centres (row-major, x fastest) followed by the target neuron."""
+    """The PRBF network: grid neurons (row-major, x fastest, neuron ``j * gnx + i`` at
+    ``(cx[i], cy[j])``) followed by the target neuron (index ``gnx * gny``, at (tx, ty))."""
 
-    centers: np.ndarray
+    cx: np.ndarray
+    """(gnx,) the grid's columns' x."""
+    cy: np.ndarray
+    """(gny,) the grid's rows' y."""
+    tx: float
+    ty: float
     inv_two_sigma2: float
     gx0: float
     gy0: float
@@ -165,6 +179,11 @@ class Net(NamedTuple):
     """exp(-j^2 hy^2 / (2 sigma^2)) for j = -m..m."""
     target_ties: int
     """1: the target neuron is the nearest when it is as near as the nearest grid neuron."""
+    tile: int
+    """Side (neurons) of the tiles a lazy network's weights are set in."""
+    tiles: np.ndarray
+    """(tiles down, tiles across) uint8 of a lazy network: 1 where the tile's weights are set
+    (:mod:`rbfnav.learning.tiles`); (0, 0) for a network whose weights are all set."""
 
 
 class Geometry(NamedTuple):
@@ -213,12 +232,36 @@ def new_memory(
     n_candidates: int,
     evidence: tuple[float, float, float, int, int] | None = None,
     grid_neurons: int = 0,
+    lazy: bool = False,
 ) -> Memory:
     """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
     with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory; the plan cache covers
-    ``grid_neurons`` grid neurons."""
+    ``grid_neurons`` grid neurons (of a lazy network: arrays of zeros, whose pages the OS
+    commits as the plans write them)."""
     x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
     n = grid_neurons
+    if lazy:
+        return Memory(
+            np.zeros((capacity, 3)),
+            np.zeros((capacity, n_candidates), dtype=np.uint8),
+            np.zeros(1, dtype=np.int64),
+            np.ones(n_candidates, dtype=np.uint8),
+            np.zeros((ny, nx), dtype=np.uint8),
+            np.array([x0, y0, cell], dtype=np.float64),
+            np.zeros(1, dtype=np.int64),
+            np.zeros(min(nx * ny, MAX_LISTED_CELLS), dtype=np.int64),
+            np.zeros(1, dtype=np.int64),
+            PlanCache(
+                np.zeros((n, N_MOVES), dtype=np.uint8),
+                np.zeros((ny, nx), dtype=np.uint8),
+                *(np.zeros(n) for _ in range(2)),
+                np.zeros(n, dtype=np.int64),
+                *(np.zeros(n) for _ in range(3)),
+                np.zeros(n, dtype=np.uint8),
+                np.zeros(1, dtype=np.int64),
+                np.zeros(1, dtype=np.int64),
+            ),
+        )
     return Memory(
         np.zeros((capacity, 3)),
         np.zeros((capacity, n_candidates), dtype=np.uint8),
@@ -226,6 +269,8 @@ def new_memory(
         np.ones(n_candidates, dtype=np.uint8),
         np.zeros((ny, nx), dtype=np.uint8),
         np.array([x0, y0, cell], dtype=np.float64),
+        np.zeros(1, dtype=np.int64),
+        np.zeros(0, dtype=np.int64),
         np.zeros(1, dtype=np.int64),
         PlanCache(
             np.zeros((n, N_MOVES), dtype=np.uint8),
@@ -237,6 +282,7 @@ def new_memory(
             np.zeros(n),
             np.full(n, np.inf),
             np.zeros(n, dtype=np.uint8),
+            np.zeros(1, dtype=np.int64),
             np.zeros(1, dtype=np.int64),
         ),
     )

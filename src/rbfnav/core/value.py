@@ -91,9 +91,8 @@ def _window(x, y, net, scratch):
     a = net.inv_two_sigma2
     i0, nxw, sx = _axis_weights(x, net.gx0, net.ghx, net.gnx, net.window, a, net.qx, scratch[0])
     j0, nyw, sy = _axis_weights(y, net.gy0, net.ghy, net.gny, net.window, a, net.qy, scratch[1])
-    t = net.centers.shape[0] - 1
-    dx = x - net.centers[t, 0]
-    dy = y - net.centers[t, 1]
+    dx = x - net.tx
+    dy = y - net.ty
     z = (dx * dx + dy * dy - sx - sy) * a
     phi_t = 0.0 if z > TARGET_CUTOFF else math.exp(-z)
     return i0, nxw, j0, nyw, phi_t
@@ -122,7 +121,7 @@ def _window_value(weights, net, scratch, i0, nxw, j0, nyw, phi_t):
     den = sum_x * sum_y
     if phi_t == 0.0:  # the target neuron's share is below 1e-13
         return num / den
-    return (num + weights[net.centers.shape[0] - 1] * phi_t) / (den + phi_t)
+    return (num + weights[net.gnx * net.gny] * phi_t) / (den + phi_t)
 
 
 @jit
@@ -157,6 +156,32 @@ def values(xs, ys, weights, net):
 
 
 @jit
+def value_reach(net, step):
+    """How far from x the neurons lie that a learning step at x reads or moves: the window
+    around each candidate on the circle of radius ``step`` (and around x itself)."""
+    return step + (net.window + 2) * max(net.ghx, net.ghy)
+
+
+@jit
+def covered(x, y, reach, net):
+    """Whether every neuron within ``reach`` of (x, y) has its weight set: always for a dense
+    network; for a lazy one, whether every tile the square of side 2 ``reach`` meets is set."""
+    tiles = net.tiles
+    if tiles.shape[0] == 0:
+        return True
+    t = net.tile
+    i0 = max(int(math.floor((x - reach - net.gx0) / net.ghx)), 0) // t
+    i1 = min(int(math.ceil((x + reach - net.gx0) / net.ghx)), net.gnx - 1) // t
+    j0 = max(int(math.floor((y - reach - net.gy0) / net.ghy)), 0) // t
+    j1 = min(int(math.ceil((y + reach - net.gy0) / net.ghy)), net.gny - 1) // t
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            if tiles[j, i] == 0:
+                return False
+    return True
+
+
+@jit
 def nearest_neuron(x, y, net):
     """Index of the neuron closest to (x, y): grid arithmetic, then the target neuron.
 
@@ -166,10 +191,9 @@ def nearest_neuron(x, y, net):
     i = min(max(int(math.floor((x - net.gx0) / net.ghx + 0.5)), 0), net.gnx - 1)
     j = min(max(int(math.floor((y - net.gy0) / net.ghy + 0.5)), 0), net.gny - 1)
     k = j * net.gnx + i
-    c = net.centers
-    t = c.shape[0] - 1
-    dg = (x - c[k, 0]) ** 2 + (y - c[k, 1]) ** 2
-    dt = (x - c[t, 0]) ** 2 + (y - c[t, 1]) ** 2
+    t = net.gnx * net.gny
+    dg = (x - net.cx[i]) ** 2 + (y - net.cy[j]) ** 2
+    dt = (x - net.tx) ** 2 + (y - net.ty) ** 2
     if net.target_ties:
         return t if dt <= dg else k
     return t if dt < dg else k
@@ -219,7 +243,7 @@ def nlms(x, y, target, weights, net, eta, scratch):
     for j in range(nyw):
         sum_y += ey[j]
         sq_y += ey[j] * ey[j]
-    t = net.centers.shape[0] - 1
+    t = net.gnx * net.gny
     den = sum_x * sum_y + phi_t
     # g_p = phi_p / den; the step on w_p is eta * delta * g_p / sum g^2
     c = eta * (target - v) * den / (sq_x * sq_y + phi_t * phi_t)

@@ -10,6 +10,7 @@ learned, by equation (6) in :mod:`rbfnav.core.value`.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -17,8 +18,14 @@ from ..config import Config
 from ..errors import ConfigError
 from ..maps.world import World
 
-#: Largest network the project will build (neurons); a finer grid is refused.
+#: Largest dense network the project will build (neurons); a larger grid is lazy.
 MAX_NEURONS = 2_000_000
+#: Grids beyond this many neurons are lazy: their weights are set in tiles when first touched.
+LAZY_NEURONS = MAX_NEURONS
+#: Largest lazy network (neurons): 10^8 is a 1 km square at 0.1 m.
+MAX_LAZY_NEURONS = 250_000_000
+#: Side (neurons) of a lazy network's tiles.
+TILE = 32
 #: V is summed over the window of neurons around x that keeps the truncation error
 #: below this fraction of the weights' range (see :func:`truncation_bound`).
 TRUNCATION_TOLERANCE = 1e-10
@@ -61,28 +68,70 @@ def window_for(h: float, sigma: float, tolerance: float = TRUNCATION_TOLERANCE) 
 
 
 class PRBF:
-    """A PRBF network: ``centers (P, 2)`` and ``weights (P,)``; the last neuron sits at the target."""
+    """A PRBF network: ``centers (P, 2)`` and ``weights (P,)``; the last neuron sits at the target.
+
+    The grid neurons are ``j * nx + i`` at ``(axes[0][i], axes[1][j])``. A *lazy* network
+    (``tiles`` not empty, :meth:`for_world` on a grid beyond ``LAZY_NEURONS``) sets its weights
+    in tiles of ``tile`` x ``tile`` neurons when first touched (:meth:`materialise`), so that
+    its memory grows with the part of the world the robot has been in; an untouched tile holds
+    the initial weights of ``config.init``, the same bits a dense network starts from.
+    """
 
     def __init__(
         self,
-        centers: np.ndarray,
+        centers: np.ndarray | None,
         weights: np.ndarray,
         sigma: float,
         grid: tuple,
         window: int | None = None,
         target_ties: bool = False,
+        *,
+        axes: tuple[np.ndarray, np.ndarray, tuple[float, float]] | None = None,
+        tiles: np.ndarray | None = None,
+        fill: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
     ):
-        self.centers = np.ascontiguousarray(centers, dtype=np.float64)
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         self.sigma = float(sigma)
         #: ``(x0, y0, hx, hy, nx, ny)`` of the grid part, for O(1) nearest-neuron look-ups.
         self.grid = tuple(grid)
-        hx, hy = self.grid[2], self.grid[3]
+        _, _, hx, hy, nx, ny = self.grid
+        self._centers = None
+        if axes is None:
+            self._centers = np.ascontiguousarray(centers, dtype=np.float64)
+            c = self._centers
+            axes = (c[: int(nx), 0], c[: int(nx) * int(ny) : int(nx), 1], tuple(c[-1]))
+        xs, ys, target = axes
+        #: The grid's columns' x and rows' y.
+        self.axes = (
+            np.ascontiguousarray(xs, dtype=np.float64),
+            np.ascontiguousarray(ys, dtype=np.float64),
+        )
+        #: The target neuron's centre.
+        self.target = (float(target[0]), float(target[1]))
         #: Half-width (cells) of the window V is summed over; by default the
         #: smallest that keeps the truncation below TRUNCATION_TOLERANCE.
         self.window = window_for(min(hx, hy), self.sigma) if window is None else int(window)
         #: Whether the target neuron is the nearest when as near as a grid neuron (``nearest_tie``).
         self.target_ties = bool(target_ties)
+        #: Side (neurons) of a lazy network's tiles.
+        self.tile = TILE
+        #: (tiles down, tiles across) uint8, 1 where a lazy network's weights are set; (0, 0)
+        #: for a dense network (every weight set).
+        self.tiles = np.zeros((0, 0), dtype=np.uint8) if tiles is None else tiles
+        self._fill = fill
+
+    @property
+    def lazy(self) -> bool:
+        """Whether the weights are set in tiles when first touched (see :meth:`materialise`)."""
+        return self.tiles.shape[0] > 0
+
+    @property
+    def centers(self) -> np.ndarray:
+        """``(P, 2)``: the grid's centres, row-major, then the target neuron's (made on first use)."""
+        if self._centers is None:
+            X, Y = np.meshgrid(*self.axes)
+            self._centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [self.target]])
+        return self._centers
 
     @property
     def rate(self) -> float:
@@ -91,29 +140,137 @@ class PRBF:
 
     def copy(self) -> PRBF:
         """The same network with its own copy of the weights (the centres are shared: fixed)."""
-        return PRBF(
-            self.centers, self.weights.copy(), self.sigma, self.grid, self.window, self.target_ties
+        if not self.lazy:
+            return PRBF(
+                self.centers,
+                self.weights.copy(),
+                self.sigma,
+                self.grid,
+                self.window,
+                self.target_ties,
+            )
+        other = PRBF(
+            None,
+            np.zeros_like(self.weights),
+            self.sigma,
+            self.grid,
+            self.window,
+            self.target_ties,
+            axes=(*self.axes, self.target),
+            tiles=np.zeros_like(self.tiles),
+            fill=self._fill,
         )
+        other.tile = self.tile
+        other.set_weights(self)
+        return other
+
+    def set_weights(self, other: PRBF) -> None:
+        """Make this network's weights those of ``other``, a network of the same grid, in place
+        (the arrays stay: the kernels hold them); a lazy network copies only the set tiles."""
+        if not self.lazy:
+            self.weights[:] = other.weights
+            return
+        _, _, _, _, nx, ny = self.grid
+        mine = self.weights[:-1].reshape(int(ny), int(nx))
+        theirs = other.weights[:-1].reshape(int(ny), int(nx))
+        for rows, cols in other.set_tiles():
+            mine[rows, cols] = theirs[rows, cols]
+        self.weights[-1] = other.weights[-1]
+        self.tiles[:] = other.tiles
 
     @classmethod
-    def for_world(cls, world: World, config: Config, rng: np.random.Generator) -> PRBF:
-        """Centres on a grid of ``config.grid_spacing`` over ``world``, weights initialised per ``config.init``."""
+    def for_world(
+        cls,
+        world: World,
+        config: Config,
+        rng: np.random.Generator,
+        lazy: bool | None = None,
+        tile: int = TILE,
+    ) -> PRBF:
+        """Centres on a grid of ``config.grid_spacing`` over ``world``, weights initialised per
+        ``config.init``; a grid beyond ``LAZY_NEURONS`` neurons (or any with ``lazy=True``) is
+        lazy, in tiles of ``tile`` neurons a side."""
         xmin, ymin, xmax, ymax = world.bounds
         nx = max(2, math.floor((xmax - xmin) / config.grid_spacing + 1e-9) + 1)
         ny = max(2, math.floor((ymax - ymin) / config.grid_spacing + 1e-9) + 1)
-        if nx * ny + 1 > MAX_NEURONS:
+        if lazy is None:
+            lazy = nx * ny > LAZY_NEURONS
+        limit = MAX_LAZY_NEURONS if lazy else MAX_NEURONS
+        if nx * ny + 1 > limit:
             raise ConfigError(
                 f"grid_spacing {config.grid_spacing} gives {nx} x {ny} neurons "
-                f"(limit {MAX_NEURONS}); choose a coarser grid",
+                f"(limit {limit}); choose a coarser grid",
                 field="grid_spacing",
+            )
+        if lazy and config.init == "random":
+            raise ConfigError(
+                f"init 'random' needs every weight drawn at once, and this grid of {nx} x {ny} "
+                "neurons is set in tiles; choose init 'target' or 'constant'",
+                field="init",
             )
         xs = np.linspace(xmin, xmax, nx)
         ys = np.linspace(ymin, ymax, ny)
-        X, Y = np.meshgrid(xs, ys)
-        centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
-        weights = initial_weights(centers, world, config, rng)
         grid = (xmin, ymin, xs[1] - xs[0], ys[1] - ys[0], nx, ny)
-        return cls(centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target")
+        ties = config.nearest_tie == "target"
+        if not lazy:
+            X, Y = np.meshgrid(xs, ys)
+            centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
+            weights = initial_weights(centers, world, config, rng)
+            return cls(centers, weights, config.sigma, grid, target_ties=ties)
+        weights = np.zeros(nx * ny + 1)  # pages the OS commits when a tile is first set
+        weights[-1] = initial_weights(np.array([world.target]), world, config, rng)[-1]
+        tiles = np.zeros((-(-ny // tile), -(-nx // tile)), dtype=np.uint8)
+
+        def fill(cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
+            X, Y = np.meshgrid(cx, cy)
+            c = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
+            return initial_weights(c, world, config, rng)[:-1].reshape(len(cy), len(cx))
+
+        net = cls(
+            None,
+            weights,
+            config.sigma,
+            grid,
+            target_ties=ties,
+            axes=(xs, ys, world.target),
+            tiles=tiles,
+            fill=fill,
+        )
+        net.tile = tile
+        return net
+
+    def materialise(self, x: float, y: float, radius: float) -> int:
+        """Set the weights of the tiles within ``radius`` of (x, y) that are not set yet (a
+        lazy network); returns how many were set."""
+        if not self.lazy:
+            return 0
+        x0, y0, hx, hy, nx, ny = self.grid
+        t = self.tile
+        ti0 = max(math.floor((x - radius - x0) / hx), 0) // t
+        ti1 = min(math.ceil((x + radius - x0) / hx), int(nx) - 1) // t
+        tj0 = max(math.floor((y - radius - y0) / hy), 0) // t
+        tj1 = min(math.ceil((y + radius - y0) / hy), int(ny) - 1) // t
+        if ti1 < ti0 or tj1 < tj0:
+            return 0
+        block = self.tiles[tj0 : tj1 + 1, ti0 : ti1 + 1]
+        todo = np.argwhere(block == 0)
+        grid = self.weights[:-1].reshape(int(ny), int(nx))
+        xs, ys = self.axes
+        for dj, di in todo:
+            rows = slice((tj0 + dj) * t, min((tj0 + dj + 1) * t, int(ny)))
+            cols = slice((ti0 + di) * t, min((ti0 + di + 1) * t, int(nx)))
+            grid[rows, cols] = self._fill(xs[cols], ys[rows])
+        block[todo[:, 0], todo[:, 1]] = 1
+        return len(todo)
+
+    def set_tiles(self) -> list[tuple[slice, slice]]:
+        """The (rows, columns) of the grid of each tile whose weights are set (a lazy network)."""
+        _, _, _, _, nx, ny = self.grid
+        t = self.tile
+        return [
+            (slice(tj * t, min(tj * t + t, int(ny))), slice(ti * t, min(ti * t + t, int(nx))))
+            for tj, ti in np.argwhere(self.tiles != 0)
+        ]
 
     def __call__(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """V at points (x, y), any matching shapes (summed over the window around each point)."""

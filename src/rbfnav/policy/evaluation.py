@@ -478,8 +478,9 @@ def _greedy_simulation(
             "train writes keep it)",
             field="greedy_planning",
         )
-    weights = prbf.weights  # left as they are: the rollouts plan on a copy
-    sim = Simulation(world, config, prbf.copy(), remember=True)
+    sim = Simulation(
+        world, config, prbf.copy(), remember=True
+    )  # prbf stays: rollouts plan on a copy
     if memory.shape != sim.memory.evidence.shape:
         raise ConfigError(
             f"the obstacle memory has shape {memory.shape}, this map and configuration "
@@ -489,7 +490,7 @@ def _greedy_simulation(
     known = sim.set_obstacle_memory(memory)
 
     def reset() -> None:
-        sim.kit.weights[:] = weights
+        sim.prbf.set_weights(prbf)
         sim.restore_obstacle_memory(known)
 
     return sim, reset
