@@ -42,6 +42,7 @@ from .core.loop import (
 )
 from .core.policy import SCORE_REWARD, SCORE_VALUE
 from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
+from .core.structs import paged_zeros as paged_zeros  # the lazy network's arrays, for learning/
 from .errors import MapError
 from .robot import step_cap
 

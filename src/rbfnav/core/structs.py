@@ -7,9 +7,28 @@ compiled; :mod:`rbfnav.sim` builds them once per simulation.
 
 from __future__ import annotations
 
+import math
+import mmap
 from typing import NamedTuple
 
 import numpy as np
+
+
+def paged_zeros(shape: int | tuple[int, ...], dtype: type = np.float64) -> np.ndarray:
+    """An array of zeros in memory of its own that the OS commits a 4 KiB page at a time, as
+    it is first written: the sparse arrays of a lazy network.
+
+    ``np.zeros`` gives lazily committed memory too, but numpy asks the kernel for 2 MiB huge
+    pages on large arrays, so that one write commits 2 MiB (measured: a thousand writes
+    scattered over 800 MB committed 760 MB; the same writes here, 4 MB).
+    """
+    shape = (shape,) if isinstance(shape, int) else tuple(shape)
+    size = math.prod(shape)
+    nbytes = size * np.dtype(dtype).itemsize
+    if nbytes == 0:
+        return np.zeros(shape, dtype=dtype)
+    return np.frombuffer(mmap.mmap(-1, nbytes), dtype=dtype, count=size).reshape(shape)
+
 
 #: Most obstacle cells a lazy network's obstacle memory lists (:attr:`Memory.cells`).
 MAX_LISTED_CELLS = 16_000_000
@@ -246,18 +265,18 @@ def new_memory(
             np.zeros((capacity, n_candidates), dtype=np.uint8),
             np.zeros(1, dtype=np.int64),
             np.ones(n_candidates, dtype=np.uint8),
-            np.zeros((ny, nx), dtype=np.uint8),
+            paged_zeros((ny, nx), np.uint8),
             np.array([x0, y0, cell], dtype=np.float64),
             np.zeros(1, dtype=np.int64),
-            np.zeros(min(nx * ny, MAX_LISTED_CELLS), dtype=np.int64),
+            paged_zeros(min(nx * ny, MAX_LISTED_CELLS), np.int64),
             np.zeros(1, dtype=np.int64),
             PlanCache(
-                np.zeros((n, N_MOVES), dtype=np.uint8),
-                np.zeros((ny, nx), dtype=np.uint8),
-                *(np.zeros(n) for _ in range(2)),
-                np.zeros(n, dtype=np.int64),
-                *(np.zeros(n) for _ in range(3)),
-                np.zeros(n, dtype=np.uint8),
+                paged_zeros((n, N_MOVES), np.uint8),
+                paged_zeros((ny, nx), np.uint8),
+                *(paged_zeros(n) for _ in range(2)),
+                paged_zeros(n, np.int64),
+                *(paged_zeros(n) for _ in range(3)),
+                paged_zeros(n, np.uint8),
                 np.zeros(1, dtype=np.int64),
                 np.zeros(1, dtype=np.int64),
             ),

@@ -149,9 +149,11 @@ class PRBF:
                 self.window,
                 self.target_ties,
             )
+        from ..sim import paged_zeros
+
         other = PRBF(
             None,
-            np.zeros_like(self.weights),
+            paged_zeros(self.weights.shape[0]),
             self.sigma,
             self.grid,
             self.window,
@@ -217,7 +219,9 @@ class PRBF:
             centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
             weights = initial_weights(centers, world, config, rng)
             return cls(centers, weights, config.sigma, grid, target_ties=ties)
-        weights = np.zeros(nx * ny + 1)  # pages the OS commits when a tile is first set
+        from ..sim import paged_zeros
+
+        weights = paged_zeros(nx * ny + 1)  # pages the OS commits when a tile is first set
         weights[-1] = initial_weights(np.array([world.target]), world, config, rng)[-1]
         tiles = np.zeros((-(-ny // tile), -(-nx // tile)), dtype=np.uint8)
 
