@@ -4,12 +4,17 @@
                                     [--grid-spacing H]
 
 Each case runs in a process of its own, so that its peak RSS is its own: the map is made
-(`rbfnav.maps.generate`) and loaded, the learner is built (`--preset fast-online`), trained
-3 episodes, and evaluated greedily from 20 starts. The cases:
+(`rbfnav.maps.generate`) and loaded, the learner is built (`--preset fast-online`: a network of
+0.1 m, lazy beyond 2 M neurons), trained 3 episodes from one start, and evaluated greedily from
+20 starts with its obstacle memory. The start is the farthest from the target of 64 free points
+drawn within R of it, and the evaluation's starts are drawn within R too. The cases:
 
 - `circles-50`, `circles-200`, `circles-1000`: square worlds of 50 m, 200 m and 1 km with round
-  obstacles at 1 per 100 m², the target in the middle;
-- `ros-8000`: a ROS map of 8000 x 8000 pixels at 0.05 m (400 m square) of corridors and rooms.
+  obstacles at 1 per 100 m², the target in the middle; R is half the side (500 m in the 1 km);
+- `ros-8000`: a ROS map of 8000 x 8000 pixels at 0.05 m (400 m square) of corridors and rooms,
+  the target in the middle; R 200 m;
+- `confined-50`: the 1 km world with R 25 m, a run confined to a 50 m region, to set beside
+  `circles-50` (the same R).
 
 Prints a table (seconds of each phase, peak RSS) with each case's ratios to the first case's;
 a case the library refuses (a map too large for a limit) prints the refusal.
@@ -19,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import resource
 import subprocess
 import sys
@@ -31,18 +37,51 @@ CASES = {
     "circles-200": ("circles", 200.0),
     "circles-1000": ("circles", 1000.0),
     "ros-8000": ("ros", 8000),
+    "confined-50": ("circles", 1000.0),
 }
+#: Metres within which a case's starts lie from the target (default: half the map's side).
+REACH = {"ros-8000": 200.0, "confined-50": 25.0}
+#: The cases' tiny versions (``tiny=True``: a test runs each): sides (metres; pixels of the ROS
+#: map) and reaches.
+TINY = {
+    "circles-50": (20.0, 10.0),
+    "circles-200": (40.0, 20.0),
+    "circles-1000": (60.0, 30.0),
+    "ros-8000": (600, 15.0),
+    "confined-50": (60.0, 8.0),
+}
+#: Free points drawn for the training start, the farthest of which is taken.
+START_DRAWS = 64
 
 
-def _one(case: str, folder: Path, grid_spacing: float | None = None) -> dict:
-    """Run one case in this process; its phases' seconds and the peak RSS (MB)."""
+def _starts(learner, reach: float, n: int) -> tuple[tuple[float, float], list]:
+    """The training start (the farthest of ``START_DRAWS`` free draws within ``reach`` of the
+    target) and ``n`` evaluation starts drawn within ``reach``."""
+    import numpy as np
+
+    rng = np.random.default_rng(8)
+    tx, ty = learner.world.target
+    draws = [learner.free.sample(rng, reach) for _ in range(START_DRAWS)]
+    start = max(draws, key=lambda p: (p[0] - tx) ** 2 + (p[1] - ty) ** 2)
+    return start, [learner.free.sample(rng, reach) for _ in range(n)]
+
+
+def _one(case: str, folder: Path, grid_spacing: float | None = None, tiny: bool = False) -> dict:
+    """Run one case in this process (its tiny version with ``tiny``); its phases' seconds, the
+    peak RSS (MB), and how training and the evaluation went."""
+    import numpy as np
+
     from rbfnav.config import load_preset
     from rbfnav.errors import RbfnavError
     from rbfnav.learning.learner import TDLearner
+    from rbfnav.learning.model import planning_memory
     from rbfnav.maps import generate, load_map
     from rbfnav.policy.evaluation import evaluate
 
     kind, size = CASES[case]
+    reach = REACH.get(case, size / 2 if kind == "circles" else 0.0)
+    if tiny:
+        size, reach = TINY[case]
     out: dict = {"case": case}
     t0 = time.perf_counter()
     try:
@@ -57,22 +96,28 @@ def _one(case: str, folder: Path, grid_spacing: float | None = None) -> dict:
         if grid_spacing is not None:  # a coarser network, within its 2 M-neuron limit
             config = config.replace(grid_spacing=grid_spacing, sigma=grid_spacing / 2)
         learner = TDLearner(world, config, seed=0)
+        start, starts = _starts(learner, reach, 20)
         out["setup_s"] = time.perf_counter() - t
+        out["start_m"] = math.dist(start, world.target)
         t = time.perf_counter()
-        learner.learn(3)
+        for _ in range(3):
+            learner.episode(start)
         out["train_s"] = time.perf_counter() - t
+        out["train_success"] = sum(e.success for e in learner.history)
         t = time.perf_counter()
         ev = evaluate(
             world,
             learner.prbf,
             config,
-            20,
+            starts=starts,
             seed=0,
             keep_paths=False,
-            memory=learner.sim.memory.evidence,
+            memory=planning_memory(learner),
         )
         out["evaluate_s"] = time.perf_counter() - t
         out["success"] = ev.success_rate
+        out["path_ratio"] = float(np.median([r.path_ratio for r in ev.rollouts if r.success]))
+        out["tiles"] = int(learner.prbf.tiles.sum()) if learner.prbf.lazy else None
     except (RbfnavError, MemoryError) as exc:
         out["refused"] = f"{type(exc).__name__}: {exc}"
     out["total_s"] = time.perf_counter() - t0
@@ -111,12 +156,15 @@ def main() -> None:
             rows.append(json.loads(run.stdout.strip().splitlines()[-1]))
         print(json.dumps(rows[-1]), file=sys.stderr)
     first = next((r for r in rows if "refused" not in r), None)
-    keys = ("setup_s", "train_s", "evaluate_s", "total_s", "peak_mb")
-    print("| case | set-up s | train s | evaluate s | total s | peak RSS MB | x time | x RSS |")
-    print("|---|---|---|---|---|---|---|---|")
+    keys = ("start_m", "setup_s", "train_s", "evaluate_s", "total_s", "peak_mb")
+    print(
+        "| case | start m | set-up s | train s | evaluate s | total s | peak RSS MB "
+        "| x time | x RSS | trained | evaluated | path ratio |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         if "refused" in r:
-            print(f"| {r['case']} | refused: {r['refused']} | | | | | | |")
+            print(f"| {r['case']} | refused: {r['refused']} |" + " |" * 11)
             continue
         cells = " | ".join(f"{r[k]:.1f}" for k in keys)
         ratio = (
@@ -124,7 +172,8 @@ def main() -> None:
             if first
             else " | "
         )
-        print(f"| {r['case']} | {cells} | {ratio} |")
+        judged = f"{r['train_success']}/3 | {r['success']:.0%} | {r['path_ratio']:.3f}"
+        print(f"| {r['case']} | {cells} | {ratio} | {judged} |")
 
 
 if __name__ == "__main__":

@@ -29,3 +29,30 @@ def test_bench_quick_json(capsys):
         == result["sim_steps_per_s"] / result["reference_sim_steps_per_s"]
     )
     assert result["compile_seconds"] is None  # --quick skips the fresh-process compile
+
+
+def _large_maps_script():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "large_maps.py"
+    spec = importlib.util.spec_from_file_location("large_maps_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    "case", ["circles-50", "circles-200", "circles-1000", "ros-8000", "confined-50"]
+)
+def test_a_tiny_version_of_each_large_map_case_trains_and_evaluates_on_a_lazy_network(
+    case, tmp_path, monkeypatch
+):
+    from rbfnav.learning import prbf
+
+    monkeypatch.setattr(prbf, "LAZY_NEURONS", 10_000)  # every tiny network is lazy
+    out = _large_maps_script()._one(case, tmp_path, tiny=True)
+    assert "refused" not in out, out
+    assert out["tiles"] is not None and out["tiles"] > 0
+    assert out["train_success"] >= 1 and out["success"] > 0.5, out
+    assert 1.0 <= out["path_ratio"] < 2.0 and out["peak_mb"] > 0

@@ -117,3 +117,32 @@ def test_a_model_keeps_the_obstacle_memory_its_greedy_rollouts_plan_on(tmp_path)
     assert planning_memory(frozen) is None
     save_model(Model(world, frozen.config, frozen.prbf), tmp_path / "f.npz")
     assert load_model(tmp_path / "f.npz").memory is None
+
+
+def test_round_trip_of_a_lazy_network_keeps_its_set_tiles_and_its_obstacle_cells(tmp_path):
+    from rbfnav.config import load_preset
+    from rbfnav.learning.model import planning_memory
+    from rbfnav.learning.prbf import PRBF
+    from rbfnav.policy.evaluation import evaluate
+
+    world = load_map("depot")
+    config = load_preset("fast-online")
+    prbf = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=4)
+    learner = TDLearner(world, config, seed=0, prbf=prbf)
+    learner.learn(2)
+    memory = planning_memory(learner)
+    assert memory.sum() > 0 and 0 < prbf.tiles.sum() < prbf.tiles.size
+    save_model(Model(world, config, prbf, {}, memory), tmp_path / "lazy.npz")
+    with np.load(tmp_path / "lazy.npz") as z:
+        assert "centers" not in z.files and "obstacle_memory" not in z.files
+        assert z["weights"].shape[0] < prbf.weights.shape[0]  # the set tiles only
+    again = load_model(tmp_path / "lazy.npz")
+    assert again.prbf.lazy and again.prbf.tile == 4
+    np.testing.assert_array_equal(again.prbf.tiles, prbf.tiles)
+    np.testing.assert_array_equal(again.prbf.weights, prbf.weights)
+    np.testing.assert_array_equal(again.memory, memory)
+    runs = [
+        evaluate(world, m.prbf, config, 3, seed=1, memory=m.memory, keep_paths=False)
+        for m in (Model(world, config, prbf, {}, memory), again)
+    ]
+    assert runs[0].rollouts == runs[1].rollouts

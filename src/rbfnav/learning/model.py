@@ -25,9 +25,10 @@ from ..maps.world import World
 from .prbf import PRBF
 
 FORMAT = "rbfnav-model"
-FORMAT_VERSION = 2
-#: The versions :func:`load_model` reads (1: sigma also stored as an array).
-READABLE_VERSIONS = (1, 2)
+FORMAT_VERSION = 3
+#: The versions :func:`load_model` reads (1: sigma also stored as an array; 3 added the lazy
+#: networks' arrays: ``tiles``, the set tiles' weights, the obstacle memory's cells).
+READABLE_VERSIONS = (1, 2, 3)
 
 
 @dataclass
@@ -48,7 +49,14 @@ def planning_memory(learner: Any) -> np.ndarray | None:
     memory: a copy when its greedy rollouts plan on it (``greedy_planning``), else None."""
     if learner.config.greedy_planning == "off":
         return None
-    return learner.sim.memory.evidence.copy()
+    evidence = learner.sim.memory.evidence
+    if not learner.prbf.lazy:
+        return evidence.copy()
+    from ..sim import paged_zeros
+
+    out = paged_zeros(evidence.shape, np.uint8)  # a copy that commits only the cells' pages
+    out.reshape(-1)[np.flatnonzero(evidence)] = 1
+    return out
 
 
 def save_model(model: Model, path: str | Path) -> None:
@@ -58,9 +66,8 @@ def save_model(model: Model, path: str | Path) -> None:
         "header_json": np.array(json.dumps(header)),
         "config_json": np.array(json.dumps(model.config.to_dict())),
         "map_json": np.array(json.dumps(model.world.to_dict())),
-        "weights": model.prbf.weights,
-        "centers": model.prbf.centers,
         "grid": np.array(model.prbf.grid, dtype=np.float64),
+        **_network_arrays(model.prbf),
     }
     if model.prbf.sigma != model.config.sigma:
         raise ValueError(
@@ -69,9 +76,69 @@ def save_model(model: Model, path: str | Path) -> None:
     grid = model.world.grid_array()
     if grid is not None:
         arrays["map_grid"] = grid
-    if model.memory is not None:
+    if model.memory is not None and model.prbf.lazy:  # the cells, not a grid of mostly zeros
+        arrays["obstacle_cells"] = np.flatnonzero(model.memory)
+        arrays["obstacle_shape"] = np.array(model.memory.shape, dtype=np.int64)
+    elif model.memory is not None:
         arrays["obstacle_memory"] = np.asarray(model.memory, dtype=np.uint8)
     atomic_write(path, lambda f: np.savez_compressed(f, **arrays))
+
+
+def _network_arrays(prbf: PRBF) -> dict[str, np.ndarray]:
+    """The arrays of the network: its weights and centres; of a lazy network, which tiles are
+    set, their weights (tile after tile, row-major) and the target neuron's."""
+    if not prbf.lazy:
+        return {"weights": prbf.weights, "centers": prbf.centers}
+    _, _, _, _, nx, ny = prbf.grid
+    grid = prbf.weights[:-1].reshape(int(ny), int(nx))
+    parts = [grid[rows, cols].ravel() for rows, cols in prbf.set_tiles()]
+    return {
+        "tiles": prbf.tiles,
+        "tile": np.array(prbf.tile, dtype=np.int64),
+        "weights": np.concatenate([*parts, prbf.weights[-1:]]),
+    }
+
+
+def _lazy_network(data: dict, world: World, config: Config, grid: tuple, src: str) -> PRBF:
+    """The lazy network a file's ``tiles`` and weights describe."""
+    prbf = PRBF.for_world(world, config, np.random.default_rng(0), True, int(data["tile"]))
+    if prbf.grid != grid or data["tiles"].shape != prbf.tiles.shape:
+        raise ModelError("the tiles do not match the grid", source=src)
+    prbf.tiles[:] = data["tiles"] != 0
+    sizes = [(r.stop - r.start) * (c.stop - c.start) for r, c in prbf.set_tiles()]
+    weights = data["weights"]
+    if weights.ndim != 1 or weights.shape[0] != sum(sizes) + 1:
+        raise ModelError("weights and tiles do not match", source=src)
+    _, _, _, _, nx, ny = grid
+    target = prbf.weights[:-1].reshape(int(ny), int(nx))
+    at = 0
+    for (rows, cols), size in zip(prbf.set_tiles(), sizes, strict=True):
+        target[rows, cols] = weights[at : at + size].reshape(rows.stop - rows.start, -1)
+        at += size
+    prbf.weights[-1] = weights[-1]
+    return prbf
+
+
+def _obstacle_memory(data: dict, src: str) -> np.ndarray | None:
+    """The obstacle memory a file keeps: a grid of cells, or (a lazy network's) their indices."""
+    if "obstacle_cells" not in data:
+        memory = data.get("obstacle_memory")
+        if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):
+            raise ModelError("the obstacle memory is not a grid of cells", source=src)
+        return memory
+    from ..sim import paged_zeros
+
+    shape = tuple(int(v) for v in data["obstacle_shape"])
+    cells = data["obstacle_cells"]
+    if (
+        len(shape) != 2
+        or cells.ndim != 1
+        or (cells.size and not 0 <= cells.min() <= cells.max() < shape[0] * shape[1])
+    ):
+        raise ModelError("the obstacle memory's cells are not cells of its grid", source=src)
+    memory = paged_zeros(shape, np.uint8)
+    memory.reshape(-1)[cells] = 1
+    return memory
 
 
 #: Config fields added after files were written, with the value that gives such a file its old
@@ -110,13 +177,15 @@ def load_model(path: str | Path) -> Model:
         world = World.from_dict(json.loads(str(data["map_json"])), data.get("map_grid"))
         g = data["grid"]
         grid = (float(g[0]), float(g[1]), float(g[2]), float(g[3]), int(g[4]), int(g[5]))
-        weights, centers = data["weights"], data["centers"]
-        if (
-            weights.ndim != 1
-            or centers.shape != (weights.shape[0], 2)
-            or grid[4] * grid[5] + 1 != weights.shape[0]
-        ):
-            raise ModelError("weights and centres do not match", source=src)
+        weights = data["weights"]
+        if "tiles" not in data:
+            centers = data["centers"]
+            if (
+                weights.ndim != 1
+                or centers.shape != (weights.shape[0], 2)
+                or grid[4] * grid[5] + 1 != weights.shape[0]
+            ):
+                raise ModelError("weights and centres do not match", source=src)
         if not np.isfinite(weights).all():
             raise ModelError("weights are not finite", source=src)
         if version == 1 and float(data["sigma"]) != config.sigma:
@@ -125,12 +194,13 @@ def load_model(path: str | Path) -> Model:
                 f"{config.sigma} in its configuration",
                 source=src,
             )
-        prbf = PRBF(
-            centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target"
-        )
-        memory = data.get("obstacle_memory")
-        if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):
-            raise ModelError("the obstacle memory is not a grid of cells", source=src)
+        if "tiles" in data:
+            prbf = _lazy_network(data, world, config, grid, src)
+        else:
+            prbf = PRBF(
+                centers, weights, config.sigma, grid, target_ties=config.nearest_tie == "target"
+            )
+        memory = _obstacle_memory(data, src)
     except ModelError:
         raise
     except RbfnavError as exc:
