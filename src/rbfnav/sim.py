@@ -17,6 +17,7 @@ V at many points (:func:`values`), distances to obstacles
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -209,14 +210,15 @@ class Simulation:
 
     def set_weights_around(self, x: float, y: float) -> None:
         """Set a lazy network's weights around (x, y): the tiles that a learning step within
-        a tile's side of there reads (Dyna's next plan then searches anew)."""
+        a tile's side of there reads (and bring Dyna's plan cache up to them)."""
         prbf = self.prbf
         if prbf is None:
             return
         reach = float(value.value_reach(self.kit.net, self.prm.speed * self.prm.learning_interval))
         side = prbf.tile * max(prbf.grid[2], prbf.grid[3])
-        if prbf.materialise(x, y, reach + side):
-            self.memory.plan.valid[0] = 0
+        tiles = prbf.materialise(x, y, reach + side)
+        if len(tiles):
+            planning.add_tiles(self.kit.net, self.prm, self.memory, tiles)
 
     def after_episode(self) -> None:
         """The between-episode hooks of the variant, in order (replay, then Dyna planning)."""
@@ -242,7 +244,7 @@ class Simulation:
         cache up to it; returns a snapshot for :meth:`restore_obstacle_memory`."""
         m = self.memory
         if self._lazy:
-            cells = np.flatnonzero(evidence)
+            cells = obstacle_cells(evidence)
             self._renew_memory(cells)
             return (cells,)
         m.evidence[:] = evidence
@@ -512,6 +514,37 @@ def value_full(prbf: PRBF, x: float, y: float) -> float:
 def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
     """Index of the neuron closest to (x, y): the one equation (6) updates."""
     return int(value.nearest_neuron(x, y, network(prbf)))
+
+
+#: The obstacle memories made by :func:`obstacle_grid`, by id: (a weak reference, their cells).
+_GRID_CELLS: dict[int, tuple[weakref.ref, np.ndarray]] = {}
+
+
+def obstacle_grid(shape: tuple[int, int], cells: np.ndarray) -> np.ndarray:
+    """An obstacle memory of ``shape`` whose ``cells`` (flat indices) are 1, in memory the OS
+    commits only where they are; :func:`obstacle_cells` then gives its cells without reading
+    it (reading a page commits it too: a 1 km world's memory is 400 MB of cells, almost all 0).
+    The grid is to be read, not changed."""
+    grid = paged_zeros(shape, np.uint8)
+    cells = np.unique(np.asarray(cells, dtype=np.int64))
+    grid.reshape(-1)[cells] = 1
+    key = id(grid)
+    _GRID_CELLS[key] = (weakref.ref(grid, lambda _: _GRID_CELLS.pop(key, None)), cells)
+    return grid
+
+
+def obstacle_cells(evidence: np.ndarray) -> np.ndarray:
+    """The flat indices of the non-zero cells of an obstacle memory, ascending: what
+    ``np.flatnonzero`` gives; of a grid of :func:`obstacle_grid`, without reading it; of
+    another, read 8 cells at a time (a 4e8-cell memory in 0.1 s instead of 1 s)."""
+    known = _GRID_CELLS.get(id(evidence))
+    if known is not None and known[0]() is evidence:
+        return known[1].copy()
+    flat = np.ascontiguousarray(evidence).reshape(-1)
+    whole = flat.size // 8 * 8
+    words = np.flatnonzero(flat[:whole].view(np.uint64))
+    cells = (words[:, None] * 8 + np.arange(8)).ravel()
+    return np.concatenate([cells[flat[cells] != 0], whole + np.flatnonzero(flat[whole:])])
 
 
 def cast(world: World, x: float, y: float, ux: float, uy: float, radius: float) -> float:

@@ -290,3 +290,22 @@ def test_a_lazy_plan_searches_only_the_set_tiles_and_enters_them_from_their_edge
     # detour (king and knight moves: under 3 %) plus a move of it
     assert (final >= straight - 1e-9).all()
     assert (final <= straight * 1.03 + 0.5).all()
+
+
+def test_a_lazy_plan_cache_brought_up_to_new_tiles_gives_a_search_from_scratch_to_the_bit():
+    config = load_preset("fast-online")
+    world, (_, lazy) = _lazy_and_dense("depot", config, tile=4)
+    sim = Simulation(world, config, lazy, remember=True)
+    checked = 0
+    for k in range(4):  # tiles are set as the robot goes, between plans that repair
+        sim.episode((1.0 + k, 1.0 + 0.5 * k), 0.3 * k, np.random.default_rng(k), learn=True)
+        sim.plan()
+        cache = sim.memory.plan
+        members = planning.nodes(sim.kit.net)
+        kept = (cache.dist[members].copy(), cache.final[members].copy())
+        cache.valid[0] = 0
+        sim.plan()  # from scratch
+        assert np.array_equal(cache.dist[members], kept[0])
+        assert np.array_equal(cache.final[members], kept[1])
+        checked += len(members)
+    assert 0 < lazy.tiles.sum() < lazy.tiles.size and checked > 0

@@ -84,8 +84,8 @@ def test_a_lazy_network_sets_a_tile_to_the_dense_networks_bits(config):
         lazy = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=8)
         assert lazy.lazy and not dense.lazy and lazy.tiles.sum() == 0
         x, y = world.target
-        assert lazy.materialise(x, y, 1.0) > 0
-        assert lazy.materialise(x, y, 1.0) == 0  # set once
+        assert len(lazy.materialise(x, y, 1.0)) > 0
+        assert len(lazy.materialise(x, y, 1.0)) == 0  # set once
         mask = _set_mask(lazy)
         assert 1 < mask.sum() < len(mask)
         assert np.array_equal(lazy.weights[mask], dense.weights[mask]), name

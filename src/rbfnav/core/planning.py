@@ -155,11 +155,12 @@ def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
 
 
 @jit
-def _add_cell_cuts(ci, cj, net, rho, inner, memory):
+def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
     """Set the cut bits of every edge near the obstacle cell (ci, cj) of the memory; a neuron
     whose first-pass way comes over an edge this cuts is marked for :func:`_repair`."""
     cache = memory.plan
     g = memory.ev_geom
+    lazy = net.tiles.shape[0] > 0
     cx = g[0] + (ci + 0.5) * g[2]
     cy = g[1] + (cj + 0.5) * g[2]
     # an edge (at most a knight's move long) within max(rho, inner) of the cell starts within
@@ -183,15 +184,16 @@ def _add_cell_cuts(ci, cj, net, rho, inner, memory):
                 dy = net.cy[q // gnx] - y
                 length = math.hypot(dx, dy)
                 bits = _cut_bits(x, y, dx / length, dy / length, length, ci, cj, rho, inner, g)
-                if (
-                    bits & 1
-                    and not cache.cuts[p, m] & 1
-                    and is_set(q, net)
-                    and is_set(p, net)
-                    and cache.parent[q] == p
-                ):
+                newly = bits & 1 and not cache.cuts[p, m] & 1
+                if newly and is_set(q, net) and is_set(p, net) and cache.parent[q] == p:
                     cache.mark[q] = 1
                 cache.cuts[p, m] |= bits
+                if newly and lazy and is_set(q, net) and not is_set(p, net):
+                    # a lazy network's way in from a tile not set: q's source may lengthen
+                    before = cache.init[q]
+                    cache.init[q] = _source(q, net, prm, cache.cuts)
+                    if cache.init[q] != before and cache.parent[q] == -1:
+                        cache.mark[q] = 1
 
 
 @jit
@@ -225,7 +227,7 @@ def sync_cuts(net, prm, memory):
         for k in range(cache.synced[0], memory.ncells[0]):
             c = memory.cells[k]
             i, j = c % ev.shape[1], c // ev.shape[1]
-            _add_cell_cuts(i, j, net, rho, prm.plan_inner, memory)
+            _add_cell_cuts(i, j, net, prm, rho, prm.plan_inner, memory)
             done[j, i] = 1
             added += 1
         cache.synced[0] = memory.ncells[0]
@@ -238,7 +240,7 @@ def sync_cuts(net, prm, memory):
     for j in range(ev.shape[0]):
         for i in range(ev.shape[1]):
             if ev[j, i] != 0 and done[j, i] == 0:
-                _add_cell_cuts(i, j, net, rho, prm.plan_inner, memory)
+                _add_cell_cuts(i, j, net, prm, rho, prm.plan_inner, memory)
                 done[j, i] = 1
                 added += 1
     return added
@@ -314,6 +316,70 @@ def _sources(net, prm, init, members, cuts):
             nd = du + math.hypot(net.cx[p % gnx] - ux, net.cy[p // gnx] - uy)
             if nd < init[p]:
                 init[p] = nd
+
+
+@jit
+def _source(p, net, prm, cuts):
+    """:func:`_sources`' value of one neuron of a lazy network: 0 in the target disc, else the
+    least way in from a neighbour whose tile is not set (inf when none)."""
+    gnx = net.gnx
+    tr = prm.target_radius
+    x = net.cx[p % gnx]
+    y = net.cy[p // gnx]
+    if math.hypot(x - prm.target_x, y - prm.target_y) - tr <= 0.0:
+        return 0.0
+    best = INF
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
+    if k == p:
+        best = max(0.0, math.hypot(x - prm.target_x, y - prm.target_y) - tr)
+    for m in range(_MOVES.shape[0]):
+        u = _neighbour(p, m, -1, net)
+        if u < 0 or is_set(u, net) or cuts[u, m] & 1:
+            continue
+        ux = net.cx[u % gnx]
+        uy = net.cy[u // gnx]
+        du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
+        nd = du + math.hypot(x - ux, y - uy)
+        if nd < best:
+            best = nd
+    return best
+
+
+@jit
+def add_tiles(net, prm, memory, tiles):
+    """Bring a lazy network's plan cache up to the tiles ``tiles`` ((k, 2) rows of (tile row,
+    tile column)) just set, so that the next plan repairs instead of searching anew.
+
+    The new neurons get their sources (:func:`_source`); a set neuron beside them loses the
+    ways in it had from them, and when its distance was such a way (``parent`` -1) it is marked,
+    as the new neurons are, for :func:`_repair`. Setting a tile can only lengthen ways (every
+    way in is at least the straight distance to the disc, which the ways in from outside
+    were), so, as after a cut, the repaired distances are those of a search from scratch.
+    """
+    cache = memory.plan
+    if cache.valid[0] == 0 or net.tiles.shape[0] == 0:
+        return
+    t = net.tile
+    gnx = net.gnx
+    for r in range(tiles.shape[0]):
+        for j in range(tiles[r, 0] * t, min(tiles[r, 0] * t + t, net.gny)):
+            for i in range(tiles[r, 1] * t, min(tiles[r, 1] * t + t, gnx)):
+                p = j * gnx + i
+                cache.init[p] = _source(p, net, prm, cache.cuts)
+                cache.dist[p] = INF
+                cache.parent[p] = -1
+                cache.final[p] = math.nan  # the next plan writes its value
+                cache.mark[p] = 1
+    for r in range(tiles.shape[0]):
+        for j in range(max(tiles[r, 0] * t - 2, 0), min(tiles[r, 0] * t + t + 2, net.gny)):
+            for i in range(max(tiles[r, 1] * t - 2, 0), min(tiles[r, 1] * t + t + 2, gnx)):
+                q = j * gnx + i
+                if not is_set(q, net):
+                    continue
+                before = cache.init[q]
+                cache.init[q] = _source(q, net, prm, cache.cuts)
+                if cache.init[q] != before and cache.parent[q] == -1:
+                    cache.mark[q] = 1
 
 
 @jit

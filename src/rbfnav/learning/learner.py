@@ -70,7 +70,7 @@ class TDLearner:
         #: The value function: a fresh one, or ``prbf`` (whose weights then go on learning).
         self.prbf = fresh if prbf is None else prbf
         self.free = FreeSpace(world, self.config.robot_radius)
-        self.free.mask  # noqa: B018 - fail early if the target cannot be reached
+        self.free.check()  # fail early if the target cannot be reached
         self.starts = sampler(world, self.config, self.free)
         self.episodes_done = 0
         self.history: list[Episode] = []

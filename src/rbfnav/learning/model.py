@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..config import Config, from_mapping
-from ..errors import ModelError, RbfnavError
+from ..errors import ConfigError, ModelError, RbfnavError
 from ..files import atomic_write
 from ..maps.world import World
 from .prbf import PRBF
@@ -52,11 +52,17 @@ def planning_memory(learner: Any) -> np.ndarray | None:
     evidence = learner.sim.memory.evidence
     if not learner.prbf.lazy:
         return evidence.copy()
-    from ..sim import paged_zeros
+    from ..sim import obstacle_grid
 
-    out = paged_zeros(evidence.shape, np.uint8)  # a copy that commits only the cells' pages
-    out.reshape(-1)[np.flatnonzero(evidence)] = 1
-    return out
+    memory = learner.sim.memory
+    n = int(memory.ncells[0])
+    if n > memory.cells.shape[0]:
+        raise ConfigError(
+            f"the obstacle memory holds {n} cells, more than a lazy network lists "
+            f"({memory.cells.shape[0]}); choose a coarser memory_cell",
+            field="memory_cell",
+        )
+    return obstacle_grid(evidence.shape, memory.cells[:n])
 
 
 def save_model(model: Model, path: str | Path) -> None:
@@ -77,7 +83,9 @@ def save_model(model: Model, path: str | Path) -> None:
     if grid is not None:
         arrays["map_grid"] = grid
     if model.memory is not None and model.prbf.lazy:  # the cells, not a grid of mostly zeros
-        arrays["obstacle_cells"] = np.flatnonzero(model.memory)
+        from ..sim import obstacle_cells
+
+        arrays["obstacle_cells"] = obstacle_cells(model.memory)
         arrays["obstacle_shape"] = np.array(model.memory.shape, dtype=np.int64)
     elif model.memory is not None:
         arrays["obstacle_memory"] = np.asarray(model.memory, dtype=np.uint8)
@@ -126,7 +134,7 @@ def _obstacle_memory(data: dict, src: str) -> np.ndarray | None:
         if memory is not None and (memory.ndim != 2 or memory.dtype != np.uint8):
             raise ModelError("the obstacle memory is not a grid of cells", source=src)
         return memory
-    from ..sim import paged_zeros
+    from ..sim import obstacle_grid
 
     shape = tuple(int(v) for v in data["obstacle_shape"])
     cells = data["obstacle_cells"]
@@ -136,9 +144,7 @@ def _obstacle_memory(data: dict, src: str) -> np.ndarray | None:
         or (cells.size and not 0 <= cells.min() <= cells.max() < shape[0] * shape[1])
     ):
         raise ModelError("the obstacle memory's cells are not cells of its grid", source=src)
-    memory = paged_zeros(shape, np.uint8)
-    memory.reshape(-1)[cells] = 1
-    return memory
+    return obstacle_grid(shape, cells)
 
 
 #: Config fields added after files were written, with the value that gives such a file its old

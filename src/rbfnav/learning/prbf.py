@@ -243,11 +243,12 @@ class PRBF:
         net.tile = tile
         return net
 
-    def materialise(self, x: float, y: float, radius: float) -> int:
+    def materialise(self, x: float, y: float, radius: float) -> np.ndarray:
         """Set the weights of the tiles within ``radius`` of (x, y) that are not set yet (a
-        lazy network); returns how many were set."""
+        lazy network); returns them, (k, 2) rows of (tile row, tile column)."""
+        none = np.zeros((0, 2), dtype=np.int64)
         if not self.lazy:
-            return 0
+            return none
         x0, y0, hx, hy, nx, ny = self.grid
         t = self.tile
         ti0 = max(math.floor((x - radius - x0) / hx), 0) // t
@@ -255,7 +256,7 @@ class PRBF:
         tj0 = max(math.floor((y - radius - y0) / hy), 0) // t
         tj1 = min(math.ceil((y + radius - y0) / hy), int(ny) - 1) // t
         if ti1 < ti0 or tj1 < tj0:
-            return 0
+            return none
         block = self.tiles[tj0 : tj1 + 1, ti0 : ti1 + 1]
         todo = np.argwhere(block == 0)
         grid = self.weights[:-1].reshape(int(ny), int(nx))
@@ -265,7 +266,7 @@ class PRBF:
             cols = slice((ti0 + di) * t, min((ti0 + di + 1) * t, int(nx)))
             grid[rows, cols] = self._fill(xs[cols], ys[rows])
         block[todo[:, 0], todo[:, 1]] = 1
-        return len(todo)
+        return (todo + np.array([tj0, ti0])).astype(np.int64)
 
     def set_tiles(self) -> list[tuple[slice, slice]]:
         """The (rows, columns) of the grid of each tile whose weights are set (a lazy network)."""

@@ -16,10 +16,20 @@ from scipy import ndimage
 
 from ..config import Config
 from ..errors import ConfigError
-from .world import World
+from .world import Raster, World
 
 #: Clearance (metres) demanded of a start beyond the robot's radius.
 START_MARGIN = 1e-3
+#: Metres around the target that a large world's free space is checked in when a learner is
+#: made (:meth:`FreeSpace.check`).
+LOCAL_CHECK = 5.0
+
+
+def _clearance(r: Raster) -> np.ndarray:
+    """Distance from each cell centre of ``r`` to the nearest occupied cell or its border (as
+    :attr:`World.raster_clearance` on the whole raster)."""
+    free = np.pad(~r.occupied, 1, constant_values=False)
+    return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
 
 
 class FreeSpace:
@@ -28,12 +38,17 @@ class FreeSpace:
     def __init__(self, world: World, robot_radius: float):
         self.world = world
         self.robot_radius = float(robot_radius)
+        self._windows: dict[float, tuple[np.ndarray, np.ndarray]] = {}
 
     @cached_property
     def mask(self) -> np.ndarray:
         """Boolean raster: True where a start may be drawn."""
-        r = self.world.raster
-        fits = self.world.raster_clearance >= self.robot_radius + max(r.hx, r.hy)
+        return self._allowed(self.world.raster, self.world.raster_clearance)
+
+    def _allowed(self, r: Raster, clearance: np.ndarray) -> np.ndarray:
+        """Where a start may be drawn on the raster ``r`` (the world's, or a window of it) whose
+        cells have ``clearance``: the body fits, connected to the target disc, outside it."""
+        fits = clearance >= self.robot_radius + max(r.hx, r.hy)
         labels, _ = ndimage.label(fits)
         xs, ys = r.centres()
         tx, ty = self.world.target
@@ -80,11 +95,55 @@ class FreeSpace:
         """Distance from the target to the farthest allowed cell."""
         return float(self._distances.max())
 
+    def check(self) -> None:
+        """Raise :class:`ConfigError` now if no start can be drawn (the target unreachable): the
+        whole free space of a world, or on a large world the part near the target."""
+        if self.world.large:
+            self._local(LOCAL_CHECK)
+        else:
+            self.mask  # noqa: B018 - made now, so that it fails now
+
+    def _local(self, radius: float) -> tuple[np.ndarray, np.ndarray]:
+        """A large world's start cells within ``radius`` of the target: their flat raster
+        indices, in raster order, and their distances to the target.
+
+        They are made on the raster's window around the disc, grown by the body and two cells:
+        a cell of the disc fits (its clearance on the window is its clearance on the whole
+        raster, as nothing nearer than that margin lies outside), and it must be connected to
+        the target within the window, a subset of the cells connected to it at all.
+        """
+        cached = self._windows.get(radius)
+        if cached is not None:
+            return cached
+        r = self.world.raster
+        tx, ty = self.world.target
+        reach = radius + self.robot_radius + 2.0 * max(r.hx, r.hy)
+        ny, nx = r.shape
+        i0 = max(math.floor((tx - reach - r.x0) / r.hx), 0)
+        i1 = min(math.ceil((tx + reach - r.x0) / r.hx) + 1, nx)
+        j0 = max(math.floor((ty - reach - r.y0) / r.hy), 0)
+        j1 = min(math.ceil((ty + reach - r.y0) / r.hy) + 1, ny)
+        window = Raster(r.occupied[j0:j1, i0:i1], r.x0 + i0 * r.hx, r.y0 + j0 * r.hy, r.hx, r.hy)
+        ok = self._allowed(window, _clearance(window))
+        jj, ii = np.nonzero(ok)
+        xs, ys = self._axes
+        flat = (jj + j0) * nx + (ii + i0)
+        d = np.hypot(xs[ii + i0] - tx, ys[jj + j0] - ty)
+        keep = d <= radius
+        self._windows[radius] = out = (flat[keep], d[keep])
+        return out
+
     def sample(self, rng: np.random.Generator, radius: float = math.inf) -> tuple[float, float]:
-        """A uniform random start in the free space, within ``radius`` of the target."""
-        flat = self._flat
+        """A uniform random start in the free space, within ``radius`` of the target (on a large
+        world, from the cells :meth:`_local` finds)."""
         idx = None
-        if math.isfinite(radius):
+        if math.isfinite(radius) and self.world.large:
+            flat, d = self._local(radius)
+            if flat.size == 0:
+                raise ConfigError(f"no free space within {radius} m of the target to start from")
+        else:
+            flat = self._flat
+        if math.isfinite(radius) and not self.world.large:
             d = self._distances
             idx = np.flatnonzero(d <= radius)
             if idx.size == 0:  # the disc is still inside the target: the nearest ring

@@ -159,6 +159,36 @@ def _ring_segments(points: list[tuple[float, float]]) -> np.ndarray:
     return np.hstack([p, q])
 
 
+#: Beyond this many obstacles, :meth:`World.occupied` and :meth:`World.clearance` test each
+#: chunk of points against the obstacles near it only (the same results).
+NEAR_FILTER = 64
+#: Points in such a chunk (a path's consecutive points lie close together).
+CHUNK = 1024
+#: Slack (metres) of the boxes that decide which obstacles are near: floating-point rounding
+#: cannot put a point that an obstacle's test would count beyond its box.
+BOX_SLACK = 1e-6
+
+
+def _near(
+    xlo: np.ndarray,
+    ylo: np.ndarray,
+    xhi: np.ndarray,
+    yhi: np.ndarray,
+    grow: np.ndarray | float,
+    px: np.ndarray,
+    py: np.ndarray,
+) -> np.ndarray:
+    """Which boxes [xlo, xhi] x [ylo, yhi], grown by ``grow`` (and BOX_SLACK), meet the box of
+    the points (px, py)."""
+    g = grow + BOX_SLACK
+    return (
+        (xhi + g >= px.min())
+        & (xlo - g <= px.max())
+        & (yhi + g >= py.min())
+        & (ylo - g <= py.max())
+    )
+
+
 @dataclass(frozen=True)
 class Raster:
     """A fine raster of the world: cell centres and the point-occupancy of each cell."""
@@ -271,9 +301,18 @@ class World:
         x = np.asarray(x, dtype=np.float64)
         y = np.asarray(y, dtype=np.float64)
         occ = self._occupied_but_circles(x, y)
-        for cx, cy, r in self.circles:
-            occ |= (x - cx) ** 2 + (y - cy) ** 2 <= r * r
-        return occ
+        c = self.circles
+        if len(c) <= NEAR_FILTER or x.size == 0:
+            for cx, cy, r in c:
+                occ |= (x - cx) ** 2 + (y - cy) ** 2 <= r * r
+            return occ
+        # many circles: each chunk of points tests those whose box (and a micrometre) meets it
+        px, py, out = x.ravel(), y.ravel(), occ.reshape(-1)
+        for s in range(0, px.size, CHUNK):
+            cx, cy, o = px[s : s + CHUNK], py[s : s + CHUNK], out[s : s + CHUNK]
+            for qx, qy, r in c[_near(c[:, 0], c[:, 1], c[:, 0], c[:, 1], c[:, 2], cx, cy)]:
+                o |= (cx - qx) ** 2 + (cy - qy) ** 2 <= r * r
+        return out.reshape(occ.shape)
 
     def _occupied_but_circles(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """:meth:`occupied` by the walls, the other shapes and the grid (not the circles)."""
@@ -291,8 +330,49 @@ class World:
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
         from .. import sim
 
-        d = sim.clearance(self.segments, self.circles, x, y)
+        segs, circles = self.segments, self.circles
+        if len(segs) + len(circles) <= NEAR_FILTER:
+            d = sim.clearance(segs, circles, x, y)
+        else:
+            d = np.concatenate(
+                [
+                    self._clearance_near(x[s : s + CHUNK], y[s : s + CHUNK])
+                    for s in range(0, x.size, CHUNK)
+                ]
+            )
         d[self.occupied(x, y)] = 0.0
+        return d
+
+    def _clearance_near(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """:meth:`clearance` of a few points (before the 0 inside obstacles) from the obstacles
+        within g of their box, g growing 4-fold for the points that found none that near: an
+        obstacle beyond g of the box is beyond g of every point, so a distance found within g
+        is the least over all obstacles, the same bits."""
+        from .. import sim
+
+        segs, circles = self.segments, self.circles
+        s_lo = np.minimum(segs[:, :2], segs[:, 2:])
+        s_hi = np.maximum(segs[:, :2], segs[:, 2:])
+        d = np.full(x.shape, np.inf)
+        todo = np.ones(x.shape, dtype=bool)
+        g = 2.0
+        span = max(self.bounds[2] - self.bounds[0], self.bounds[3] - self.bounds[1])
+        while todo.any():
+            px, py = x[todo], y[todo]
+            if g >= 2.0 * span:  # the whole world: every obstacle
+                d[todo] = sim.clearance(segs, circles, px, py)
+                break
+            near_s = _near(s_lo[:, 0], s_lo[:, 1], s_hi[:, 0], s_hi[:, 1], g, px, py)
+            near_c = _near(circles[:, 0], circles[:, 1], circles[:, 0], circles[:, 1],
+                           circles[:, 2] + g, px, py)  # fmt: skip
+            found = sim.clearance(
+                np.ascontiguousarray(segs[near_s]), np.ascontiguousarray(circles[near_c]), px, py
+            )
+            ok = found <= g
+            idx = np.flatnonzero(todo)
+            d[idx[ok]] = found[ok]
+            todo[idx[ok]] = False
+            g *= 4.0
         return d
 
     def view_bounds(self, margin: float = 0.5) -> tuple[float, float, float, float]:
