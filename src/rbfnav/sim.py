@@ -378,8 +378,12 @@ class Simulation:
         """The robot's memory as plain data (JSON safe): obstacle cells and remembered steps."""
         m = self.memory
         kept = min(int(m.count[0]), m.xy.shape[0])  # replayable steps held (a ring buffer)
+        if self._lazy and m.ncells[0] <= m.cells.shape[0]:  # its list: reading the grid commits it
+            cells = np.sort(m.cells[: m.ncells[0]])
+        else:
+            cells = np.flatnonzero(m.evidence)
         return {
-            "evidence": np.flatnonzero(m.evidence).tolist(),
+            "evidence": cells.tolist(),
             "count": int(m.count[0]),
             "xy": m.xy[:kept].tolist(),
             "free": m.free[:kept].tolist(),

@@ -309,3 +309,6 @@ def test_a_lazy_plan_cache_brought_up_to_new_tiles_gives_a_search_from_scratch_t
         assert np.array_equal(cache.final[members], kept[1])
         checked += len(members)
     assert 0 < lazy.tiles.sum() < lazy.tiles.size and checked > 0
+    # a checkpoint's memory comes from the list of cells, and is the grid's
+    cells = sim.memory_state()["evidence"]
+    assert len(cells) > 0 and cells == np.flatnonzero(sim.memory.evidence).tolist()
