@@ -17,7 +17,8 @@ drawn within R of it, and the evaluation's starts are drawn within R too. The ca
   `circles-50` (the same R).
 
 Prints a table (seconds of each phase, peak RSS) with each case's ratios to the first case's;
-a case the library refuses (a map too large for a limit) prints the refusal.
+a case the library refuses (a map too large for a limit) prints the refusal. Each case's row
+also goes to standard error as a JSON line, from which ``--table FILE`` prints the table again.
 """
 
 from __future__ import annotations
@@ -135,8 +136,17 @@ def main() -> None:
         default=None,
         help="the network's spacing (sigma half of it; default: the preset's 0.1 m)",
     )
+    p.add_argument(
+        "--table",
+        type=Path,
+        default=None,
+        help="print the table of the rows (JSON lines) a run wrote to its standard error, and stop",
+    )
     p.add_argument("--one", help=argparse.SUPPRESS)
     args = p.parse_args()
+    if args.table is not None:
+        _table([json.loads(line) for line in args.table.read_text().splitlines() if line.strip()])
+        return
     folder = args.out or Path(tempfile.mkdtemp(prefix="rbfnav-large-"))
     folder.mkdir(parents=True, exist_ok=True)
     if args.one:
@@ -155,11 +165,21 @@ def main() -> None:
         else:
             rows.append(json.loads(run.stdout.strip().splitlines()[-1]))
         print(json.dumps(rows[-1]), file=sys.stderr)
+    _table(rows)
+
+
+def _table(rows: list[dict]) -> None:
+    """Print the cases' table; the run is the set-up (loading included), training and the
+    evaluation, not the making of the map. Ratios are to the first case's, and confined-50's
+    also to circles-50's."""
     first = next((r for r in rows if "refused" not in r), None)
-    keys = ("start_m", "setup_s", "train_s", "evaluate_s", "total_s", "peak_mb")
+    for r in rows:
+        if "refused" not in r:
+            r["run_s"] = r["setup_s"] + r["train_s"] + r["evaluate_s"]
+    keys = ("start_m", "setup_s", "train_s", "evaluate_s", "run_s", "peak_mb")
     print(
-        "| case | start m | set-up s | train s | evaluate s | total s | peak RSS MB "
-        "| x time | x RSS | trained | evaluated | path ratio |"
+        "| case | start m | set-up s | train s | evaluate s | run s | peak RSS MB "
+        "| x run | x RSS | trained | evaluated | path ratio |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
@@ -167,13 +187,16 @@ def main() -> None:
             print(f"| {r['case']} | refused: {r['refused']} |" + " |" * 11)
             continue
         cells = " | ".join(f"{r[k]:.1f}" for k in keys)
-        ratio = (
-            f"{r['total_s'] / first['total_s']:.1f} | {r['peak_mb'] / first['peak_mb']:.1f}"
-            if first
-            else " | "
-        )
+        ratio = f"{r['run_s'] / first['run_s']:.2f} | {r['peak_mb'] / first['peak_mb']:.2f}"
         judged = f"{r['train_success']}/3 | {r['success']:.0%} | {r['path_ratio']:.3f}"
         print(f"| {r['case']} | {cells} | {ratio} | {judged} |")
+    done = {r["case"]: r for r in rows if "refused" not in r}
+    if "confined-50" in done and "circles-50" in done:
+        c, w = done["confined-50"], done["circles-50"]
+        print(
+            f"\nconfined-50 against circles-50: run x{c['run_s'] / w['run_s']:.2f}, "
+            f"peak RSS x{c['peak_mb'] / w['peak_mb']:.2f}"
+        )
 
 
 if __name__ == "__main__":

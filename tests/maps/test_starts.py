@@ -41,3 +41,27 @@ def test_the_draws_are_those_made_from_the_cells_centres(name, radius):
     j, i = np.nonzero(free.mask)
     tx, ty = free.world.target
     assert free.max_distance == float(np.hypot(xs[i] - tx, ys[j] - ty).max())
+
+
+def test_starts_near_the_target_of_a_large_world_come_from_the_rasters_window(tmp_path):
+    from rbfnav.maps import generate
+
+    # thin circles keep the raster at 2 cm: 9 M cells, a large world
+    world = load_map(generate.circles_yaml(tmp_path, 60.0, radius=(0.02, 0.05)))
+    assert world.large
+    free = FreeSpace(world, 0.1)
+    free.check()
+    cells, d = free._local(8.0)
+    assert "mask" not in free.__dict__  # the whole raster's free space was not made
+    tx, ty = world.target
+    xs, ys = world.raster.centres()
+    whole = np.flatnonzero(free.mask)
+    far = np.hypot(xs[whole % xs.size] - tx, ys[whole // xs.size] - ty)
+    # no pocket here: the window's cells are the whole free space's within 8 m, in raster order
+    assert np.array_equal(cells, whole[far <= 8.0])
+    np.testing.assert_array_equal(d, far[far <= 8.0])
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x, y = free.sample(rng, 8.0)
+        assert math.hypot(x - tx, y - ty) <= 8.0 + world.raster.hx
+        assert world.clearance(x, y)[0] >= 0.1 + START_MARGIN

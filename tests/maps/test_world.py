@@ -148,3 +148,25 @@ def test_the_raster_is_the_exact_point_test_at_every_cell_centre(name, tmp_path)
     xs, ys = r.centres()
     X, Y = np.meshgrid(xs, ys)
     assert np.array_equal(r.occupied, world.occupied(X, Y))
+
+
+def test_occupied_and_clearance_near_each_chunk_of_points_are_those_of_every_obstacle(tmp_path):
+    from rbfnav import sim
+    from rbfnav.maps import generate, load_map
+    from rbfnav.maps.world import NEAR_FILTER
+
+    world = load_map(generate.circles_yaml(tmp_path, 300.0))
+    assert len(world.circles) == 888 > NEAR_FILTER  # the chunked tests
+    rng = np.random.default_rng(0)
+    walk = np.cumsum(rng.normal(0.0, 0.3, (5000, 2)), axis=0) + 150.0  # a path's points
+    points = np.vstack([walk, rng.uniform(0.0, 300.0, (3000, 2))])  # and scattered ones
+    x, y = points[:, 0], points[:, 1]
+    inside = world._occupied_but_circles(x, y)
+    for cx, cy, r in world.circles:
+        inside |= (x - cx) ** 2 + (y - cy) ** 2 <= r * r
+    every = sim.clearance(world.segments, world.circles, x, y)
+    every[inside] = 0.0
+    assert inside.any() and not inside.all()
+    assert np.array_equal(world.occupied(x, y), inside)
+    assert np.array_equal(world.clearance(x, y), every)  # the same bits
+    assert np.array_equal(world.occupied(x[:1], y[:1]), inside[:1])  # one point
