@@ -152,7 +152,11 @@ class Simulation:
         #: Whether the value function is a lazy PRBF (its weights set in tiles when touched).
         self._lazy = prbf is not None and prbf.lazy
         self.memory: Memory = new_memory(
-            capacity, c.n_candidates, evidence, net.gnx * net.gny, self._lazy
+            capacity,
+            c.n_candidates,
+            evidence,
+            net.gnx * net.gny,
+            None if prbf is None else prbf.tiles,
         )
         weights = prbf.weights if prbf is not None else np.zeros(net.gnx * net.gny + 1)
         self.kit = Kit(
@@ -266,17 +270,14 @@ class Simulation:
 
     def _renew_memory(self, cells: np.ndarray) -> None:
         """A new obstacle memory (of a lazy network) holding ``cells`` (flat indices), none of
-        them fresh, with an empty plan cache; the old one's pages go back to the OS."""
+        them fresh, with an empty plan cache (the remembered steps stay); the old one's pages
+        go back to the OS."""
         old = self.memory
         g = old.ev_geom
         ny, nx = old.evidence.shape
-        m = new_memory(
-            old.xy.shape[0],
-            old.work.shape[0],
-            (g[0], g[1], g[2], nx, ny),
-            old.plan.init.shape[0],
-            True,
-        )
+        geom = (float(g[0]), float(g[1]), float(g[2]), nx, ny)
+        m = new_memory(0, old.work.shape[0], geom, old.plan.init.shape[0], old.tiles)
+        m = m._replace(xy=old.xy, free=old.free, count=old.count)
         m.evidence.reshape(-1)[cells] = 1
         if len(cells) > m.cells.shape[0]:
             raise MapError(
@@ -475,8 +476,7 @@ def network(prbf: PRBF) -> Net:
     xs, ys = prbf.axes
     tx, ty = prbf.target
     return Net(
-        xs,
-        ys,
+        np.concatenate([xs, ys]),
         float(tx),
         float(ty),
         inv,
@@ -491,7 +491,6 @@ def network(prbf: PRBF) -> Net:
         np.exp(-((j * hy) ** 2) * inv),
         int(prbf.target_ties),
         prbf.tile,
-        prbf.tiles,
     )
 
 
@@ -500,9 +499,8 @@ def _placeholder_network(world: World) -> Net:
     xmin, ymin, xmax, ymax = world.bounds
     tx, ty = world.target
     q = np.ones(3)
-    xs, ys = np.array([xmin, xmax]), np.array([ymin, ymax])
-    none = np.zeros((0, 0), dtype=np.uint8)
-    return Net(xs, ys, tx, ty, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0, 1, none)
+    axes = np.array([xmin, xmax, ymin, ymax])
+    return Net(axes, tx, ty, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0, 1)
 
 
 def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

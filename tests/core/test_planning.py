@@ -124,11 +124,11 @@ def _definition_cuts(sim):
     bits = np.zeros_like(memory.plan.cuts)
     for p in range(net.gnx * net.gny):
         i, j = p % net.gnx, p // net.gnx
-        x, y = net.cx[i], net.cy[j]
+        x, y = net.axes[i], net.axes[net.gnx + j]
         for m, (di, dj) in enumerate(planning._MOVES):
             if not (0 <= i + di < net.gnx and 0 <= j + dj < net.gny):
                 continue
-            dx, dy = net.cx[i + di] - x, net.cy[j + dj] - y
+            dx, dy = net.axes[i + di] - x, net.axes[net.gnx + j + dj] - y
             length = math.hypot(dx, dy)
             u = (dx / length, dy / length, length)
             for bit, r in ((1, rho), (2, prm.plan_inner)):
@@ -277,7 +277,7 @@ def test_a_lazy_plan_searches_only_the_set_tiles_and_enters_them_from_their_edge
     lazy.materialise(x, y, 1.0)
     sim = Simulation(world, config, lazy, remember=True)
     reached = sim.plan()
-    members = planning.nodes(sim.kit.net)
+    members = planning.nodes(sim.kit.net, sim.memory.tiles)
     assert reached == len(members) < lazy.tiles.size * 16  # every set neuron, from the edges
     tx, ty = world.target
     straight = np.maximum(
@@ -301,7 +301,7 @@ def test_a_lazy_plan_cache_brought_up_to_new_tiles_gives_a_search_from_scratch_t
         sim.episode((1.0 + k, 1.0 + 0.5 * k), 0.3 * k, np.random.default_rng(k), learn=True)
         sim.plan()
         cache = sim.memory.plan
-        members = planning.nodes(sim.kit.net)
+        members = planning.nodes(sim.kit.net, sim.memory.tiles)
         kept = (cache.dist[members].copy(), cache.final[members].copy())
         cache.valid[0] = 0
         sim.plan()  # from scratch

@@ -150,13 +150,14 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     ux = uy = 0.0  # the heading's unit vector, set by the first reading (sensed_psi is NaN)
     tr2 = prm.target_radius * prm.target_radius
     needs = value_reach(kit.net, prm.speed * prm.learning_interval)
+    lazy = kit.memory.tiles.shape[0] > 0
     outcome = CAPPED
     while step < prm.max_steps and length <= max_length:
         if mode == NORMAL and since >= prm.learning_interval:
             if stop_when_due:
                 outcome = DUE
                 break
-            if not covered(x, y, needs, kit.net):
+            if lazy and not covered(x, y, needs, kit.net, kit.memory.tiles):
                 outcome = UNSEEN
                 break
             # --- a learning step t (points 1-4 of section 3) ---

@@ -89,20 +89,19 @@ def _neighbour(p, m, sign, net):
 
 
 @jit
-def is_set(p, net):
-    """Whether grid neuron ``p``'s weight is set: always in a dense network; in a lazy one,
-    when its tile is (a plan's graph is the set tiles' neurons)."""
-    if net.tiles.shape[0] == 0:
+def is_set(p, net, tiles):
+    """Whether grid neuron ``p``'s weight is set (``tiles``: :attr:`Memory.tiles`): always in a
+    dense network; in a lazy one, when its tile is (a plan's graph is the set tiles' neurons)."""
+    if tiles.shape[0] == 0:
         return True
-    return net.tiles[(p // net.gnx) // net.tile, (p % net.gnx) // net.tile] != 0
+    return tiles[(p // net.gnx) // net.tile, (p % net.gnx) // net.tile] != 0
 
 
 @jit
-def nodes(net):
+def nodes(net, tiles):
     """The planning graph's neurons, in increasing order: every grid neuron of a dense network,
-    those of the set tiles of a lazy one."""
+    those of the set tiles (``tiles``) of a lazy one."""
     n = net.gnx * net.gny
-    tiles = net.tiles
     if tiles.shape[0] == 0:
         return np.arange(n)
     t = net.tile
@@ -160,7 +159,8 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
     whose first-pass way comes over an edge this cuts is marked for :func:`_repair`."""
     cache = memory.plan
     g = memory.ev_geom
-    lazy = net.tiles.shape[0] > 0
+    tiles = memory.tiles
+    lazy = tiles.shape[0] > 0
     cx = g[0] + (ci + 0.5) * g[2]
     cy = g[1] + (cj + 0.5) * g[2]
     # an edge (at most a knight's move long) within max(rho, inner) of the cell starts within
@@ -174,24 +174,29 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
             p = j * gnx + i
-            x = net.cx[i]
-            y = net.cy[j]
+            x = net.axes[i]
+            y = net.axes[net.gnx + j]
             for m in range(_MOVES.shape[0]):
                 q = _neighbour(p, m, 1, net)
                 if q < 0:
                     continue
-                dx = net.cx[q % gnx] - x
-                dy = net.cy[q // gnx] - y
+                dx = net.axes[q % gnx] - x
+                dy = net.axes[net.gnx + q // gnx] - y
                 length = math.hypot(dx, dy)
                 bits = _cut_bits(x, y, dx / length, dy / length, length, ci, cj, rho, inner, g)
                 newly = bits & 1 and not cache.cuts[p, m] & 1
-                if newly and is_set(q, net) and is_set(p, net) and cache.parent[q] == p:
+                if (
+                    newly
+                    and is_set(q, net, tiles)
+                    and is_set(p, net, tiles)
+                    and cache.parent[q] == p
+                ):
                     cache.mark[q] = 1
                 cache.cuts[p, m] |= bits
-                if newly and lazy and is_set(q, net) and not is_set(p, net):
+                if newly and lazy and is_set(q, net, tiles) and not is_set(p, net, tiles):
                     # a lazy network's way in from a tile not set: q's source may lengthen
                     before = cache.init[q]
-                    cache.init[q] = _source(q, net, prm, cache.cuts)
+                    cache.init[q] = _source(q, net, prm, cache.cuts, tiles)
                     if cache.init[q] != before and cache.parent[q] == -1:
                         cache.mark[q] = 1
 
@@ -221,7 +226,7 @@ def sync_cuts(net, prm, memory):
     cache = memory.plan
     done = cache.planned
     rho = prm.robot_radius + prm.ring_margin
-    if net.tiles.shape[0] > 0:
+    if memory.tiles.shape[0] > 0:
         # a lazy network: the cells listed since the last sync (a restored memory is a new one)
         added = 0
         for k in range(cache.synced[0], memory.ncells[0]):
@@ -247,26 +252,26 @@ def sync_cuts(net, prm, memory):
 
 
 @jit
-def _dijkstra(heap, dist, parent, first, net, cuts, bit):
+def _dijkstra(heap, dist, parent, first, net, cuts, bit, tiles):
     """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons that ``first``
     (when not empty: the first pass's distances) did not reach, an edge cut where ``cuts`` has
     ``bit`` set; each improved distance's neuron is written to ``parent`` (when not empty). A
     lazy network's graph ends at its set tiles."""
-    lazy = net.tiles.shape[0] > 0
+    lazy = tiles.shape[0] > 0
     while len(heap) > 0:
         d, p = heapq.heappop(heap)
         if d > dist[p]:
             continue
-        x = net.cx[p % net.gnx]
-        y = net.cy[p // net.gnx]
+        x = net.axes[p % net.gnx]
+        y = net.axes[net.gnx + p // net.gnx]
         for m in range(_MOVES.shape[0]):
             q = _neighbour(p, m, 1, net)
             if q < 0 or (first.shape[0] > 0 and first[q] < INF):
                 continue
-            if lazy and not is_set(q, net):
+            if lazy and not is_set(q, net, tiles):
                 continue
-            dx = net.cx[q % net.gnx] - x
-            dy = net.cy[q // net.gnx] - y
+            dx = net.axes[q % net.gnx] - x
+            dy = net.axes[net.gnx + q // net.gnx] - y
             length = math.hypot(dx, dy)
             nd = d + length
             if nd >= dist[q]:
@@ -280,7 +285,7 @@ def _dijkstra(heap, dist, parent, first, net, cuts, bit):
 
 
 @jit
-def _sources(net, prm, init, members, cuts):
+def _sources(net, prm, init, members, cuts, tiles):
     """The first pass's sources among ``members`` (:func:`nodes`): 0 in the target disc and,
     for the neuron nearest the target when outside it, its distance to the disc; inf elsewhere.
 
@@ -294,38 +299,46 @@ def _sources(net, prm, init, members, cuts):
     for p in members:
         init[p] = INF
     for p in members:
-        d = math.hypot(net.cx[p % gnx] - prm.target_x, net.cy[p // gnx] - prm.target_y) - tr
+        d = (
+            math.hypot(
+                net.axes[p % gnx] - prm.target_x, net.axes[net.gnx + p // gnx] - prm.target_y
+            )
+            - tr
+        )
         if d <= 0.0:
             init[p] = 0.0
     k = nearest_neuron(prm.target_x, prm.target_y, net)
-    if k < n and is_set(k, net) and init[k] > 0.0:
+    if k < n and is_set(k, net, tiles) and init[k] > 0.0:
         init[k] = max(
             0.0,
-            math.hypot(net.cx[k % gnx] - prm.target_x, net.cy[k // gnx] - prm.target_y) - tr,
+            math.hypot(
+                net.axes[k % gnx] - prm.target_x, net.axes[net.gnx + k // gnx] - prm.target_y
+            )
+            - tr,
         )
-    if net.tiles.shape[0] == 0:
+    if tiles.shape[0] == 0:
         return
     for p in members:
         for m in range(_MOVES.shape[0]):
             u = _neighbour(p, m, -1, net)  # the neuron whose move m reaches p
-            if u < 0 or is_set(u, net) or cuts[u, m] & 1:
+            if u < 0 or is_set(u, net, tiles) or cuts[u, m] & 1:
                 continue
-            ux = net.cx[u % gnx]
-            uy = net.cy[u // gnx]
+            ux = net.axes[u % gnx]
+            uy = net.axes[net.gnx + u // gnx]
             du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
-            nd = du + math.hypot(net.cx[p % gnx] - ux, net.cy[p // gnx] - uy)
+            nd = du + math.hypot(net.axes[p % gnx] - ux, net.axes[net.gnx + p // gnx] - uy)
             if nd < init[p]:
                 init[p] = nd
 
 
 @jit
-def _source(p, net, prm, cuts):
+def _source(p, net, prm, cuts, tiles):
     """:func:`_sources`' value of one neuron of a lazy network: 0 in the target disc, else the
     least way in from a neighbour whose tile is not set (inf when none)."""
     gnx = net.gnx
     tr = prm.target_radius
-    x = net.cx[p % gnx]
-    y = net.cy[p // gnx]
+    x = net.axes[p % gnx]
+    y = net.axes[net.gnx + p // gnx]
     if math.hypot(x - prm.target_x, y - prm.target_y) - tr <= 0.0:
         return 0.0
     best = INF
@@ -334,10 +347,10 @@ def _source(p, net, prm, cuts):
         best = max(0.0, math.hypot(x - prm.target_x, y - prm.target_y) - tr)
     for m in range(_MOVES.shape[0]):
         u = _neighbour(p, m, -1, net)
-        if u < 0 or is_set(u, net) or cuts[u, m] & 1:
+        if u < 0 or is_set(u, net, tiles) or cuts[u, m] & 1:
             continue
-        ux = net.cx[u % gnx]
-        uy = net.cy[u // gnx]
+        ux = net.axes[u % gnx]
+        uy = net.axes[net.gnx + u // gnx]
         du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
         nd = du + math.hypot(x - ux, y - uy)
         if nd < best:
@@ -346,8 +359,8 @@ def _source(p, net, prm, cuts):
 
 
 @jit
-def add_tiles(net, prm, memory, tiles):
-    """Bring a lazy network's plan cache up to the tiles ``tiles`` ((k, 2) rows of (tile row,
+def add_tiles(net, prm, memory, new):
+    """Bring a lazy network's plan cache up to the tiles ``new`` ((k, 2) rows of (tile row,
     tile column)) just set, so that the next plan repairs instead of searching anew.
 
     The new neurons get their sources (:func:`_source`); a set neuron beside them loses the
@@ -357,33 +370,34 @@ def add_tiles(net, prm, memory, tiles):
     were), so, as after a cut, the repaired distances are those of a search from scratch.
     """
     cache = memory.plan
-    if cache.valid[0] == 0 or net.tiles.shape[0] == 0:
+    tiles = memory.tiles
+    if cache.valid[0] == 0 or tiles.shape[0] == 0:
         return
     t = net.tile
     gnx = net.gnx
-    for r in range(tiles.shape[0]):
-        for j in range(tiles[r, 0] * t, min(tiles[r, 0] * t + t, net.gny)):
-            for i in range(tiles[r, 1] * t, min(tiles[r, 1] * t + t, gnx)):
+    for r in range(new.shape[0]):
+        for j in range(new[r, 0] * t, min(new[r, 0] * t + t, net.gny)):
+            for i in range(new[r, 1] * t, min(new[r, 1] * t + t, gnx)):
                 p = j * gnx + i
-                cache.init[p] = _source(p, net, prm, cache.cuts)
+                cache.init[p] = _source(p, net, prm, cache.cuts, tiles)
                 cache.dist[p] = INF
                 cache.parent[p] = -1
                 cache.final[p] = math.nan  # the next plan writes its value
                 cache.mark[p] = 1
-    for r in range(tiles.shape[0]):
-        for j in range(max(tiles[r, 0] * t - 2, 0), min(tiles[r, 0] * t + t + 2, net.gny)):
-            for i in range(max(tiles[r, 1] * t - 2, 0), min(tiles[r, 1] * t + t + 2, gnx)):
+    for r in range(new.shape[0]):
+        for j in range(max(new[r, 0] * t - 2, 0), min(new[r, 0] * t + t + 2, net.gny)):
+            for i in range(max(new[r, 1] * t - 2, 0), min(new[r, 1] * t + t + 2, gnx)):
                 q = j * gnx + i
-                if not is_set(q, net):
+                if not is_set(q, net, tiles):
                     continue
                 before = cache.init[q]
-                cache.init[q] = _source(q, net, prm, cache.cuts)
+                cache.init[q] = _source(q, net, prm, cache.cuts, tiles)
                 if cache.init[q] != before and cache.parent[q] == -1:
                     cache.mark[q] = 1
 
 
 @jit
-def _repair(heap, net, cache, members):
+def _repair(heap, net, cache, members, tiles):
     """The first pass after new cuts: the neurons whose way (``parent`` chain) crosses a newly
     cut edge (marked by :func:`_add_cell_cuts`) lose their distance, and Dijkstra labels them
     again from their neighbours that kept theirs (into ``heap``).
@@ -405,7 +419,7 @@ def _repair(heap, net, cache, members):
         lost.append(a)
         for m in range(_MOVES.shape[0]):
             c = _neighbour(a, m, 1, net)
-            if c >= 0 and is_set(c, net) and parent[c] == a and mark[c] != 2:
+            if c >= 0 and is_set(c, net, tiles) and parent[c] == a and mark[c] != 2:
                 stack.append(c)
     for a in lost:
         dist[a] = INF
@@ -415,12 +429,12 @@ def _repair(heap, net, cache, members):
         via = -1
         for m in range(_MOVES.shape[0]):
             p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
-            if p < 0 or not is_set(p, net):
+            if p < 0 or not is_set(p, net, tiles):
                 continue
             if mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
                 continue
-            dx = net.cx[q % net.gnx] - net.cx[p % net.gnx]
-            dy = net.cy[q // net.gnx] - net.cy[p // net.gnx]
+            dx = net.axes[q % net.gnx] - net.axes[p % net.gnx]
+            dy = net.axes[net.gnx + q // net.gnx] - net.axes[net.gnx + p // net.gnx]
             nd = dist[p] + math.hypot(dx, dy)
             if nd < best:
                 best = nd
@@ -435,7 +449,7 @@ def _repair(heap, net, cache, members):
 
 
 @jit
-def _graded_pass(heap, members, net, cache):
+def _graded_pass(heap, members, net, cache, tiles):
     """plan_margin 'graded': the neurons the first pass did not reach get their distance (into
     ``cache.work``) over edges that keep only the body clear, continuing from the reached
     neurons beside them."""
@@ -445,13 +459,13 @@ def _graded_pass(heap, members, net, cache):
             continue
         for m in range(_MOVES.shape[0]):
             p = _neighbour(q, m, -1, net)
-            if p >= 0 and is_set(p, net) and first[p] < INF and cache.mark[p] == 0:
+            if p >= 0 and is_set(p, net, tiles) and first[p] < INF and cache.mark[p] == 0:
                 cache.mark[p] = 3
                 heapq.heappush(heap, (cache.work[p], p))
     for p in members:
         cache.mark[p] = 0
     no_parent = np.empty(0, dtype=np.int64)
-    _dijkstra(heap, cache.work, no_parent, first, net, cache.cuts, 2)
+    _dijkstra(heap, cache.work, no_parent, first, net, cache.cuts, 2, tiles)
 
 
 @jit
@@ -461,14 +475,15 @@ def search(net, prm, memory):
     first pass reached."""
     step = prm.speed * prm.learning_interval
     cache = memory.plan
-    members = nodes(net)
+    tiles = memory.tiles
+    members = nodes(net, tiles)
     sync_cuts(net, prm, memory)
     heap = [(0.0, 0)]
     heap.pop()
     no_first = np.empty(0)
     fresh_search = cache.valid[0] == 0
     if fresh_search:
-        _sources(net, prm, cache.init, members, cache.cuts)
+        _sources(net, prm, cache.init, members, cache.cuts, tiles)
         for p in members:
             cache.dist[p] = cache.init[p]
             cache.parent[p] = -1
@@ -477,8 +492,8 @@ def search(net, prm, memory):
             if cache.init[p] < INF:
                 heapq.heappush(heap, (cache.init[p], p))
     else:
-        _repair(heap, net, cache, members)
-    _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1)
+        _repair(heap, net, cache, members, tiles)
+    _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles)
     dist = cache.work
     reached = 0
     for p in members:
@@ -486,7 +501,7 @@ def search(net, prm, memory):
         if dist[p] < INF:
             reached += 1
     if prm.plan_inner > 0.0 and reached < members.shape[0]:
-        _graded_pass(heap, members, net, cache)
+        _graded_pass(heap, members, net, cache, tiles)
     for p in members:
         if fresh_search or dist[p] != cache.final[p]:
             cache.final[p] = dist[p]
@@ -520,10 +535,10 @@ def plan(weights, net, prm, memory):
     """
     reached = search(net, prm, memory)
     values = memory.plan.values
-    if net.tiles.shape[0] == 0:
+    if memory.tiles.shape[0] == 0:
         weights[: net.gnx * net.gny] = values
     else:
-        for p in nodes(net):
+        for p in nodes(net, memory.tiles):
             weights[p] = values[p]
     memory.fresh[0] = 0
     return reached

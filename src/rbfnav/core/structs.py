@@ -158,7 +158,10 @@ class Memory(NamedTuple):
     ``ncells[0]`` beyond the list's length says it overflowed.
 
     ``plan`` is what the last Dyna plan left for the next one to build on
-    (:class:`PlanCache`).
+    (:class:`PlanCache`). ``tiles`` is the value function's: (tiles down, tiles across) uint8
+    of a lazy network, 1 where a tile's weights are set (``PRBF.tiles``, the same array), the
+    graph Dyna plans on; (0, 0) for a network whose weights are all set. It is here, not in
+    :class:`Net`, which every call of the value function passes.
     """
 
     xy: np.ndarray
@@ -171,16 +174,16 @@ class Memory(NamedTuple):
     cells: np.ndarray
     ncells: np.ndarray
     plan: PlanCache
+    tiles: np.ndarray
 
 
 class Net(NamedTuple):
     """The PRBF network: grid neurons (row-major, x fastest, neuron ``j * gnx + i`` at
     ``(cx[i], cy[j])``) followed by the target neuron (index ``gnx * gny``, at (tx, ty))."""
 
-    cx: np.ndarray
-    """(gnx,) the grid's columns' x."""
-    cy: np.ndarray
-    """(gny,) the grid's rows' y."""
+    axes: np.ndarray
+    """(gnx + gny,) the grid's columns' x, then its rows' y (one array: each array of a Net is
+    passed and counted at every call of the value function)."""
     tx: float
     ty: float
     inv_two_sigma2: float
@@ -199,10 +202,7 @@ class Net(NamedTuple):
     target_ties: int
     """1: the target neuron is the nearest when it is as near as the nearest grid neuron."""
     tile: int
-    """Side (neurons) of the tiles a lazy network's weights are set in."""
-    tiles: np.ndarray
-    """(tiles down, tiles across) uint8 of a lazy network: 1 where the tile's weights are set
-    (:mod:`rbfnav.learning.tiles`); (0, 0) for a network whose weights are all set."""
+    """Side (neurons) of the tiles a lazy network's weights are set in (:attr:`Memory.tiles`)."""
 
 
 class Geometry(NamedTuple):
@@ -251,15 +251,15 @@ def new_memory(
     n_candidates: int,
     evidence: tuple[float, float, float, int, int] | None = None,
     grid_neurons: int = 0,
-    lazy: bool = False,
+    tiles: np.ndarray | None = None,
 ) -> Memory:
     """An empty :class:`Memory` for up to ``capacity`` learning steps (0 = record none) and,
     with ``evidence = (x0, y0, cell, nx, ny)``, an empty obstacle memory; the plan cache covers
-    ``grid_neurons`` grid neurons (of a lazy network: arrays of zeros, whose pages the OS
-    commits as the plans write them)."""
+    ``grid_neurons`` grid neurons (of a lazy network, whose ``tiles`` are given: arrays of zeros,
+    whose pages the OS commits as the plans write them)."""
     x0, y0, cell, nx, ny = evidence if evidence is not None else (0.0, 0.0, 1.0, 0, 0)
     n = grid_neurons
-    if lazy:
+    if tiles is not None and tiles.shape[0] > 0:
         return Memory(
             np.zeros((capacity, 3)),
             np.zeros((capacity, n_candidates), dtype=np.uint8),
@@ -280,6 +280,7 @@ def new_memory(
                 np.zeros(1, dtype=np.int64),
                 np.zeros(1, dtype=np.int64),
             ),
+            tiles,
         )
     return Memory(
         np.zeros((capacity, 3)),
@@ -304,4 +305,5 @@ def new_memory(
             np.zeros(1, dtype=np.int64),
             np.zeros(1, dtype=np.int64),
         ),
+        np.zeros((0, 0), dtype=np.uint8) if tiles is None else tiles,
     )

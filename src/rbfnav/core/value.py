@@ -163,10 +163,10 @@ def value_reach(net, step):
 
 
 @jit
-def covered(x, y, reach, net):
-    """Whether every neuron within ``reach`` of (x, y) has its weight set: always for a dense
-    network; for a lazy one, whether every tile the square of side 2 ``reach`` meets is set."""
-    tiles = net.tiles
+def covered(x, y, reach, net, tiles):
+    """Whether every neuron within ``reach`` of (x, y) has its weight set (``tiles``:
+    :attr:`Memory.tiles`): always for a dense network; for a lazy one, whether every tile the
+    square of side 2 ``reach`` meets is set."""
     if tiles.shape[0] == 0:
         return True
     t = net.tile
@@ -192,7 +192,7 @@ def nearest_neuron(x, y, net):
     j = min(max(int(math.floor((y - net.gy0) / net.ghy + 0.5)), 0), net.gny - 1)
     k = j * net.gnx + i
     t = net.gnx * net.gny
-    dg = (x - net.cx[i]) ** 2 + (y - net.cy[j]) ** 2
+    dg = (x - net.axes[i]) ** 2 + (y - net.axes[net.gnx + j]) ** 2
     dt = (x - net.tx) ** 2 + (y - net.ty) ** 2
     if net.target_ties:
         return t if dt <= dg else k
