@@ -373,6 +373,7 @@ def add_tiles(net, prm, memory, new):
     tiles = memory.tiles
     if cache.valid[0] == 0 or tiles.shape[0] == 0:
         return
+    cache.valid[0] = 2  # to be repaired: the next search runs
     t = net.tile
     gnx = net.gnx
     for r in range(new.shape[0]):
@@ -476,8 +477,11 @@ def search(net, prm, memory):
     step = prm.speed * prm.learning_interval
     cache = memory.plan
     tiles = memory.tiles
+    added = sync_cuts(net, prm, memory)
+    if cache.valid[0] == 1 and added == 0:
+        # nothing a search reads has changed since the last (no cell, no tile): its result
+        return cache.valid[1]
     members = nodes(net, tiles)
-    sync_cuts(net, prm, memory)
     heap = [(0.0, 0)]
     heap.pop()
     no_first = np.empty(0)
@@ -507,6 +511,7 @@ def search(net, prm, memory):
             cache.final[p] = dist[p]
             cache.values[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
     cache.valid[0] = 1
+    cache.valid[1] = reached
     return reached
 
 

@@ -136,7 +136,10 @@ class PlanCache(NamedTuple):
     mark: np.ndarray
     """Work array of flags, 0 between plans."""
     valid: np.ndarray
-    """(1,) 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts``."""
+    """(2,): [0] 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts`` (and a
+    lazy network's set tiles), 2 when they stand for them but for tiles set since, to be
+    repaired, 0 when a search must start from scratch; [1] the neurons the last search's first
+    pass reached."""
     synced: np.ndarray
     """(1,) of a lazy network's plans: the entries of ``Memory.cells`` that ``cuts`` stands for."""
 
@@ -277,7 +280,7 @@ def new_memory(
                 paged_zeros(n, np.int64),
                 *(paged_zeros(n) for _ in range(3)),
                 paged_zeros(n, np.uint8),
-                np.zeros(1, dtype=np.int64),
+                np.zeros(2, dtype=np.int64),
                 np.zeros(1, dtype=np.int64),
             ),
             tiles,
@@ -302,7 +305,7 @@ def new_memory(
             np.zeros(n),
             np.full(n, np.inf),
             np.zeros(n, dtype=np.uint8),
-            np.zeros(1, dtype=np.int64),
+            np.zeros(2, dtype=np.int64),
             np.zeros(1, dtype=np.int64),
         ),
         np.zeros((0, 0), dtype=np.uint8) if tiles is None else tiles,
