@@ -101,8 +101,11 @@ def _one(case: str, folder: Path, grid_spacing: float | None = None, tiny: bool 
         out["setup_s"] = time.perf_counter() - t
         out["start_m"] = math.dist(start, world.target)
         t = time.perf_counter()
+        out["episodes"] = []  # each training episode's seconds and metres driven
         for _ in range(3):
-            learner.episode(start)
+            te = time.perf_counter()
+            record, _ = learner.episode(start)
+            out["episodes"].append([time.perf_counter() - te, record.path_length])
         out["train_s"] = time.perf_counter() - t
         out["train_success"] = sum(e.success for e in learner.history)
         t = time.perf_counter()
