@@ -394,10 +394,12 @@ class Simulation:
         """Restore what :meth:`memory_state` returned; ValueError when it does not fit."""
         m = self.memory
         cells = np.asarray(state["evidence"], dtype=np.int64)
-        m.evidence.reshape(-1)[cells] = 1
-        if self._lazy:
-            self._renew_memory(np.flatnonzero(m.evidence))
+        if self._lazy:  # a new memory of these cells (and those it held), its grid never read
+            known = m.cells[: min(int(m.ncells[0]), m.cells.shape[0])]
+            self._renew_memory(np.unique(np.concatenate([known, cells])))
             m = self.memory
+        else:
+            m.evidence.reshape(-1)[cells] = 1
         n = len(state["xy"])
         if n > m.xy.shape[0]:
             raise ValueError("the remembered steps do not fit this configuration")

@@ -312,3 +312,19 @@ def test_a_lazy_plan_cache_brought_up_to_new_tiles_gives_a_search_from_scratch_t
     # a checkpoint's memory comes from the list of cells, and is the grid's
     cells = sim.memory_state()["evidence"]
     assert len(cells) > 0 and cells == np.flatnonzero(sim.memory.evidence).tolist()
+
+
+def test_a_lazy_memory_state_loads_into_a_new_simulation_as_its_cells():
+    config = load_preset("fast-online")
+    world, (_, lazy) = _lazy_and_dense("depot", config, tile=4)
+    sim = Simulation(world, config, lazy, remember=True)
+    sim.episode((1.0, 1.0), 0.3, np.random.default_rng(0), learn=True)
+    state = sim.memory_state()
+    again = Simulation(world, config, lazy.copy(), remember=True)
+    again.load_memory_state(state)
+    m = again.memory
+    assert len(state["evidence"]) > 0
+    assert np.array_equal(np.flatnonzero(m.evidence), state["evidence"])
+    assert np.array_equal(np.sort(m.cells[: m.ncells[0]]), state["evidence"])
+    again.plan()  # its plans sync the listed cells
+    assert np.array_equal(m.plan.planned, m.evidence)
