@@ -13,6 +13,18 @@ from rbfnav.learning.prbf import PRBF
 from rbfnav.sim import EpisodeResult, Simulation
 
 
+def benchmark_script(name: str):
+    """The script ``benchmarks/<name>.py`` as a module (the benchmarks are not a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"{name}_script", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def direct_value(x, y, w, c, sigma):
     """V(x) summed over every neuron, straight from the formula."""
     phi = np.exp(-((x - c[:, 0]) ** 2 + (y - c[:, 1]) ** 2) / (2 * sigma**2))

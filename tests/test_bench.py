@@ -5,6 +5,7 @@ import json
 import pytest
 
 from rbfnav.cli import main
+from tests.helpers import benchmark_script
 
 KEYS = {
     "sim_steps_per_s",
@@ -31,17 +32,6 @@ def test_bench_quick_json(capsys):
     assert result["compile_seconds"] is None  # --quick skips the fresh-process compile
 
 
-def _large_maps_script():
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "large_maps.py"
-    spec = importlib.util.spec_from_file_location("large_maps_script", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.parametrize(
     "case", ["circles-50", "circles-200", "circles-1000", "ros-8000", "confined-50"]
 )
@@ -51,7 +41,7 @@ def test_a_tiny_version_of_each_large_map_case_trains_and_evaluates_on_a_lazy_ne
     from rbfnav.learning import prbf
 
     monkeypatch.setattr(prbf, "LAZY_NEURONS", 10_000)  # every tiny network is lazy
-    out = _large_maps_script()._one(case, tmp_path, tiny=True)
+    out = benchmark_script("large_maps")._one(case, tmp_path, tiny=True)
     assert "refused" not in out, out
     assert out["tiles"] is not None and out["tiles"] > 0
     assert out["train_success"] >= 1 and out["success"] > 0.5, out

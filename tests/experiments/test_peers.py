@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import matplotlib
 import numpy as np
@@ -21,6 +19,7 @@ from rbfnav.cli import main
 from rbfnav.experiments import peers
 from rbfnav.experiments.protocol import Criterion, criterion_from, criterion_starts
 from rbfnav.viz.peers_plot import plot_checkpoints, plot_success
+from tests.helpers import benchmark_script
 
 matplotlib.use("Agg")
 
@@ -38,11 +37,7 @@ def fig3():
 
 
 def script():
-    path = Path(__file__).resolve().parents[2] / "benchmarks" / "peers.py"
-    spec = importlib.util.spec_from_file_location("peers_script", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return benchmark_script("peers")
 
 
 def assert_well_formed(run: peers.PeerRun, every: int, settings=TINY):
