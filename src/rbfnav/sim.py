@@ -44,7 +44,7 @@ from .core.loop import (
 from .core.policy import SCORE_REWARD, SCORE_VALUE
 from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
 from .core.structs import paged_zeros as paged_zeros  # the lazy network's arrays, for learning/
-from .errors import MapError
+from .errors import ConfigError, MapError
 from .robot import step_cap
 
 if TYPE_CHECKING:
@@ -199,6 +199,12 @@ class Simulation:
         while outcome == UNSEEN:
             self.set_weights_around(float(st[S_X]), float(st[S_Y]))
             outcome = advance(st, counters, k, learn, rng, path, False)
+        if self._lazy and self.memory.ncells[0] > self.memory.cells.shape[0]:
+            raise ConfigError(
+                f"the obstacle memory holds {int(self.memory.ncells[0])} cells, more than a lazy "
+                f"network lists ({self.memory.cells.shape[0]}); choose a coarser memory_cell",
+                field="memory_cell",
+            )
         n = self.counters
         steps = int(st[S_STEPS])
         return EpisodeResult(

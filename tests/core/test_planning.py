@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from rbfnav import load_map
 from rbfnav.config import load_preset
@@ -328,3 +329,16 @@ def test_a_lazy_memory_state_loads_into_a_new_simulation_as_its_cells():
     assert np.array_equal(np.sort(m.cells[: m.ncells[0]]), state["evidence"])
     again.plan()  # its plans sync the listed cells
     assert np.array_equal(m.plan.planned, m.evidence)
+
+
+def test_a_lazy_obstacle_memory_beyond_its_list_is_refused_with_a_clear_error(monkeypatch):
+    from rbfnav.core import structs
+    from rbfnav.errors import ConfigError
+
+    monkeypatch.setattr(structs, "MAX_LISTED_CELLS", 5)
+    config = load_preset("fast-online")
+    world, (_, lazy) = _lazy_and_dense("depot", config, tile=4)
+    sim = Simulation(world, config, lazy, remember=True)
+    with pytest.raises(ConfigError, match="coarser memory_cell"):
+        for k in range(3):
+            sim.episode((1.0 + k, 1.0), 0.3, np.random.default_rng(k), learn=True)

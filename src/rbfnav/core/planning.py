@@ -229,7 +229,7 @@ def sync_cuts(net, prm, memory):
     if memory.tiles.shape[0] > 0:
         # a lazy network: the cells listed since the last sync (a restored memory is a new one)
         added = 0
-        for k in range(cache.synced[0], memory.ncells[0]):
+        for k in range(cache.synced[0], min(memory.ncells[0], memory.cells.shape[0])):
             c = memory.cells[k]
             i, j = c % ev.shape[1], c // ev.shape[1]
             _add_cell_cuts(i, j, net, prm, rho, prm.plan_inner, memory)
