@@ -161,6 +161,7 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
     g = memory.ev_geom
     tiles = memory.tiles
     lazy = tiles.shape[0] > 0
+    k = nearest_neuron(prm.target_x, prm.target_y, net) if lazy else -1
     cx = g[0] + (ci + 0.5) * g[2]
     cy = g[1] + (cj + 0.5) * g[2]
     # an edge (at most a knight's move long) within max(rho, inner) of the cell starts within
@@ -196,7 +197,7 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
                 if newly and lazy and is_set(q, net, tiles) and not is_set(p, net, tiles):
                     # a lazy network's way in from a tile not set: q's source may lengthen
                     before = cache.init[q]
-                    cache.init[q] = _source(q, net, prm, cache.cuts, tiles)
+                    cache.init[q] = _source(q, k, net, prm, cache.cuts, tiles)
                     if cache.init[q] != before and cache.parent[q] == -1:
                         cache.mark[q] = 1
 
@@ -286,71 +287,39 @@ def _dijkstra(heap, dist, parent, first, net, cuts, bit, tiles):
 
 @jit
 def _sources(net, prm, init, members, cuts, tiles):
-    """The first pass's sources among ``members`` (:func:`nodes`): 0 in the target disc and,
-    for the neuron nearest the target when outside it, its distance to the disc; inf elsewhere.
+    """The first pass's sources among ``members`` (:func:`nodes`), into ``init``: each one's
+    :func:`_source`."""
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
+    for p in members:
+        init[p] = _source(p, k, net, prm, cuts, tiles)
+
+
+@jit
+def _source(p, k, net, prm, cuts, tiles):
+    """Grid neuron ``p``'s source: 0 in the target disc; for ``k``, the neuron nearest the
+    target, its distance to the disc; inf elsewhere.
 
     In a lazy network a neuron beside a tile not set is a source too: the way in from such a
     neighbour u costs u's straight distance to the disc (what its initial weight stands for:
     no obstacle sensed there, unknown space counts as free) plus the move's length.
     """
-    n = init.shape[0]
-    tr = prm.target_radius
-    gnx = net.gnx
-    for p in members:
-        init[p] = INF
-    for p in members:
-        d = (
-            math.hypot(
-                net.axes[p % gnx] - prm.target_x, net.axes[net.gnx + p // gnx] - prm.target_y
-            )
-            - tr
-        )
-        if d <= 0.0:
-            init[p] = 0.0
-    k = nearest_neuron(prm.target_x, prm.target_y, net)
-    if k < n and is_set(k, net, tiles) and init[k] > 0.0:
-        init[k] = max(
-            0.0,
-            math.hypot(
-                net.axes[k % gnx] - prm.target_x, net.axes[net.gnx + k // gnx] - prm.target_y
-            )
-            - tr,
-        )
-    if tiles.shape[0] == 0:
-        return
-    for p in members:
-        for m in range(_MOVES.shape[0]):
-            u = _neighbour(p, m, -1, net)  # the neuron whose move m reaches p
-            if u < 0 or is_set(u, net, tiles) or cuts[u, m] & 1:
-                continue
-            ux = net.axes[u % gnx]
-            uy = net.axes[net.gnx + u // gnx]
-            du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
-            nd = du + math.hypot(net.axes[p % gnx] - ux, net.axes[net.gnx + p // gnx] - uy)
-            if nd < init[p]:
-                init[p] = nd
-
-
-@jit
-def _source(p, net, prm, cuts, tiles):
-    """:func:`_sources`' value of one neuron of a lazy network: 0 in the target disc, else the
-    least way in from a neighbour whose tile is not set (inf when none)."""
     gnx = net.gnx
     tr = prm.target_radius
     x = net.axes[p % gnx]
-    y = net.axes[net.gnx + p // gnx]
+    y = net.axes[gnx + p // gnx]
     if math.hypot(x - prm.target_x, y - prm.target_y) - tr <= 0.0:
         return 0.0
     best = INF
-    k = nearest_neuron(prm.target_x, prm.target_y, net)
     if k == p:
         best = max(0.0, math.hypot(x - prm.target_x, y - prm.target_y) - tr)
+    if tiles.shape[0] == 0:
+        return best
     for m in range(_MOVES.shape[0]):
-        u = _neighbour(p, m, -1, net)
+        u = _neighbour(p, m, -1, net)  # the neuron whose move m reaches p
         if u < 0 or is_set(u, net, tiles) or cuts[u, m] & 1:
             continue
         ux = net.axes[u % gnx]
-        uy = net.axes[net.gnx + u // gnx]
+        uy = net.axes[gnx + u // gnx]
         du = max(0.0, math.hypot(ux - prm.target_x, uy - prm.target_y) - tr)
         nd = du + math.hypot(x - ux, y - uy)
         if nd < best:
@@ -374,13 +343,14 @@ def add_tiles(net, prm, memory, new):
     if cache.valid[0] == 0 or tiles.shape[0] == 0:
         return
     cache.valid[0] = 2  # to be repaired: the next search runs
+    k = nearest_neuron(prm.target_x, prm.target_y, net)
     t = net.tile
     gnx = net.gnx
     for r in range(new.shape[0]):
         for j in range(new[r, 0] * t, min(new[r, 0] * t + t, net.gny)):
             for i in range(new[r, 1] * t, min(new[r, 1] * t + t, gnx)):
                 p = j * gnx + i
-                cache.init[p] = _source(p, net, prm, cache.cuts, tiles)
+                cache.init[p] = _source(p, k, net, prm, cache.cuts, tiles)
                 cache.dist[p] = INF
                 cache.parent[p] = -1
                 cache.final[p] = math.nan  # the next plan writes its value
@@ -392,7 +362,7 @@ def add_tiles(net, prm, memory, new):
                 if not is_set(q, net, tiles):
                     continue
                 before = cache.init[q]
-                cache.init[q] = _source(q, net, prm, cache.cuts, tiles)
+                cache.init[q] = _source(q, k, net, prm, cache.cuts, tiles)
                 if cache.init[q] != before and cache.parent[q] == -1:
                     cache.mark[q] = 1
 
