@@ -67,6 +67,13 @@ def window_for(h: float, sigma: float, tolerance: float = TRUNCATION_TOLERANCE) 
     return m
 
 
+def grid_centres(xs: np.ndarray, ys: np.ndarray, target: tuple[float, float]) -> np.ndarray:
+    """``(len(xs) * len(ys) + 1, 2)``: the grid's centres, row-major (x fastest), then the
+    target neuron's."""
+    X, Y = np.meshgrid(xs, ys)
+    return np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [target]])
+
+
 class PRBF:
     """A PRBF network: ``centers (P, 2)`` and ``weights (P,)``; the last neuron sits at the target.
 
@@ -88,6 +95,7 @@ class PRBF:
         *,
         axes: tuple[np.ndarray, np.ndarray, tuple[float, float]] | None = None,
         tiles: np.ndarray | None = None,
+        tile: int = TILE,
         fill: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
     ):
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
@@ -114,7 +122,7 @@ class PRBF:
         #: Whether the target neuron is the nearest when as near as a grid neuron (``nearest_tie``).
         self.target_ties = bool(target_ties)
         #: Side (neurons) of a lazy network's tiles.
-        self.tile = TILE
+        self.tile = int(tile)
         #: (tiles down, tiles across) uint8, 1 where a lazy network's weights are set; (0, 0)
         #: for a dense network (every weight set).
         self.tiles = np.zeros((0, 0), dtype=np.uint8) if tiles is None else tiles
@@ -129,8 +137,7 @@ class PRBF:
     def centers(self) -> np.ndarray:
         """``(P, 2)``: the grid's centres, row-major, then the target neuron's (made on first use)."""
         if self._centers is None:
-            X, Y = np.meshgrid(*self.axes)
-            self._centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [self.target]])
+            self._centers = grid_centres(*self.axes, self.target)
         return self._centers
 
     @property
@@ -160,9 +167,9 @@ class PRBF:
             self.target_ties,
             axes=(*self.axes, self.target),
             tiles=np.zeros_like(self.tiles),
+            tile=self.tile,
             fill=self._fill,
         )
-        other.tile = self.tile
         other.set_weights(self)
         return other
 
@@ -215,8 +222,7 @@ class PRBF:
         grid = (xmin, ymin, xs[1] - xs[0], ys[1] - ys[0], nx, ny)
         ties = config.nearest_tie == "target"
         if not lazy:
-            X, Y = np.meshgrid(xs, ys)
-            centers = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
+            centers = grid_centres(xs, ys, world.target)
             weights = initial_weights(centers, world, config, rng)
             return cls(centers, weights, config.sigma, grid, target_ties=ties)
         from ..sim import paged_zeros
@@ -226,11 +232,10 @@ class PRBF:
         tiles = np.zeros((-(-ny // tile), -(-nx // tile)), dtype=np.uint8)
 
         def fill(cx: np.ndarray, cy: np.ndarray) -> np.ndarray:
-            X, Y = np.meshgrid(cx, cy)
-            c = np.vstack([np.column_stack([X.ravel(), Y.ravel()]), [world.target]])
+            c = grid_centres(cx, cy, world.target)
             return initial_weights(c, world, config, rng)[:-1].reshape(len(cy), len(cx))
 
-        net = cls(
+        return cls(
             None,
             weights,
             config.sigma,
@@ -238,10 +243,9 @@ class PRBF:
             target_ties=ties,
             axes=(xs, ys, world.target),
             tiles=tiles,
+            tile=tile,
             fill=fill,
         )
-        net.tile = tile
-        return net
 
     def materialise(self, x: float, y: float, radius: float) -> np.ndarray:
         """Set the weights of the tiles within ``radius`` of (x, y) that are not set yet (a
@@ -262,20 +266,20 @@ class PRBF:
         grid = self.weights[:-1].reshape(int(ny), int(nx))
         xs, ys = self.axes
         for dj, di in todo:
-            rows = slice((tj0 + dj) * t, min((tj0 + dj + 1) * t, int(ny)))
-            cols = slice((ti0 + di) * t, min((ti0 + di + 1) * t, int(nx)))
+            rows, cols = self._tile_slices(tj0 + dj, ti0 + di)
             grid[rows, cols] = self._fill(xs[cols], ys[rows])
         block[todo[:, 0], todo[:, 1]] = 1
         return (todo + np.array([tj0, ti0])).astype(np.int64)
 
     def set_tiles(self) -> list[tuple[slice, slice]]:
         """The (rows, columns) of the grid of each tile whose weights are set (a lazy network)."""
+        return [self._tile_slices(tj, ti) for tj, ti in np.argwhere(self.tiles != 0)]
+
+    def _tile_slices(self, tj: int, ti: int) -> tuple[slice, slice]:
+        """The grid's rows and columns of tile (tj, ti)."""
         _, _, _, _, nx, ny = self.grid
         t = self.tile
-        return [
-            (slice(tj * t, min(tj * t + t, int(ny))), slice(ti * t, min(ti * t + t, int(nx))))
-            for tj, ti in np.argwhere(self.tiles != 0)
-        ]
+        return slice(tj * t, min(tj * t + t, int(ny))), slice(ti * t, min(ti * t + t, int(nx)))
 
     def __call__(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """V at points (x, y), any matching shapes (summed over the window around each point)."""
