@@ -25,13 +25,6 @@ START_MARGIN = 1e-3
 LOCAL_CHECK = 5.0
 
 
-def _clearance(r: Raster) -> np.ndarray:
-    """Distance from each cell centre of ``r`` to the nearest occupied cell or its border (as
-    :attr:`World.raster_clearance` on the whole raster)."""
-    free = np.pad(~r.occupied, 1, constant_values=False)
-    return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
-
-
 class FreeSpace:
     """Cells of the world's fine raster where the robot's body fits and from which the target is reachable."""
 
@@ -118,13 +111,11 @@ class FreeSpace:
         r = self.world.raster
         tx, ty = self.world.target
         reach = radius + self.robot_radius + 2.0 * max(r.hx, r.hy)
-        ny, nx = r.shape
-        i0 = max(math.floor((tx - reach - r.x0) / r.hx), 0)
-        i1 = min(math.ceil((tx + reach - r.x0) / r.hx) + 1, nx)
-        j0 = max(math.floor((ty - reach - r.y0) / r.hy), 0)
-        j1 = min(math.ceil((ty + reach - r.y0) / r.hy) + 1, ny)
-        window = Raster(r.occupied[j0:j1, i0:i1], r.x0 + i0 * r.hx, r.y0 + j0 * r.hy, r.hx, r.hy)
-        ok = self._allowed(window, _clearance(window))
+        nx = r.shape[1]
+        # a cell more beyond the box: the margin's last cell
+        i0, i1, j0, j1 = r.block((tx - reach, ty - reach, tx + reach + r.hx, ty + reach + r.hy))
+        window = r.window(i0, i1, j0, j1)
+        ok = self._allowed(window, window.clearance())
         jj, ii = np.nonzero(ok)
         xs, ys = self._axes
         flat = (jj + j0) * nx + (ii + i0)

@@ -209,6 +209,32 @@ class Raster:
         ys = self.y0 + (np.arange(ny) + 0.5) * self.hy
         return xs, ys
 
+    def block(self, box: tuple[float, float, float, float]) -> tuple[int, int, int, int]:
+        """(i0, i1, j0, j1): the columns i0..i1-1 and rows j0..j1-1 whose cells cover ``box``
+        (xmin, ymin, xmax, ymax), clipped to the raster."""
+        ny, nx = self.shape
+        i0 = max(0, math.floor((box[0] - self.x0) / self.hx))
+        j0 = max(0, math.floor((box[1] - self.y0) / self.hy))
+        i1 = min(nx, math.ceil((box[2] - self.x0) / self.hx))
+        j1 = min(ny, math.ceil((box[3] - self.y0) / self.hy))
+        return i0, i1, j0, j1
+
+    def window(self, i0: int, i1: int, j0: int, j1: int) -> Raster:
+        """The block of columns i0..i1-1 and rows j0..j1-1, as a raster of its own."""
+        return Raster(
+            self.occupied[j0:j1, i0:i1],
+            self.x0 + i0 * self.hx,
+            self.y0 + j0 * self.hy,
+            self.hx,
+            self.hy,
+        )
+
+    def clearance(self) -> np.ndarray:
+        """Distance from each cell centre to the nearest occupied cell or the raster's border
+        (a wall)."""
+        free = np.pad(~self.occupied, 1, constant_values=False)
+        return ndimage.distance_transform_edt(free, sampling=(self.hy, self.hx))[1:-1, 1:-1]
+
     def sample(self, field: np.ndarray, x: float, y: float) -> float:
         """A field on this raster at (x, y), bilinear between cell centres (clamped at the edge)."""
         fi = (x - self.x0) / self.hx - 0.5
@@ -448,11 +474,15 @@ class World:
 
     def raster_cells(self, h: float | None = None) -> int:
         """The cells of the raster of ``h`` metres (default: the world's own) over the bounds."""
-        h = self.raster_resolution() if h is None else h
-        xmin, ymin, xmax, ymax = self.bounds
-        nx = max(1, math.ceil((xmax - xmin) / h - 1e-9))
-        ny = max(1, math.ceil((ymax - ymin) / h - 1e-9))
+        nx, ny = self._raster_shape(self.raster_resolution() if h is None else h)
         return nx * ny
+
+    def _raster_shape(self, h: float) -> tuple[int, int]:
+        """(columns, rows) of the raster of ``h`` metres over the bounds."""
+        xmin, ymin, xmax, ymax = self.bounds
+        return max(1, math.ceil((xmax - xmin) / h - 1e-9)), max(
+            1, math.ceil((ymax - ymin) / h - 1e-9)
+        )
 
     def with_raster_resolution(self, h: float) -> World:
         """The same world with a raster of ``h`` metres (the one of a larger map, say): to
@@ -468,9 +498,7 @@ class World:
     def raster(self) -> Raster:
         """The world on a grid of :meth:`raster_resolution`: True where a cell centre is occupied."""
         xmin, ymin, xmax, ymax = self.bounds
-        h = self.raster_resolution()
-        nx = max(1, math.ceil((xmax - xmin) / h - 1e-9))
-        ny = max(1, math.ceil((ymax - ymin) / h - 1e-9))
+        nx, ny = self._raster_shape(self.raster_resolution())
         hx, hy = (xmax - xmin) / nx, (ymax - ymin) / ny
         xs = xmin + (np.arange(nx) + 0.5) * hx
         ys = ymin + (np.arange(ny) + 0.5) * hy
@@ -502,9 +530,7 @@ class World:
     @cached_property
     def raster_clearance(self) -> np.ndarray:
         """Distance from each raster cell centre to the nearest occupied cell or the border wall."""
-        r = self.raster
-        free = np.pad(~r.occupied, 1, constant_values=False)  # the border is a wall
-        return ndimage.distance_transform_edt(free, sampling=(r.hy, r.hx))[1:-1, 1:-1]
+        return self.raster.clearance()
 
     # --- serialisation ------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:

@@ -23,7 +23,7 @@ from ..config import Config
 from ..errors import ConfigError
 from ..learning.prbf import PRBF
 from ..maps.starts import FreeSpace
-from ..maps.world import Raster, World
+from ..maps.world import World
 from ..progress import bar
 from ..sim import Simulation, cast
 
@@ -191,13 +191,7 @@ class Geodesic:
     ):
         full = world.raster
         i0, i1, j0, j1 = cells or (0, full.shape[1], 0, full.shape[0])
-        r = Raster(
-            full.occupied[j0:j1, i0:i1],
-            full.x0 + i0 * full.hx,
-            full.y0 + j0 * full.hy,
-            full.hx,
-            full.hy,
-        )
+        r = full.window(i0, i1, j0, j1)
         xs, ys = r.centres()
         tx, ty = world.target
         phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
@@ -257,7 +251,7 @@ class BandedGeodesic:
         m = self.MARGIN
         box = self._clip((min(x, tx) - m, min(y, ty) - m, max(x, tx) + m, max(y, ty) + m))
         while True:
-            band = Geodesic(self.world, self.inflate, self._cells(box))
+            band = Geodesic(self.world, self.inflate, self.world.raster.block(box))
             self.marches += 1
             v = band(x, y)
             if self._settled(box, x, y, v) or box == self.world.bounds:
@@ -294,16 +288,6 @@ class BandedGeodesic:
     def _clip(self, box):
         xmin, ymin, xmax, ymax = self.world.bounds
         return (max(box[0], xmin), max(box[1], ymin), min(box[2], xmax), min(box[3], ymax))
-
-    def _cells(self, box) -> tuple[int, int, int, int]:
-        """The raster's block that covers ``box``."""
-        r = self.world.raster
-        ny, nx = r.shape
-        i0 = max(0, math.floor((box[0] - r.x0) / r.hx))
-        j0 = max(0, math.floor((box[1] - r.y0) / r.hy))
-        i1 = min(nx, math.ceil((box[2] - r.x0) / r.hx))
-        j1 = min(ny, math.ceil((box[3] - r.y0) / r.hy))
-        return i0, i1, j0, j1
 
 
 def _inside(box, x: float, y: float) -> bool:
@@ -478,9 +462,8 @@ def _greedy_simulation(
             "train writes keep it)",
             field="greedy_planning",
         )
-    sim = Simulation(
-        world, config, prbf.copy(), remember=True
-    )  # prbf stays: rollouts plan on a copy
+    # prbf stays as it is: the rollouts plan on a copy
+    sim = Simulation(world, config, prbf.copy(), remember=True)
     if memory.shape != sim.memory.evidence.shape:
         raise ConfigError(
             f"the obstacle memory has shape {memory.shape}, this map and configuration "
