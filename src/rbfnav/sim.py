@@ -149,8 +149,6 @@ class Simulation:
         #: The learning steps remembered for replay and the obstacle memory of Dyna planning
         #: (both empty unless ``remember`` and those options are on).
         net = network(prbf) if prbf is not None else _placeholder_network(world)
-        #: Whether the value function is a lazy PRBF (its weights set in tiles when touched).
-        self._lazy = prbf is not None and prbf.lazy
         self.memory: Memory = new_memory(
             capacity,
             c.n_candidates,
@@ -199,12 +197,8 @@ class Simulation:
         while outcome == UNSEEN:
             self.set_weights_around(float(st[S_X]), float(st[S_Y]))
             outcome = advance(st, counters, k, learn, rng, path, False)
-        if self._lazy and self.memory.ncells[0] > self.memory.cells.shape[0]:
-            raise ConfigError(
-                f"the obstacle memory holds {int(self.memory.ncells[0])} cells, more than a lazy "
-                f"network lists ({self.memory.cells.shape[0]}); choose a coarser memory_cell",
-                field="memory_cell",
-            )
+        if self._lazy:
+            self.listed_cells()  # refuses a list that overflowed
         n = self.counters
         steps = int(st[S_STEPS])
         return EpisodeResult(
@@ -217,6 +211,20 @@ class Simulation:
             int(n[3]),
             self.path[: steps + 1],
         )
+
+    @property
+    def _lazy(self) -> bool:
+        """Whether the value function is a lazy PRBF (the tiles its memory plans on)."""
+        return self.memory.tiles.shape[0] > 0
+
+    def listed_cells(self) -> np.ndarray:
+        """A lazy network's obstacle cells (flat indices), in the order they came, without
+        reading the grid; :class:`ConfigError` when they outgrew the list."""
+        m = self.memory
+        n = int(m.ncells[0])
+        if n > m.cells.shape[0]:
+            raise _too_many_cells(n, m.cells.shape[0])
+        return m.cells[:n]
 
     def set_weights_around(self, x: float, y: float) -> None:
         """Set a lazy network's weights around (x, y): the tiles that a learning step within
@@ -286,10 +294,7 @@ class Simulation:
         m = m._replace(xy=old.xy, free=old.free, count=old.count)
         m.evidence.reshape(-1)[cells] = 1
         if len(cells) > m.cells.shape[0]:
-            raise MapError(
-                f"the obstacle memory holds {len(cells)} cells, more than a lazy network lists "
-                f"({m.cells.shape[0]}); choose a coarser memory_cell"
-            )
+            raise _too_many_cells(len(cells), m.cells.shape[0])
         m.cells[: len(cells)] = cells
         m.ncells[0] = len(cells)
         self.memory = m
@@ -541,6 +546,15 @@ def obstacle_grid(shape: tuple[int, int], cells: np.ndarray) -> np.ndarray:
     key = id(grid)
     _GRID_CELLS[key] = (weakref.ref(grid, lambda _: _GRID_CELLS.pop(key, None)), cells)
     return grid
+
+
+def _too_many_cells(n: int, listed: int) -> ConfigError:
+    """The error of a lazy network's obstacle memory that holds more cells than it lists."""
+    return ConfigError(
+        f"the obstacle memory holds {n} cells, more than a lazy network lists ({listed}); "
+        "choose a coarser memory_cell",
+        field="memory_cell",
+    )
 
 
 def obstacle_cells(evidence: np.ndarray) -> np.ndarray:

@@ -61,7 +61,9 @@ def test_starts_near_the_target_of_a_large_world_come_from_the_rasters_window(tm
     assert np.array_equal(cells, whole[far <= 8.0])
     np.testing.assert_array_equal(d, far[far <= 8.0])
     rng = np.random.default_rng(3)
+    drawing = FreeSpace(world, 0.1)
     for _ in range(20):
-        x, y = free.sample(rng, 8.0)
+        x, y = drawing.sample(rng, 8.0)
         assert math.hypot(x - tx, y - ty) <= 8.0 + world.raster.hx
         assert world.clearance(x, y)[0] >= 0.1 + START_MARGIN
+    assert "mask" not in drawing.__dict__  # drawing near the target never made the whole one

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..config import Config, from_mapping
-from ..errors import ConfigError, ModelError, RbfnavError
+from ..errors import ModelError, RbfnavError
 from ..files import atomic_write
 from ..maps.world import World
 from .prbf import PRBF
@@ -54,15 +54,7 @@ def planning_memory(learner: Any) -> np.ndarray | None:
         return evidence.copy()
     from ..sim import obstacle_grid
 
-    memory = learner.sim.memory
-    n = int(memory.ncells[0])
-    if n > memory.cells.shape[0]:
-        raise ConfigError(
-            f"the obstacle memory holds {n} cells, more than a lazy network lists "
-            f"({memory.cells.shape[0]}); choose a coarser memory_cell",
-            field="memory_cell",
-        )
-    return obstacle_grid(evidence.shape, memory.cells[:n])
+    return obstacle_grid(evidence.shape, learner.sim.listed_cells())
 
 
 def save_model(model: Model, path: str | Path) -> None:

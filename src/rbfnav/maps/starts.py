@@ -128,8 +128,8 @@ class FreeSpace:
         """A uniform random start in the free space, within ``radius`` of the target (on a large
         world, from the cells :meth:`_local` finds)."""
         idx = None
-        if math.isfinite(radius) and self.world.large:
-            flat, d = self._local(radius)
+        if math.isfinite(radius) and self.world.large:  # never the whole raster's free space
+            flat, _ = self._local(radius)
             if flat.size == 0:
                 raise ConfigError(f"no free space within {radius} m of the target to start from")
         else:
