@@ -107,3 +107,16 @@ def test_a_lazy_copy_holds_the_set_tiles_and_nothing_else():
     other.set_weights(net)
     assert np.array_equal(other.tiles, net.tiles)
     assert np.array_equal(other.weights[_set_mask(net)], net.weights[_set_mask(net)])
+
+
+def test_v_of_a_lazy_network_reads_the_tiles_not_set_at_their_initial_weights():
+    world = load_map("depot")
+    config = Config(grid_spacing=0.1, sigma=0.05)
+    dense = PRBF.for_world(world, config, np.random.default_rng(0))
+    lazy = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=8)
+    lazy.materialise(*world.target, 1.0)
+    xmin, ymin, xmax, ymax = world.bounds
+    X, Y = np.meshgrid(np.linspace(xmin, xmax, 23), np.linspace(ymin, ymax, 17))
+    before = lazy.tiles.copy()
+    assert np.array_equal(lazy(X, Y), dense(X, Y))
+    assert np.array_equal(lazy.tiles, before)  # read from a copy: the network sets nothing

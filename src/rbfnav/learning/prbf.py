@@ -290,7 +290,15 @@ class PRBF:
         ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
         from .. import sim
 
-        return sim.values(self, xs, ys).reshape(shape)
+        net = self
+        if (
+            self.lazy
+        ):  # tiles not set hold their initial weights: read them from a copy that sets them
+            net = self.copy()
+            reach = (self.window + 2) * max(self.grid[2], self.grid[3])
+            for px, py in zip(xs.tolist(), ys.tolist(), strict=True):
+                net.materialise(px, py, reach)
+        return sim.values(net, xs, ys).reshape(shape)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the neuron closest to (x, y): the one equation (6) updates."""
