@@ -216,6 +216,58 @@ def test_a_plan_that_builds_on_the_last_gives_the_weights_of_a_plan_from_scratch
     assert reached < grown.prbf.centers.shape[0] - 1
 
 
+def test_the_graded_pass_repaired_after_each_wall_gives_the_pass_from_scratch_to_the_bit():
+    """Short walls remembered one after another, each followed by a plan whose graded pass
+    searches again only what the new cells change (:func:`planning._graded_repair`), against a
+    plan from scratch: the same distances of both passes and the same weights, bit for bit,
+    while the neurons the first pass leaves to the graded one change."""
+    from rbfnav.learning.prbf import PRBF
+
+    world = load_map("benchmarks/maps/narrow-door.yaml")
+    config = load_preset("fast")
+    assert config.plan_margin == "graded"
+
+    def fresh():
+        prbf = PRBF.for_world(world, config, np.random.default_rng(0))
+        return Simulation(world, config, prbf, remember=True)
+
+    grown = fresh()
+    ev, (x0, y0, h) = grown.memory.evidence, grown.memory.ev_geom
+    rng = np.random.default_rng(11)
+    members = np.arange(grown.kit.net.gnx * grown.kit.net.gny)
+    kept_graded = 0
+    before = None
+    last = (5.0, 5.0)
+    for k in range(14):
+        # a wall of 0.3-1.5 m, near the last one half of the time (bands of unreached neurons
+        # that grow, merge and split)
+        x, y = rng.uniform(1.0, 9.0, 2) if k % 2 == 0 else last
+        a, n = rng.uniform(0, np.pi), rng.integers(15, 75)
+        for t in range(n):
+            px, py = x + t * h * np.cos(a), y + t * h * np.sin(a)
+            if 0 < px < 10 and 0 < py < 10:
+                ev[int((py - y0) / h), int((px - x0) / h)] = 1
+        last = (px, py)
+        reached = grown.plan()
+        cache = grown.memory.plan
+        unreached = cache.dist[members] == np.inf
+        if before is not None:  # a neuron left to the graded pass both times, with a new distance
+            both = unreached & before[0]
+            kept_graded += int((cache.final[members][both] != before[1][both]).sum())
+        before = (unreached, cache.final[members].copy())
+        scratch = fresh()
+        scratch.memory.evidence[:] = ev
+        assert scratch.plan() == reached
+        for name in ("dist", "final", "values"):
+            np.testing.assert_array_equal(
+                getattr(cache, name)[members],
+                getattr(scratch.memory.plan, name)[members],
+                err_msg=f"wall {k}: {name}",
+            )
+        np.testing.assert_array_equal(grown.prbf.weights, scratch.prbf.weights)
+    assert kept_graded > 0 and before[0].sum() > 100
+
+
 # --- lazy networks (weights set in tiles when touched) -----------------------------------------
 
 
@@ -313,6 +365,40 @@ def test_a_lazy_plan_cache_brought_up_to_new_tiles_gives_a_search_from_scratch_t
     # a checkpoint's memory comes from the list of cells, and is the grid's
     cells = sim.memory_state()["evidence"]
     assert len(cells) > 0 and cells == np.flatnonzero(sim.memory.evidence).tolist()
+
+
+def test_a_lazy_graded_pass_repaired_as_tiles_are_set_beside_walls_gives_the_pass_from_scratch():
+    """Walls known before the tiles beside them are set: each new tile's neurons enter the graded
+    pass as new starts (here one of them gives a neuron beside a wall a shorter graded way), and
+    the repaired plan is the plan from scratch, to the bit."""
+    config = load_preset("fast-online")
+    world, (_, lazy) = _lazy_and_dense("depot", config, tile=4)
+    sim = Simulation(world, config, lazy, remember=True)
+    known = np.zeros_like(sim.memory.evidence)
+    x0, y0, h = sim.memory.ev_geom
+    bx0, by0, bx1, by1 = world.bounds
+    rng = np.random.default_rng(29)
+    for _ in range(rng.integers(3, 30)):  # straight walls of 0.2-1.6 m
+        x, y = rng.uniform(bx0 + 0.5, bx1 - 0.5), rng.uniform(by0 + 0.5, by1 - 0.5)
+        a = rng.uniform(0, np.pi)
+        for t in range(rng.integers(10, 80)):
+            i, j = int((x + t * h * np.cos(a) - x0) / h), int((y + t * h * np.sin(a) - y0) / h)
+            if 0 <= j < known.shape[0] and 0 <= i < known.shape[1]:
+                known[j, i] = 1
+    sim.set_obstacle_memory(known)
+    unreached = 0
+    for k, (x, y) in enumerate(rng.uniform([bx0, by0], [bx1, by1], size=(10, 2))):
+        sim.set_weights_around(x, y)  # tiles set around random points
+        sim.plan()
+        cache = sim.memory.plan
+        members = planning.nodes(sim.kit.net, sim.memory.tiles)
+        kept = (cache.dist[members].copy(), cache.final[members].copy())
+        unreached += int((kept[0] == np.inf).sum())
+        cache.valid[0] = 0
+        sim.plan()  # from scratch
+        assert np.array_equal(cache.dist[members], kept[0]), k
+        assert np.array_equal(cache.final[members], kept[1]), k
+    assert unreached > 0 and 0 < lazy.tiles.sum() < lazy.tiles.size
 
 
 def test_a_lazy_memory_state_loads_into_a_new_simulation_as_its_cells():

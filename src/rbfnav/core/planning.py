@@ -156,7 +156,8 @@ def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
 @jit
 def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
     """Set the cut bits of every edge near the obstacle cell (ci, cj) of the memory; a neuron
-    whose first-pass way comes over an edge this cuts is marked for :func:`_repair`."""
+    whose first-pass way comes over an edge this cuts, or that the first pass does not reach and
+    an edge into it loses the graded pass's bit, is marked for :func:`_repair`."""
     cache = memory.plan
     g = memory.ev_geom
     tiles = memory.tiles
@@ -192,6 +193,16 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
                     and is_set(p, net, tiles)
                     and cache.parent[q] == p
                 ):
+                    cache.mark[q] = 1
+                elif (
+                    bits & 2
+                    and not cache.cuts[p, m] & 2
+                    and cache.dist[q] == INF
+                    and is_set(q, net, tiles)
+                    and is_set(p, net, tiles)
+                ):
+                    # a move into a neuron the first pass does not reach, that the graded pass
+                    # reads: the repair lists it (its first pass gives inf again)
                     cache.mark[q] = 1
                 cache.cuts[p, m] |= bits
                 if newly and lazy and is_set(q, net, tiles) and not is_set(p, net, tiles):
@@ -377,6 +388,7 @@ def _repair(heap, net, cache, members, tiles):
     is intact keeps a way of its old length, so every other distance stands;
     those labelled again get the shortest over the same edges as a search
     from scratch, from the same sums, so the distances are the same to the bit.
+    Returns the neurons labelled again (every distance that changed is one of theirs).
     """
     dist, parent, mark = cache.dist, cache.parent, cache.mark
     lost = [0]
@@ -416,18 +428,19 @@ def _repair(heap, net, cache, members, tiles):
             heapq.heappush(heap, (best, q))
     for a in lost:
         mark[a] = 0
-    return len(lost)
+    return lost
 
 
 @jit
 def _graded_pass(heap, members, net, cache, tiles):
-    """plan_margin 'graded': the neurons the first pass did not reach get their distance (into
-    ``cache.work``) over edges that keep only the body clear, continuing from the reached
-    neurons beside them."""
+    """plan_margin 'graded' from scratch: the neurons the first pass did not reach get their
+    distance (into ``cache.work``, their ways into ``cache.gparent``) over edges that keep only
+    the body clear, continuing from the reached neurons beside them."""
     first = cache.dist
     for q in members:
         if first[q] < INF:
             continue
+        cache.gparent[q] = -1
         for m in range(_MOVES.shape[0]):
             p = _neighbour(q, m, -1, net)
             if p >= 0 and is_set(p, net, tiles) and first[p] < INF and cache.mark[p] == 0:
@@ -435,8 +448,69 @@ def _graded_pass(heap, members, net, cache, tiles):
                 heapq.heappush(heap, (cache.work[p], p))
     for p in members:
         cache.mark[p] = 0
-    no_parent = np.empty(0, dtype=np.int64)
-    _dijkstra(heap, cache.work, no_parent, first, net, cache.cuts, 2, tiles)
+    _dijkstra(heap, cache.work, cache.gparent, first, net, cache.cuts, 2, tiles)
+
+
+@jit
+def _graded_repair(heap, net, cache, tiles, changed):
+    """The graded pass after a repaired first pass whose distances changed only at ``changed``
+    (:func:`_repair`'s neurons, among them every neuron that left or joined the unreached ones,
+    and those an edge into them was cut): ``cache.work`` holds the last plan's graded distances
+    for the unreached neurons, and only what ``changed`` can alter is searched again.
+
+    An unreached neuron whose graded way (``gparent`` chain) runs through a changed neuron loses
+    its distance and is labelled again from its neighbours that kept theirs; every changed
+    neuron the first pass reaches is a new start, from which a shorter way may run. A neuron
+    whose way is intact keeps a way of the same length, which only a start of the changed ones
+    can shorten, so Dijkstra from these ends at the distances of the pass from scratch, from the
+    same sums: the same to the bit.
+    """
+    first, work, gparent, mark = cache.dist, cache.work, cache.gparent, cache.mark
+    seen = [0]
+    seen.pop()
+    lost = [0]
+    lost.pop()
+    stack = [p for p in changed]
+    while len(stack) > 0:
+        a = stack.pop()
+        if mark[a] == 4:
+            continue
+        mark[a] = 4
+        seen.append(a)
+        if first[a] == INF:
+            lost.append(a)
+        for m in range(_MOVES.shape[0]):
+            c = _neighbour(a, m, 1, net)
+            if c >= 0 and first[c] == INF and is_set(c, net, tiles):
+                if gparent[c] == a and mark[c] != 4:
+                    stack.append(c)
+    for a in lost:
+        work[a] = INF
+        gparent[a] = -1
+    for q in lost:
+        best = INF
+        via = -1
+        for m in range(_MOVES.shape[0]):
+            p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
+            if p < 0 or not is_set(p, net, tiles):
+                continue
+            if (mark[p] == 4 and first[p] == INF) or work[p] == INF or cache.cuts[p, m] & 2:
+                continue
+            dx = net.axes[q % net.gnx] - net.axes[p % net.gnx]
+            dy = net.axes[net.gnx + q // net.gnx] - net.axes[net.gnx + p // net.gnx]
+            nd = work[p] + math.hypot(dx, dy)
+            if nd < best:
+                best = nd
+                via = p
+        work[q] = best
+        gparent[q] = via
+        if best < INF:
+            heapq.heappush(heap, (best, q))
+    for a in seen:
+        mark[a] = 0
+        if first[a] < INF:
+            heapq.heappush(heap, (work[a], a))
+    _dijkstra(heap, work, gparent, first, net, cache.cuts, 2, tiles)
 
 
 @jit
@@ -465,17 +539,27 @@ def search(net, prm, memory):
         for p in members:
             if cache.init[p] < INF:
                 heapq.heappush(heap, (cache.init[p], p))
+        changed = [0]
+        changed.pop()
     else:
-        _repair(heap, net, cache, members, tiles)
+        changed = _repair(heap, net, cache, members, tiles)
     _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles)
+    graded = prm.plan_inner > 0.0
     dist = cache.work
     reached = 0
     for p in members:
-        dist[p] = cache.dist[p]
-        if dist[p] < INF:
+        if cache.dist[p] < INF:
+            dist[p] = cache.dist[p]
             reached += 1
-    if prm.plan_inner > 0.0 and reached < members.shape[0]:
-        _graded_pass(heap, members, net, cache, tiles)
+        elif fresh_search or not graded:
+            dist[p] = INF
+        else:
+            dist[p] = cache.final[p]  # the last graded distance, which _graded_repair keeps
+    if graded and reached < members.shape[0]:
+        if fresh_search:
+            _graded_pass(heap, members, net, cache, tiles)
+        else:
+            _graded_repair(heap, net, cache, tiles, changed)
     for p in members:
         if fresh_search or dist[p] != cache.final[p]:
             cache.final[p] = dist[p]

@@ -127,6 +127,9 @@ class PlanCache(NamedTuple):
     """Shortest distances over the edges bit 1 leaves (the first pass), inf where unreached."""
     parent: np.ndarray
     """The neuron each first-pass distance came from (-1: a source or unreached)."""
+    gparent: np.ndarray
+    """The neuron each distance of the graded pass (``plan_margin: graded``) came from, for the
+    neurons the first pass did not reach (-1: a neuron neither pass reached)."""
     final: np.ndarray
     """The distances the last plan gave (both passes)."""
     values: np.ndarray
@@ -278,6 +281,7 @@ def new_memory(
                 paged_zeros((ny, nx), np.uint8),
                 *(paged_zeros(n) for _ in range(2)),
                 paged_zeros(n, np.int64),
+                paged_zeros(n, np.int64),
                 *(paged_zeros(n) for _ in range(3)),
                 paged_zeros(n, np.uint8),
                 np.zeros(2, dtype=np.int64),
@@ -300,6 +304,7 @@ def new_memory(
             np.zeros((ny, nx), dtype=np.uint8),
             np.full(n, np.inf),
             np.full(n, np.inf),
+            np.full(n, -1, dtype=np.int64),
             np.full(n, -1, dtype=np.int64),
             np.full(n, np.inf),
             np.zeros(n),
