@@ -193,6 +193,7 @@ class Simulation:
         k, path, counters = self.kit, self.path, self.counters
         x, y = float(start[0]), float(start[1])
         m = float(max_length)
+        self.memory.plan.valid[2] = 0  # the weights may have changed since the last plan
         outcome = run_episode(x, y, float(heading), k, learn, rng, path, counters, m, st)
         while outcome == UNSEEN:
             self.set_weights_around(float(st[S_X]), float(st[S_Y]))
@@ -305,6 +306,7 @@ class Simulation:
         """Start an episode at ``start`` that an outside agent steers (see :meth:`drive`)."""
         self._state = new_state(float(start[0]), float(start[1]), float(heading), self.prm)
         self.counters[:] = 0
+        self.memory.plan.valid[2] = 0  # the weights may have changed since the last plan
         self.path[0] = start
 
     def drive(self, heading: float, rng: np.random.Generator) -> Drive:

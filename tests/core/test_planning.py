@@ -268,6 +268,30 @@ def test_the_graded_pass_repaired_after_each_wall_gives_the_pass_from_scratch_to
     assert kept_graded > 0 and before[0].sum() > 100
 
 
+@pytest.mark.parametrize("lazy", [False, True])
+def test_a_greedy_rollouts_plans_leave_every_weight_at_its_planned_value(lazy):
+    """Within a greedy rollout a plan after the first writes only the weights that change: at
+    its end the weights are the plan's values all the same, though they were not when it began
+    (a lazy network's new tiles included)."""
+    from rbfnav.learning.prbf import PRBF
+
+    config = load_preset("fast-online")
+    world = load_map("depot")
+    prbf = PRBF.for_world(world, config, np.random.default_rng(0), lazy=lazy, tile=4)
+    sim = Simulation(world, config, prbf, remember=True)
+    sim.episode((1.0, 1.0), 0.3, np.random.default_rng(1), learn=True)
+    for k, start in enumerate([(1.5, 8.0), (8.0, 1.5)]):  # two rollouts, one after the other
+        prbf.weights[:-1] *= 0.5  # weights that are not the plan's
+        cells = int(sim.memory.evidence.sum())
+        sim.episode(start, 0.5, np.random.default_rng(2 + k), learn=False)
+        cache = sim.memory.plan
+        assert cache.valid[2] == 1 and sim.memory.evidence.sum() > cells + 20  # greedy plans ran
+        members = planning.nodes(sim.kit.net, sim.memory.tiles)
+        assert np.array_equal(prbf.weights[members], cache.values[members])
+    if lazy:
+        assert 0 < prbf.tiles.sum() < prbf.tiles.size
+
+
 # --- lazy networks (weights set in tiles when touched) -----------------------------------------
 
 

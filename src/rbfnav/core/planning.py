@@ -34,12 +34,12 @@ def within_episode(learn, counters, kit):
     learning steps while learning; while greedy, with ``greedy_planning``, every ``dyna_every``
     learning steps at which the ring has put new points into the memory since the last plan
     (in a greedy rollout nothing else changes the weights, so a plan without new points would
-    give the same ones).
+    give the same ones, and a plan after the first writes only the weights that change).
     """
     if kit.variant.within != WITHIN_DYNA or counters[0] % kit.prm.dyna_every != 0:
         return
     if learn or (kit.prm.greedy_planning > 0 and kit.memory.fresh[0] > 0):
-        plan(kit.weights, kit.net, kit.prm, kit.memory)
+        plan(kit.weights, kit.net, kit.prm, kit.memory, not learn)
 
 
 @jit
@@ -264,11 +264,11 @@ def sync_cuts(net, prm, memory):
 
 
 @jit
-def _dijkstra(heap, dist, parent, first, net, cuts, bit, tiles):
+def _dijkstra(heap, dist, parent, first, net, cuts, bit, tiles, improved, track):
     """Dijkstra over the neurons' graph from the labelled ``heap``, into neurons that ``first``
     (when not empty: the first pass's distances) did not reach, an edge cut where ``cuts`` has
-    ``bit`` set; each improved distance's neuron is written to ``parent`` (when not empty). A
-    lazy network's graph ends at its set tiles."""
+    ``bit`` set; each improved distance's neuron is written to ``parent`` (when not empty) and,
+    with ``track``, appended to ``improved``. A lazy network's graph ends at its set tiles."""
     lazy = tiles.shape[0] > 0
     while len(heap) > 0:
         d, p = heapq.heappop(heap)
@@ -293,6 +293,8 @@ def _dijkstra(heap, dist, parent, first, net, cuts, bit, tiles):
             dist[q] = nd
             if parent.shape[0] > 0:
                 parent[q] = p
+            if track:
+                improved.append(q)
             heapq.heappush(heap, (nd, q))
 
 
@@ -388,7 +390,8 @@ def _repair(heap, net, cache, members, tiles):
     is intact keeps a way of its old length, so every other distance stands;
     those labelled again get the shortest over the same edges as a search
     from scratch, from the same sums, so the distances are the same to the bit.
-    Returns the neurons labelled again (every distance that changed is one of theirs).
+    Returns the neurons labelled again (every distance that changed is one of theirs); the
+    count of reached neurons (``cache.valid[1]``) loses those that were reached.
     """
     dist, parent, mark = cache.dist, cache.parent, cache.mark
     lost = [0]
@@ -405,6 +408,8 @@ def _repair(heap, net, cache, members, tiles):
             if c >= 0 and is_set(c, net, tiles) and parent[c] == a and mark[c] != 2:
                 stack.append(c)
     for a in lost:
+        if dist[a] < INF:
+            cache.valid[1] -= 1  # reached no more, unless labelled again
         dist[a] = INF
         parent[a] = -1
     for q in lost:
@@ -448,11 +453,11 @@ def _graded_pass(heap, members, net, cache, tiles):
                 heapq.heappush(heap, (cache.work[p], p))
     for p in members:
         cache.mark[p] = 0
-    _dijkstra(heap, cache.work, cache.gparent, first, net, cache.cuts, 2, tiles)
+    _dijkstra(heap, cache.work, cache.gparent, first, net, cache.cuts, 2, tiles, [0], False)
 
 
 @jit
-def _graded_repair(heap, net, cache, tiles, changed):
+def _graded_repair(heap, net, cache, tiles, changed, improved):
     """The graded pass after a repaired first pass whose distances changed only at ``changed``
     (:func:`_repair`'s neurons, among them every neuron that left or joined the unreached ones,
     and those an edge into them was cut): ``cache.work`` holds the last plan's graded distances
@@ -463,7 +468,7 @@ def _graded_repair(heap, net, cache, tiles, changed):
     neuron the first pass reaches is a new start, from which a shorter way may run. A neuron
     whose way is intact keeps a way of the same length, which only a start of the changed ones
     can shorten, so Dijkstra from these ends at the distances of the pass from scratch, from the
-    same sums: the same to the bit.
+    same sums: the same to the bit. The neurons whose distance it writes go to ``improved``.
     """
     first, work, gparent, mark = cache.dist, cache.work, cache.gparent, cache.mark
     seen = [0]
@@ -504,13 +509,14 @@ def _graded_repair(heap, net, cache, tiles, changed):
                 via = p
         work[q] = best
         gparent[q] = via
+        improved.append(q)
         if best < INF:
             heapq.heappush(heap, (best, q))
     for a in seen:
         mark[a] = 0
         if first[a] < INF:
             heapq.heappush(heap, (work[a], a))
-    _dijkstra(heap, work, gparent, first, net, cache.cuts, 2, tiles)
+    _dijkstra(heap, work, gparent, first, net, cache.cuts, 2, tiles, improved, True)
 
 
 @jit
@@ -518,6 +524,12 @@ def search(net, prm, memory):
     """The search of :func:`plan`, without writing the weights: brings ``memory.plan`` up to
     the obstacle memory (its distances and the weights they give); returns the neurons the
     first pass reached."""
+    return _search(net, prm, memory, np.empty(0))
+
+
+@jit
+def _search(net, prm, memory, weights):
+    """:func:`search`, writing each value it sets into ``weights`` too (when not empty)."""
     step = prm.speed * prm.learning_interval
     cache = memory.plan
     tiles = memory.tiles
@@ -529,8 +541,9 @@ def search(net, prm, memory):
     heap = [(0.0, 0)]
     heap.pop()
     no_first = np.empty(0)
-    fresh_search = cache.valid[0] == 0
-    if fresh_search:
+    graded = prm.plan_inner > 0.0
+    work = cache.work  # the distances of both passes, between searches the last one's (final)
+    if cache.valid[0] == 0:  # from scratch
         _sources(net, prm, cache.init, members, cache.cuts, tiles)
         for p in members:
             cache.dist[p] = cache.init[p]
@@ -539,38 +552,50 @@ def search(net, prm, memory):
         for p in members:
             if cache.init[p] < INF:
                 heapq.heappush(heap, (cache.init[p], p))
-        changed = [0]
-        changed.pop()
-    else:
-        changed = _repair(heap, net, cache, members, tiles)
-    _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles)
-    graded = prm.plan_inner > 0.0
-    dist = cache.work
-    reached = 0
-    for p in members:
-        if cache.dist[p] < INF:
-            dist[p] = cache.dist[p]
-            reached += 1
-        elif fresh_search or not graded:
-            dist[p] = INF
-        else:
-            dist[p] = cache.final[p]  # the last graded distance, which _graded_repair keeps
-    if graded and reached < members.shape[0]:
-        if fresh_search:
+        _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles, [0], False)
+        reached = 0
+        for p in members:
+            work[p] = cache.dist[p]
+            reached += cache.dist[p] < INF
+        if graded and reached < members.shape[0]:
             _graded_pass(heap, members, net, cache, tiles)
-        else:
-            _graded_repair(heap, net, cache, tiles, changed)
-    for p in members:
-        if fresh_search or dist[p] != cache.final[p]:
-            cache.final[p] = dist[p]
-            cache.values[p] = prm.reward * prm.gamma ** (dist[p] / step) if dist[p] < INF else 0.0
+        cache.valid[1] = reached
+        for p in members:
+            _set_final(p, cache, prm, step, True, weights)
+    else:
+        # only the neurons whose distance a change can alter are searched again and written
+        changed = _repair(heap, net, cache, members, tiles)
+        _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles, [0], False)
+        for p in changed:
+            work[p] = cache.dist[p]
+            cache.valid[1] += cache.dist[p] < INF
+        improved = [0]
+        improved.pop()
+        if graded:
+            _graded_repair(heap, net, cache, tiles, changed, improved)
+        for p in changed:
+            _set_final(p, cache, prm, step, False, weights)
+        for p in improved:
+            _set_final(p, cache, prm, step, False, weights)
     cache.valid[0] = 1
-    cache.valid[1] = reached
-    return reached
+    return cache.valid[1]
 
 
 @jit
-def plan(weights, net, prm, memory):
+def _set_final(p, cache, prm, step, always, weights):
+    """Neuron ``p``'s distance of both passes (``cache.work``) becomes the plan's (``final``),
+    and its weight r gamma^(distance / step length) (0 unreached; into ``weights`` too when not
+    empty): ``always``, or where it changed."""
+    d = cache.work[p]
+    if always or d != cache.final[p]:  # a new tile's final is NaN
+        cache.final[p] = d
+        cache.values[p] = prm.reward * prm.gamma ** (d / step) if d < INF else 0.0
+        if weights.shape[0] > 0:
+            weights[p] = cache.values[p]
+
+
+@jit
+def plan(weights, net, prm, memory, greedy=False):
     """Dyna planning by prioritized sweeping over the obstacle memory; returns the neurons reached.
 
     The grid neurons form a graph whose edges are the 16 king and knight
@@ -590,15 +615,20 @@ def plan(weights, net, prm, memory):
     A plan builds on the last (``memory.plan``, :class:`~rbfnav.core.structs.PlanCache`): it
     tests only the edges near the cells new since then (:func:`sync_cuts`) and searches again
     only the neurons whose way they cut (:func:`_repair`); the weights are those of a plan from
-    scratch, bit for bit.
+    scratch, bit for bit. ``greedy`` (a greedy rollout's plan, within which nothing else writes
+    the weights): a plan after its first writes only the weights that change.
     """
-    reached = search(net, prm, memory)
-    values = memory.plan.values
-    if memory.tiles.shape[0] == 0:
-        weights[: net.gnx * net.gny] = values
+    cache = memory.plan
+    if greedy and cache.valid[2] == 1:
+        reached = _search(net, prm, memory, weights)
     else:
-        for p in nodes(net, memory.tiles):
-            weights[p] = values[p]
+        reached = search(net, prm, memory)
+        if memory.tiles.shape[0] == 0:
+            weights[: net.gnx * net.gny] = cache.values
+        else:
+            for p in nodes(net, memory.tiles):
+                weights[p] = cache.values[p]
+    cache.valid[2] = 1 if greedy else 0
     memory.fresh[0] = 0
     return reached
 

@@ -135,14 +135,17 @@ class PlanCache(NamedTuple):
     values: np.ndarray
     """The weights those distances give: reward gamma^(final / step length), 0 where inf."""
     work: np.ndarray
-    """Work array of distances."""
+    """The distances of both passes as a search computes them; between searches, ``final``'s
+    (a repaired search starts from them)."""
     mark: np.ndarray
     """Work array of flags, 0 between plans."""
     valid: np.ndarray
-    """(2,): [0] 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts`` (and a
+    """(3,): [0] 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts`` (and a
     lazy network's set tiles), 2 when they stand for them but for tiles set since, to be
     repaired, 0 when a search must start from scratch; [1] the neurons the last search's first
-    pass reached."""
+    pass reached; [2] 1 while a greedy rollout's weights hold ``values`` of every neuron of the
+    plan's graph (set by its plans, cleared as an episode starts), so that its next plan writes
+    only the values that change."""
     synced: np.ndarray
     """(1,) of a lazy network's plans: the entries of ``Memory.cells`` that ``cuts`` stands for."""
 
@@ -284,7 +287,7 @@ def new_memory(
                 paged_zeros(n, np.int64),
                 *(paged_zeros(n) for _ in range(3)),
                 paged_zeros(n, np.uint8),
-                np.zeros(2, dtype=np.int64),
+                np.zeros(3, dtype=np.int64),
                 np.zeros(1, dtype=np.int64),
             ),
             tiles,
@@ -310,7 +313,7 @@ def new_memory(
             np.zeros(n),
             np.full(n, np.inf),
             np.zeros(n, dtype=np.uint8),
-            np.zeros(2, dtype=np.int64),
+            np.zeros(3, dtype=np.int64),
             np.zeros(1, dtype=np.int64),
         ),
         np.zeros((0, 0), dtype=np.uint8) if tiles is None else tiles,
