@@ -122,6 +122,15 @@ def nodes(net, tiles):
 
 
 @jit
+def _mark(cache, p):
+    """Mark neuron ``p`` for the next :func:`_repair` (listed in ``cache.marked`` once)."""
+    if cache.mark[p] == 0:
+        cache.mark[p] = 1
+        cache.marked[cache.nmarked[0]] = p
+        cache.nmarked[0] += 1
+
+
+@jit
 def _cut_bits(x, y, ux, uy, step, i, j, rho, inner, g):
     """The bits of :attr:`PlanCache.cuts` that the obstacle cell (i, j) sets on the move
     from (x, y) by ``step`` along u: 1 if within ``rho`` of it, 2 if within ``inner``.
@@ -193,7 +202,7 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
                     and is_set(p, net, tiles)
                     and cache.parent[q] == p
                 ):
-                    cache.mark[q] = 1
+                    _mark(cache, q)
                 elif (
                     bits & 2
                     and not cache.cuts[p, m] & 2
@@ -203,14 +212,14 @@ def _add_cell_cuts(ci, cj, net, prm, rho, inner, memory):
                 ):
                     # a move into a neuron the first pass does not reach, that the graded pass
                     # reads: the repair lists it (its first pass gives inf again)
-                    cache.mark[q] = 1
+                    _mark(cache, q)
                 cache.cuts[p, m] |= bits
                 if newly and lazy and is_set(q, net, tiles) and not is_set(p, net, tiles):
                     # a lazy network's way in from a tile not set: q's source may lengthen
                     before = cache.init[q]
                     cache.init[q] = _source(q, k, net, prm, cache.cuts, tiles)
                     if cache.init[q] != before and cache.parent[q] == -1:
-                        cache.mark[q] = 1
+                        _mark(cache, q)
 
 
 @jit
@@ -367,7 +376,7 @@ def add_tiles(net, prm, memory, new):
                 cache.dist[p] = INF
                 cache.parent[p] = -1
                 cache.final[p] = math.nan  # the next plan writes its value
-                cache.mark[p] = 1
+                _mark(cache, p)
     for r in range(new.shape[0]):
         for j in range(max(new[r, 0] * t - 2, 0), min(new[r, 0] * t + t + 2, net.gny)):
             for i in range(max(new[r, 1] * t - 2, 0), min(new[r, 1] * t + t + 2, gnx)):
@@ -377,11 +386,11 @@ def add_tiles(net, prm, memory, new):
                 before = cache.init[q]
                 cache.init[q] = _source(q, k, net, prm, cache.cuts, tiles)
                 if cache.init[q] != before and cache.parent[q] == -1:
-                    cache.mark[q] = 1
+                    _mark(cache, q)
 
 
 @jit
-def _repair(heap, net, cache, members, tiles):
+def _repair(heap, net, cache, tiles):
     """The first pass after new cuts: the neurons whose way (``parent`` chain) crosses a newly
     cut edge (marked by :func:`_add_cell_cuts`) lose their distance, and Dijkstra labels them
     again from their neighbours that kept theirs (into ``heap``).
@@ -396,7 +405,8 @@ def _repair(heap, net, cache, members, tiles):
     dist, parent, mark = cache.dist, cache.parent, cache.mark
     lost = [0]
     lost.pop()
-    stack = [p for p in members if mark[p] == 1]
+    stack = [cache.marked[k] for k in range(cache.nmarked[0])]
+    cache.nmarked[0] = 0
     while len(stack) > 0:
         a = stack.pop()
         if mark[a] == 2:
@@ -537,18 +547,19 @@ def _search(net, prm, memory, weights):
     if cache.valid[0] == 1 and added == 0:
         # nothing a search reads has changed since the last (no cell, no tile): its result
         return cache.valid[1]
-    members = nodes(net, tiles)
     heap = [(0.0, 0)]
     heap.pop()
     no_first = np.empty(0)
     graded = prm.plan_inner > 0.0
     work = cache.work  # the distances of both passes, between searches the last one's (final)
     if cache.valid[0] == 0:  # from scratch
+        members = nodes(net, tiles)
         _sources(net, prm, cache.init, members, cache.cuts, tiles)
         for p in members:
             cache.dist[p] = cache.init[p]
             cache.parent[p] = -1
             cache.mark[p] = 0
+        cache.nmarked[0] = 0
         for p in members:
             if cache.init[p] < INF:
                 heapq.heappush(heap, (cache.init[p], p))
@@ -564,7 +575,7 @@ def _search(net, prm, memory, weights):
             _set_final(p, cache, prm, step, True, weights)
     else:
         # only the neurons whose distance a change can alter are searched again and written
-        changed = _repair(heap, net, cache, members, tiles)
+        changed = _repair(heap, net, cache, tiles)
         _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles, [0], False)
         for p in changed:
             work[p] = cache.dist[p]

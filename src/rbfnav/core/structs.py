@@ -138,7 +138,12 @@ class PlanCache(NamedTuple):
     """The distances of both passes as a search computes them; between searches, ``final``'s
     (a repaired search starts from them)."""
     mark: np.ndarray
-    """Work array of flags, 0 between plans."""
+    """Work array of flags, 0 between plans but for the neurons marked for the next repair (1)."""
+    marked: np.ndarray
+    """(grid neurons,) int64: the neurons marked for the next repair, ``nmarked[0]`` of them
+    (so that a repair finds them without reading every neuron)."""
+    nmarked: np.ndarray
+    """(1,): how many ``marked`` holds."""
     valid: np.ndarray
     """(3,): [0] 1 when ``dist``, ``parent``, ``final`` and ``values`` stand for ``cuts`` (and a
     lazy network's set tiles), 2 when they stand for them but for tiles set since, to be
@@ -287,6 +292,8 @@ def new_memory(
                 paged_zeros(n, np.int64),
                 *(paged_zeros(n) for _ in range(3)),
                 paged_zeros(n, np.uint8),
+                paged_zeros(n, np.int64),
+                np.zeros(1, dtype=np.int64),
                 np.zeros(3, dtype=np.int64),
                 np.zeros(1, dtype=np.int64),
             ),
@@ -313,6 +320,8 @@ def new_memory(
             np.zeros(n),
             np.full(n, np.inf),
             np.zeros(n, dtype=np.uint8),
+            np.zeros(n, dtype=np.int64),
+            np.zeros(1, dtype=np.int64),
             np.zeros(3, dtype=np.int64),
             np.zeros(1, dtype=np.int64),
         ),
