@@ -1,14 +1,13 @@
-"""Where a Dyna plan's time goes on a large map: a search with nothing to repair, with and
-without the graded second pass.
+"""What a Dyna plan costs on a large map: a search from scratch against one that repairs what a
+new obstacle cell changes (the plans within an episode).
 
     python benchmarks/plan_cost.py [--ros PIXELS | --size METRES] [--episodes N] [--repeats K]
 
 Makes the map of ``benchmarks/large_maps.py`` (the ROS corridors of 8000 px by default), builds
 the `fast-online` learner (a lazy network), trains ``--episodes`` episodes from that benchmark's
-start, then times ``planning.search`` ``--repeats`` times with the plan cache marked to be
-repaired but nothing to repair: as it runs (the graded pass with ``plan_inner`` = the robot's
-radius) and with ``plan_inner`` 0 (the first pass only). Prints the set neurons, the neurons the
-first pass reached and the median milliseconds of each.
+start, then times ``planning.search`` ``--repeats`` times each way: after one new obstacle cell
+(at a set neuron drawn at random, as the ring's readings add them) and from scratch. Prints the
+set neurons, the neurons the first pass reached, the median milliseconds of each and their ratio.
 """
 
 from __future__ import annotations
@@ -28,17 +27,25 @@ import large_maps
 
 from rbfnav.config import load_preset
 from rbfnav.core import planning
+from rbfnav.core.sensors import remember_point
 from rbfnav.learning.learner import TDLearner
 from rbfnav.maps import generate, load_map
 
 
-def _timed(sim, prm, repeats: int) -> float:
-    """Median milliseconds of a search that has nothing to repair (cache marked to repair)."""
+def _timed(sim, repeats: int, scratch: bool, rng: np.random.Generator) -> float:
+    """Median milliseconds of a search from scratch (``scratch``) or after one new cell."""
+    net, memory = sim.kit.net, sim.memory
+    members = planning.nodes(net, memory.tiles)
     times = []
     for _ in range(repeats):
-        sim.memory.plan.valid[0] = 2
+        if scratch:
+            memory.plan.valid[0] = 0
+        else:
+            p = int(members[rng.integers(members.size)])
+            x, y = net.axes[p % net.gnx] + 0.03, net.axes[net.gnx + p // net.gnx] + 0.03
+            assert remember_point(memory, x, y)
         t = time.perf_counter()
-        planning.search(sim.kit.net, prm, sim.memory)
+        planning.search(net, sim.prm, memory)
         times.append((time.perf_counter() - t) * 1e3)
     return statistics.median(times)
 
@@ -48,7 +55,7 @@ def main() -> None:
     p.add_argument("--ros", type=int, default=None, help="a ROS map of this many pixels a side")
     p.add_argument("--size", type=float, default=None, help="a circles world of this side (m)")
     p.add_argument("--episodes", type=int, default=2)
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=9)
     args = p.parse_args()
     folder = Path(tempfile.mkdtemp(prefix="rbfnav-plan-"))
     if args.size is not None:
@@ -63,13 +70,15 @@ def main() -> None:
     sim.plan()
     members = planning.nodes(sim.kit.net, sim.memory.tiles)
     reached = int((sim.memory.plan.dist[members] < np.inf).sum())
+    rng = np.random.default_rng(0)
+    one_cell = _timed(sim, args.repeats, False, rng)
+    scratch = _timed(sim, args.repeats, True, rng)
     out = {
         "set_neurons": int(members.size),
         "first_pass_reached": reached,
-        "search_ms": _timed(sim, sim.prm, args.repeats),
-        "search_ms_without_graded_pass": _timed(
-            sim, sim.prm._replace(plan_inner=0.0), args.repeats
-        ),
+        "one_new_cell_ms": one_cell,
+        "from_scratch_ms": scratch,
+        "scratch_over_one_cell": scratch / one_cell,
     }
     print(json.dumps(out, indent=1))
 
