@@ -18,7 +18,9 @@ drawn within R of it, and the evaluation's starts are drawn within R too. The ca
 
 Prints a table (seconds of each phase, peak RSS) with each case's ratios to the first case's;
 a case the library refuses (a map too large for a limit) prints the refusal. Each case's row
-also goes to standard error as a JSON line, from which ``--table FILE`` prints the table again.
+also goes to standard error as a JSON line, from which ``--table FILE`` prints the table again;
+the row has more: each training episode's seconds and metres, the seconds of drawing the starts
+(``starts_s``, part of the set-up) and the peak RSS at the end of the set-up (``setup_peak_mb``).
 """
 
 from __future__ import annotations
@@ -97,8 +99,11 @@ def _one(case: str, folder: Path, grid_spacing: float | None = None, tiny: bool 
         if grid_spacing is not None:  # a coarser network, within its 2 M-neuron limit
             config = config.replace(grid_spacing=grid_spacing, sigma=grid_spacing / 2)
         learner = TDLearner(world, config, seed=0)
+        ts = time.perf_counter()
         start, starts = _starts(learner, reach, 20)
+        out["starts_s"] = time.perf_counter() - ts  # drawing the starts, part of the set-up
         out["setup_s"] = time.perf_counter() - t
+        out["setup_peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         out["start_m"] = math.dist(start, world.target)
         t = time.perf_counter()
         out["episodes"] = []  # each training episode's seconds and metres driven

@@ -51,7 +51,8 @@ def test_starts_near_the_target_of_a_large_world_come_from_the_rasters_window(tm
     assert world.large
     free = FreeSpace(world, 0.1)
     free.check()
-    cells, d = free._local(8.0)
+    near = free._local(8.0)
+    cells = near.cells()
     assert "mask" not in free.__dict__  # the whole raster's free space was not made
     tx, ty = world.target
     xs, ys = world.raster.centres()
@@ -59,7 +60,9 @@ def test_starts_near_the_target_of_a_large_world_come_from_the_rasters_window(tm
     far = np.hypot(xs[whole % xs.size] - tx, ys[whole // xs.size] - ty)
     # no pocket here: the window's cells are the whole free space's within 8 m, in raster order
     assert np.array_equal(cells, whole[far <= 8.0])
-    np.testing.assert_array_equal(d, far[far <= 8.0])
+    assert near.size == cells.size
+    for k in (0, 1, cells.size // 3, cells.size - 1):  # a draw's k-th cell, row by row
+        assert near.cell(k) == cells[k]
     rng = np.random.default_rng(3)
     drawing = FreeSpace(world, 0.1)
     for _ in range(20):

@@ -170,3 +170,20 @@ def test_occupied_and_clearance_near_each_chunk_of_points_are_those_of_every_obs
     assert np.array_equal(world.occupied(x, y), inside)
     assert np.array_equal(world.clearance(x, y), every)  # the same bits
     assert np.array_equal(world.occupied(x[:1], y[:1]), inside[:1])  # one point
+
+
+@pytest.mark.parametrize("name", ["paper-fig5", "depot", "tb3-world", "corridors"])
+def test_the_cells_clear_of_a_distance_are_those_whose_clearance_reaches_it(name, tmp_path):
+    """Raster.clear_of (a dilation by a disc) keeps the cells that the distance transform says
+    are at least that far from every occupied cell and the border, to the last cell, at
+    distances that fall on whole cells too."""
+    from rbfnav.maps import generate
+
+    world = load_map(generate.corridors_ros(tmp_path, 600) if name == "corridors" else name)
+    r = world.raster
+    clearance = r.clearance()
+    h = max(r.hx, r.hy)
+    for d in (0.1 + h, 3 * r.hx, 2 * r.hy, 0.37, 0.5 * h):
+        fits = r.clear_of(d)
+        assert np.array_equal(fits, clearance >= d), d
+        assert 0 < fits.sum() < fits.size

@@ -23,6 +23,46 @@ START_MARGIN = 1e-3
 #: Metres around the target that a large world's free space is checked in when a learner is
 #: made (:meth:`FreeSpace.check`).
 LOCAL_CHECK = 5.0
+#: Rows of a large world's window tested against the starts' radius at a time.
+ROWS = 256
+
+
+@dataclass(frozen=True)
+class StartCells:
+    """A large world's start cells near the target, as a window's mask of them: a draw finds the
+    k-th cell in raster order from the cells each row holds, without listing them (on a 400 m
+    map at 0.05 m, tens of millions)."""
+
+    mask: np.ndarray
+    """(rows, columns) bool: the window's start cells."""
+    i0: int
+    """The raster column of the window's first."""
+    j0: int
+    """The raster row of the window's first."""
+    nx: int
+    """The raster's columns."""
+
+    @cached_property
+    def _ends(self) -> np.ndarray:
+        """The cells in the rows up to each row's end."""
+        return np.cumsum(self.mask.sum(axis=1, dtype=np.int64))
+
+    @property
+    def size(self) -> int:
+        """How many start cells there are."""
+        return int(self._ends[-1]) if self._ends.size else 0
+
+    def cell(self, k: int) -> int:
+        """The k-th start cell in raster order, as a flat (row-major) index into the raster."""
+        row = int(np.searchsorted(self._ends, k, side="right"))
+        before = int(self._ends[row - 1]) if row else 0
+        column = int(np.flatnonzero(self.mask[row])[k - before])
+        return (row + self.j0) * self.nx + column + self.i0
+
+    def cells(self) -> np.ndarray:
+        """Every start cell, as flat raster indices in raster order."""
+        jj, ii = np.nonzero(self.mask)
+        return (jj + self.j0) * self.nx + (ii + self.i0)
 
 
 class FreeSpace:
@@ -31,21 +71,30 @@ class FreeSpace:
     def __init__(self, world: World, robot_radius: float):
         self.world = world
         self.robot_radius = float(robot_radius)
-        self._windows: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+        self._windows: dict[float, StartCells] = {}
 
     @cached_property
     def mask(self) -> np.ndarray:
         """Boolean raster: True where a start may be drawn."""
-        return self._allowed(self.world.raster, self.world.raster_clearance)
+        r = self.world.raster
+        return self._allowed(r, self.world.raster_clearance >= self._needed(r))
 
-    def _allowed(self, r: Raster, clearance: np.ndarray) -> np.ndarray:
+    def _needed(self, r: Raster) -> float:
+        """The clearance a start's cell on the raster ``r`` needs: the body's and a cell's."""
+        return self.robot_radius + max(r.hx, r.hy)
+
+    def _allowed(self, r: Raster, fits: np.ndarray) -> np.ndarray:
         """Where a start may be drawn on the raster ``r`` (the world's, or a window of it) whose
-        cells have ``clearance``: the body fits, connected to the target disc, outside it."""
-        fits = clearance >= self.robot_radius + max(r.hx, r.hy)
+        cells ``fits`` have the clearance needed: the body fits, connected to the target disc,
+        outside it."""
         labels, _ = ndimage.label(fits)
         xs, ys = r.centres()
         tx, ty = self.world.target
-        near = (xs[None, :] - tx) ** 2 + (ys[:, None] - ty) ** 2 <= self.world.target_radius**2
+        rt = self.world.target_radius
+        # the disc's cells, tested in the block around it (outside it none can be)
+        i0, i1, j0, j1 = r.block((tx - rt - r.hx, ty - rt - r.hy, tx + rt + r.hx, ty + rt + r.hy))
+        near = np.zeros(r.shape, dtype=bool)
+        near[j0:j1, i0:i1] = (xs[None, i0:i1] - tx) ** 2 + (ys[j0:j1, None] - ty) ** 2 <= rt**2
         touching = np.unique(labels[near & fits])
         touching = touching[touching > 0]
         if touching.size == 0:
@@ -54,7 +103,8 @@ class FreeSpace:
                 f"of radius {self.robot_radius}: no free space for it within target_radius",
                 field="robot_radius",
             )
-        ok = np.isin(labels, touching) & ~near
+        # one component (as a rule) is a comparison, not a set lookup on every cell
+        ok = (labels == touching[0] if touching.size == 1 else np.isin(labels, touching)) & ~near
         if not ok.any():
             raise ConfigError(
                 "no free space outside the target disc to start from", field="robot_radius"
@@ -96,9 +146,8 @@ class FreeSpace:
         else:
             self.mask  # noqa: B018 - made now, so that it fails now
 
-    def _local(self, radius: float) -> tuple[np.ndarray, np.ndarray]:
-        """A large world's start cells within ``radius`` of the target: their flat raster
-        indices, in raster order, and their distances to the target.
+    def _local(self, radius: float) -> StartCells:
+        """A large world's start cells within ``radius`` of the target.
 
         They are made on the raster's window around the disc, grown by the body and two cells:
         a cell of the disc fits (its clearance on the window is its clearance on the whole
@@ -115,22 +164,23 @@ class FreeSpace:
         # a cell more beyond the box: the margin's last cell
         i0, i1, j0, j1 = r.block((tx - reach, ty - reach, tx + reach + r.hx, ty + reach + r.hy))
         window = r.window(i0, i1, j0, j1)
-        ok = self._allowed(window, window.clearance())
-        jj, ii = np.nonzero(ok)
+        ok = self._allowed(window, window.clear_of(self._needed(window)))
         xs, ys = self._axes
-        flat = (jj + j0) * nx + (ii + i0)
-        d = np.hypot(xs[ii + i0] - tx, ys[jj + j0] - ty)
-        keep = d <= radius
-        self._windows[radius] = out = (flat[keep], d[keep])
+        for a in range(0, ok.shape[0], ROWS):  # within radius, a block of rows at a time
+            b = min(a + ROWS, ok.shape[0])
+            d = np.hypot(xs[None, i0:i1] - tx, ys[j0 + a : j0 + b, None] - ty)
+            ok[a:b] &= d <= radius
+        self._windows[radius] = out = StartCells(ok, i0, j0, nx)
         return out
 
     def sample(self, rng: np.random.Generator, radius: float = math.inf) -> tuple[float, float]:
         """A uniform random start in the free space, within ``radius`` of the target (on a large
         world, from the cells :meth:`_local` finds)."""
         idx = None
+        near: StartCells | None = None
         if math.isfinite(radius) and self.world.large:  # never the whole raster's free space
-            flat, _ = self._local(radius)
-            if flat.size == 0:
+            near = self._local(radius)
+            if near.size == 0:
                 raise ConfigError(f"no free space within {radius} m of the target to start from")
         else:
             flat = self._flat
@@ -142,8 +192,13 @@ class FreeSpace:
         r = self.world.raster
         tx, ty = self.world.target
         for _ in range(10_000):
-            k = int(rng.integers(flat.size)) if idx is None else int(idx[rng.integers(idx.size)])
-            cx, cy = self._centres(flat[k])
+            if near is not None:
+                cell = near.cell(int(rng.integers(near.size)))
+            elif idx is None:
+                cell = flat[int(rng.integers(flat.size))]
+            else:
+                cell = flat[int(idx[rng.integers(idx.size)])]
+            cx, cy = self._centres(cell)
             x = cx + (rng.random() - 0.5) * r.hx
             y = cy + (rng.random() - 0.5) * r.hy
             if (x - tx) ** 2 + (y - ty) ** 2 <= self.world.target_radius**2:

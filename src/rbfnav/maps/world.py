@@ -235,6 +235,19 @@ class Raster:
         free = np.pad(~self.occupied, 1, constant_values=False)
         return ndimage.distance_transform_edt(free, sampling=(self.hy, self.hx))[1:-1, 1:-1]
 
+    def clear_of(self, distance: float) -> np.ndarray:
+        """Where no occupied cell nor the raster's border lies nearer than ``distance`` to the
+        cell's centre: ``clearance() >= distance``, the same cells, by a dilation of the occupied
+        cells with a disc of that radius, far cheaper than the distance transform on a large
+        raster (no float field, no feature indices)."""
+        reach = math.ceil(distance / min(self.hx, self.hy))
+        dj, di = np.mgrid[-reach : reach + 1, -reach : reach + 1]
+        offsets = np.stack([dj * self.hy, di * self.hx]).astype(np.float64)
+        # the distance of each offset as the distance transform computes it, to the bit
+        near = np.sqrt(np.add.reduce(offsets * offsets, axis=0)) < distance
+        walled = np.pad(self.occupied, 1, constant_values=True)
+        return ~ndimage.binary_dilation(walled, structure=near)[1:-1, 1:-1]
+
     def sample(self, field: np.ndarray, x: float, y: float) -> float:
         """A field on this raster at (x, y), bilinear between cell centres (clamped at the edge)."""
         fi = (x - self.x0) / self.hx - 0.5
