@@ -403,40 +403,17 @@ def _repair(heap, net, cache, tiles):
     count of reached neurons (``cache.valid[1]``) loses those that were reached.
     """
     dist, parent, mark = cache.dist, cache.parent, cache.mark
-    lost = [0]
-    lost.pop()
     stack = [cache.marked[k] for k in range(cache.nmarked[0])]
     cache.nmarked[0] = 0
-    while len(stack) > 0:
-        a = stack.pop()
-        if mark[a] == 2:
-            continue
-        mark[a] = 2
-        lost.append(a)
-        for m in range(_MOVES.shape[0]):
-            c = _neighbour(a, m, 1, net)
-            if c >= 0 and is_set(c, net, tiles) and parent[c] == a and mark[c] != 2:
-                stack.append(c)
+    lost = _descendants(stack, parent, 2, net, cache, tiles, np.empty(0))
     for a in lost:
         if dist[a] < INF:
             cache.valid[1] -= 1  # reached no more, unless labelled again
         dist[a] = INF
         parent[a] = -1
+    no_first = np.empty(0)
     for q in lost:
-        best = cache.init[q]
-        via = -1
-        for m in range(_MOVES.shape[0]):
-            p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
-            if p < 0 or not is_set(p, net, tiles):
-                continue
-            if mark[p] == 2 or dist[p] == INF or cache.cuts[p, m] & 1:
-                continue
-            dx = net.axes[q % net.gnx] - net.axes[p % net.gnx]
-            dy = net.axes[net.gnx + q // net.gnx] - net.axes[net.gnx + p // net.gnx]
-            nd = dist[p] + math.hypot(dx, dy)
-            if nd < best:
-                best = nd
-                via = p
+        best, via = _way_in(q, cache.init[q], dist, net, cache.cuts, 1, tiles, mark, 2, no_first)
         dist[q] = best
         parent[q] = via
         if best < INF:
@@ -444,6 +421,53 @@ def _repair(heap, net, cache, tiles):
     for a in lost:
         mark[a] = 0
     return lost
+
+
+@jit
+def _descendants(stack, parent, flag, net, cache, tiles, first):
+    """The neurons of ``stack`` and every neuron whose way (``parent`` chain) runs through one,
+    in the order found, each marked ``flag`` (in ``cache.mark``); when ``first`` is given, the
+    chains run over the neurons that the first pass does not reach."""
+    mark = cache.mark
+    found = [0]
+    found.pop()
+    while len(stack) > 0:
+        a = stack.pop()
+        if mark[a] == flag:
+            continue
+        mark[a] = flag
+        found.append(a)
+        for m in range(_MOVES.shape[0]):
+            c = _neighbour(a, m, 1, net)
+            if c < 0 or (first.shape[0] > 0 and first[c] < INF) or not is_set(c, net, tiles):
+                continue
+            if parent[c] == a and mark[c] != flag:
+                stack.append(c)
+    return found
+
+
+@jit
+def _way_in(q, best, dist, net, cuts, bit, tiles, mark, lost, first):
+    """The shortest way into neuron ``q`` that beats ``best``: its distance, and the neighbour it
+    comes from (-1: none), over the edges ``cuts`` leaves open for ``bit``, from the neighbours
+    whose distance in ``dist`` stands. A neighbour marked ``lost`` has lost its distance (when
+    ``first`` is given, only one that the first pass does not reach)."""
+    via = -1
+    for m in range(_MOVES.shape[0]):
+        p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
+        if p < 0 or not is_set(p, net, tiles):
+            continue
+        if mark[p] == lost and (first.shape[0] == 0 or first[p] == INF):
+            continue
+        if dist[p] == INF or cuts[p, m] & bit:
+            continue
+        dx = net.axes[q % net.gnx] - net.axes[p % net.gnx]
+        dy = net.axes[net.gnx + q // net.gnx] - net.axes[net.gnx + p // net.gnx]
+        nd = dist[p] + math.hypot(dx, dy)
+        if nd < best:
+            best = nd
+            via = p
+    return best, via
 
 
 @jit
@@ -481,42 +505,13 @@ def _graded_repair(heap, net, cache, tiles, changed, improved):
     same sums: the same to the bit. The neurons whose distance it writes go to ``improved``.
     """
     first, work, gparent, mark = cache.dist, cache.work, cache.gparent, cache.mark
-    seen = [0]
-    seen.pop()
-    lost = [0]
-    lost.pop()
-    stack = [p for p in changed]
-    while len(stack) > 0:
-        a = stack.pop()
-        if mark[a] == 4:
-            continue
-        mark[a] = 4
-        seen.append(a)
-        if first[a] == INF:
-            lost.append(a)
-        for m in range(_MOVES.shape[0]):
-            c = _neighbour(a, m, 1, net)
-            if c >= 0 and first[c] == INF and is_set(c, net, tiles):
-                if gparent[c] == a and mark[c] != 4:
-                    stack.append(c)
+    seen = _descendants([p for p in changed], gparent, 4, net, cache, tiles, first)
+    lost = [a for a in seen if first[a] == INF]
     for a in lost:
         work[a] = INF
         gparent[a] = -1
     for q in lost:
-        best = INF
-        via = -1
-        for m in range(_MOVES.shape[0]):
-            p = _neighbour(q, m, -1, net)  # the neuron whose move m reaches q
-            if p < 0 or not is_set(p, net, tiles):
-                continue
-            if (mark[p] == 4 and first[p] == INF) or work[p] == INF or cache.cuts[p, m] & 2:
-                continue
-            dx = net.axes[q % net.gnx] - net.axes[p % net.gnx]
-            dy = net.axes[net.gnx + q // net.gnx] - net.axes[net.gnx + p // net.gnx]
-            nd = work[p] + math.hypot(dx, dy)
-            if nd < best:
-                best = nd
-                via = p
+        best, via = _way_in(q, INF, work, net, cache.cuts, 2, tiles, mark, 4, first)
         work[q] = best
         gparent[q] = via
         improved.append(q)
