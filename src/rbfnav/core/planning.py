@@ -529,6 +529,7 @@ def search(net, prm, memory):
     """The search of :func:`plan`, without writing the weights: brings ``memory.plan`` up to
     the obstacle memory (its distances and the weights they give); returns the neurons the
     first pass reached."""
+    memory.plan.valid[2] = 0  # the weights no longer hold every value
     return _search(net, prm, memory, np.empty(0))
 
 
@@ -571,12 +572,29 @@ def _search(net, prm, memory, weights):
     else:
         # only the neurons whose distance a change can alter are searched again and written
         changed = _repair(heap, net, cache, tiles)
-        _dijkstra(heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles, [0], False)
+        for a in changed:
+            cache.mark[a] = 5
+        improved = [0]
+        improved.pop()
+        _dijkstra(
+            heap, cache.dist, cache.parent, no_first, net, cache.cuts, 1, tiles, improved, True
+        )
+        # a neuron the repair kept that Dijkstra shortened (a way in a tile shorter than its
+        # straight distance by rounding, say) is written too, and the reached counted again
+        stray = [q for q in improved if cache.mark[q] != 5]
+        for a in changed:
+            cache.mark[a] = 0
         for p in changed:
             work[p] = cache.dist[p]
             cache.valid[1] += cache.dist[p] < INF
-        improved = [0]
-        improved.pop()
+        for q in stray:
+            work[q] = cache.dist[q]
+            changed.append(q)
+        if len(stray) > 0:
+            cache.valid[1] = 0
+            for p in nodes(net, tiles):
+                cache.valid[1] += cache.dist[p] < INF
+        improved.clear()
         if graded:
             _graded_repair(heap, net, cache, tiles, changed, improved)
         for p in changed:
