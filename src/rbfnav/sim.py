@@ -480,6 +480,7 @@ def _params(world: World, config: Config) -> Params:
         stall_block=int(c.stall_knowledge == "block"),
         greedy_planning=int(c.greedy_planning == "dyna"),
         paper_score=SCORE_REWARD if c.greedy_score == "reward" else SCORE_VALUE,
+        bypass_stops_learning=int(c.bypass_learning == "stop"),
     )
 
 

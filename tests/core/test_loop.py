@@ -3,10 +3,12 @@ long), and the forward sensor's lookahead, which changes no episode."""
 
 import math
 
+import numpy as np
 import pytest
 
 from rbfnav import Config, load_map
 from rbfnav.core import loop
+from rbfnav.learning.prbf import PRBF
 from rbfnav.sim import Simulation
 
 
@@ -111,3 +113,24 @@ def test_the_forward_lookahead_changes_no_episode():
             assert a[:4] == b[:4], (name, k)
             assert np.array_equal(a[4], b[4]), (name, k)
         assert (sims[0].kit.weights == sims[1].kit.weights).all()
+
+
+@pytest.mark.parametrize("mode", ["bridge", "stop"])
+def test_a_bypass_that_stops_learning_leaves_the_step_before_it_alone(mode):
+    # paper-fig3: the block's face at x = 4.5 stands between (4.25, 5) and the target. The first
+    # learning step at the start only chooses the heading; the robot meets the block within
+    # three steps, follows it for 200 and the step cap ends the episode right after the
+    # learning step the bypass's end brings. Bridged, that step updates the start's neuron;
+    # stopped, nothing is ever updated.
+    world = load_map("paper-fig3")
+    config = Config(bypass="fixed", bypass_steps=200, max_steps=210, bypass_learning=mode)
+    prbf = PRBF.for_world(world, config, np.random.default_rng(0))
+    sim = Simulation(world, config, prbf)
+    before = prbf.weights.copy()
+    run = sim.episode((4.25, 5.0), 0.0, np.random.default_rng(0), learn=True)
+    assert run.bypasses == 1 and run.learning_steps == 2 and not run.success
+    changed = np.flatnonzero(sim.prbf.weights != before)
+    if mode == "bridge":
+        assert changed.tolist() == [sim.prbf.nearest(4.25, 5.0)]
+    else:
+        assert changed.size == 0

@@ -70,3 +70,35 @@ def test_starts_near_the_target_of_a_large_world_come_from_the_rasters_window(tm
         assert math.hypot(x - tx, y - ty) <= 8.0 + world.raster.hx
         assert world.clearance(x, y)[0] >= 0.1 + START_MARGIN
     assert "mask" not in drawing.__dict__  # drawing near the target never made the whole one
+
+
+def test_a_start_disc_measured_by_path_holds_only_starts_that_near_by_path():
+    # paper-fig6 is a serpentine: within 8 m of the target straight lie starts two bands away,
+    # far more than 8 m by path; a disc measured by path never draws them
+    from rbfnav.policy.evaluation import geodesic
+
+    world = load_map("paper-fig6")
+    free = FreeSpace(world, 0.1)
+    geo = geodesic(world, 0.1)
+    cell = 2 * world.raster_resolution()
+    euclid, path = np.random.default_rng(1), np.random.default_rng(1)
+    by_path = [geo(*free.sample(path, 8.0, "path")) for _ in range(200)]
+    straight = [geo(*free.sample(euclid, 8.0)) for _ in range(200)]
+    assert max(by_path) <= 8.0 + cell
+    assert max(straight) > 12.0
+    assert free.farthest("path") > 2.5 * free.farthest("euclid")
+
+
+def test_the_growth_of_gradual_episodes_reaches_the_farthest_start_then():
+    from rbfnav import Config
+    from rbfnav.maps.starts import sampler
+
+    world = load_map("paper-fig6")
+    config = Config(gradual_r0=1.0, gradual_metric="path", gradual_episodes=100)
+    starts = sampler(world, config)
+    far = starts.free.farthest("path")
+    assert starts.dr == pytest.approx((far - 1.0) / 100)
+    assert starts.radius(0) == 1.0 and math.isfinite(starts.radius(98))
+    assert starts.radius(101) == math.inf
+    # without gradual_episodes the growth is gradual_dr, as before
+    assert sampler(world, config.replace(gradual_episodes=None)).dr == config.gradual_dr

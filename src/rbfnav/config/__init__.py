@@ -91,12 +91,18 @@ class Config:
     """Shortest boundary following for bypass='random' (simulation steps)."""
     bypass_max_steps: int = 400
     """Longest boundary following for bypass='random' (simulation steps)."""
+    bypass_learning: str = "bridge"
+    """Learning across a bypass: 'bridge' (as before: the first learning step after the bypass updates the neuron of the step before it from V where the bypass ended, with one gamma) or 'stop' (the paper's 'stopping the learning': the step before the bypass is forgotten, so that no update spans it, and the target reached during a bypass updates nothing)."""
 
     # --- 4.3 gradual learning ----------------------------------------------
     gradual_r0: float | None = None
     """Gradual learning: radius (metres) of the start disc around the target in the first episode; None = off."""
     gradual_dr: float = 0.05
-    """Gradual learning: growth of the start-disc radius per episode, in metres."""
+    """Gradual learning: growth of the start-disc radius per episode, in metres (see gradual_episodes)."""
+    gradual_metric: str = "euclid"
+    """Gradual learning: the distance from the target that the start disc's radius bounds, 'euclid' (straight) or 'path' (the shortest way of the robot's body, by fast marching; maps below the large-map size only)."""
+    gradual_episodes: int | None = None
+    """Gradual learning: when set, the radius grows so that the disc reaches the map's farthest start point (by gradual_metric) in this episode, a growth derived from the map before training in place of gradual_dr; None = gradual_dr."""
 
     # --- beyond the paper (docs/beyond.md); the defaults are the paper's method -----
     candidate_filter: str = "off"
@@ -234,6 +240,7 @@ _RANGES: tuple[tuple[str, Callable[[Any], bool], str], ...] = (
             "bypass_steps",
             "bypass_min_steps",
             "max_steps",
+            "gradual_episodes",
         )
     ),
     ("eta", _unit, "must lie in (0, 1]"),

@@ -37,6 +37,8 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "spread": ("nearest", "phi"),
     "dyna": ("off", "sweep"),
     "discount": ("interval", "elapsed"),
+    "bypass_learning": ("bridge", "stop"),
+    "gradual_metric": ("euclid", "path"),
     "nearest_tie": ("grid", "target"),
     "plan_margin": ("cut", "graded"),
     "stall_knowledge": ("off", "block"),

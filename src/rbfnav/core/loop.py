@@ -208,6 +208,8 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
             penalised = penalised or prm.negative_reward > 0.0
             mode, psi, remaining, side = on_obstacle(mode, psi, remaining, side, rng, kit, counters)
             sensed_psi = math.nan
+            if mode == BYPASS and prm.bypass_stops_learning:
+                prev_k = -1  # learning stops during the bypass: nothing bridges it
         else:
             d = min(prm.speed, max(0.0, free - CONTACT_GAP))
             x += d * ux

@@ -82,6 +82,10 @@ class Params(NamedTuple):
     paper_score: int
     """What a candidate of the paper's greedy search scores (core/policy.py): SCORE_VALUE, or
     SCORE_REWARD (``Config.greedy_score``: 'reward')."""
+    bypass_stops_learning: int
+    """1: a bypass forgets the learning step before it, so that no update of equation (6)
+    bridges the bypass (``Config.bypass_learning``: 'stop'); 0: the first learning step after
+    it updates that step's neuron, with one gamma ('bridge')."""
 
 
 class Variant(NamedTuple):

@@ -19,7 +19,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from .effects import effects_of
+import numpy as np
+
+from .effects import at40, band, effects_of, per_seed, quantities_of, trap_rate, trap_share
 
 Experiments = dict[tuple[str, str], dict[str, Any]]
 """One reading's experiments by (figure, variant)."""
@@ -49,6 +51,10 @@ class Claim:
     rule: str
     """The rule, in words (as docs/reproduction.md quotes it)."""
     judge: Callable[[Experiments, Planners], Judgement]
+    quantity: str = ""
+    """The rule on the paper's own quantity (protocol.py), in words; empty: the rule above is
+    already on the figure's quantity."""
+    judge_quantity: Callable[[Experiments], Judgement] | None = None
 
 
 def _episodes(e: dict) -> float:
@@ -131,6 +137,91 @@ def _gradual(figure: str) -> Callable[[Experiments, Planners], Judgement]:
     return judge
 
 
+def _med(e: dict, get, missing: float) -> float:
+    """The median over seeds of a run quantity (NaN when no seed has it)."""
+    a = per_seed(e, get, missing)
+    a = a[~np.isnan(a)]
+    return float(np.median(a)) if a.size else math.nan
+
+
+def _fmt(v: float) -> str:
+    return "n/a" if math.isnan(v) else f"{v:.3g}"
+
+
+def _needq(exps: Experiments, *keys: tuple[str, str]) -> list[dict] | Judgement:
+    """The experiments ``keys`` with their quantities, or the Judgement that they are missing."""
+    found = _need(exps, *keys)
+    if found is None:
+        return _missing(*keys)
+    if any(not any(q is not None for q in e.get("quantities") or []) for e in found):
+        return Judgement(None, "the runs have no quantities (made before they were measured)")
+    return found
+
+
+def _fig3_quantity(exps: Experiments) -> Judgement:
+    found = _needq(exps, ("fig3", "basic"), ("fig3", "negative"))
+    if isinstance(found, Judgement):
+        return found
+    knows = [per_seed(e, lambda q: q["knows_obstacle"], math.inf) for e in found]
+    b, n = (float(np.median(k)) for k in knows)
+    share = float(np.isfinite(knows[1]).mean())
+    holds = share >= 0.5 and b >= 5.0 * n
+    ratio = b / max(n, 1.0) if math.isfinite(n) else math.nan
+    return Judgement(
+        holds,
+        f"knows the obstacle after a median of {_fmt(n)} episodes (negative, {share:.2f} of "
+        f"seeds) against {_fmt(b)} (basic): basic / negative = {_fmt(ratio)}",
+    )
+
+
+def _fig4_quantity(exps: Experiments) -> Judgement:
+    found = _needq(exps, ("fig4", "basic"), ("fig4", "negative"), ("fig4", "negative+stuck"))
+    if isinstance(found, Judgement):
+        return found
+    rates = [_med(e, trap_rate, math.nan) for e in found]
+    shares = [_med(e, trap_share, math.nan) for e in found]
+    basic = rates[0]
+    holds = all(
+        r >= basic + 0.1 and not math.isnan(sh) and sh >= 0.5
+        for r, sh in zip(rates[1:], shares[1:], strict=True)
+    )
+    names = ("basic", "negative", "negative+stuck")
+    parts = [
+        f"{name} {_fmt(r)} of rollouts trapped ({_fmt(sh)} of its failures)"
+        for name, r, sh in zip(names, rates, shares, strict=True)
+    ]
+    return Judgement(holds, "; ".join(parts))
+
+
+def _fig5_quantity(exps: Experiments) -> Judgement:
+    found = _needq(exps, ("fig5", "bypass-random"), ("fig5", "bypass-fixed"))
+    if isinstance(found, Judgement):
+        return found
+    ok, parts = [], []
+    for name, e in zip(("bypass-random", "bypass-fixed"), found, strict=True):
+        success = _med(e, at40("learning", "success_rate"), math.nan)
+        ratio = _med(e, at40("learning", "path_ratio_median"), math.inf)
+        ok.append(success >= 0.9 and ratio <= 1.5)
+        parts.append(f"{name}: success {_fmt(success)}, median path ratio {_fmt(ratio)}")
+    return Judgement(any(ok), "the learning robot at episode 40: " + "; ".join(parts))
+
+
+def _gradual_quantity(figure: str) -> Callable[[Experiments], Judgement]:
+    def judge(exps: Experiments) -> Judgement:
+        found = _needq(exps, (figure, "basic"), (figure, "gradual"))
+        if isinstance(found, Judgement):
+            return found
+        basic, gradual = (_med(e, band("far"), math.nan) for e in found)
+        holds = not math.isnan(gradual + basic) and gradual >= 0.5 and basic <= 0.1
+        return Judgement(
+            holds,
+            f"training success from far starts at ~500 episodes: gradual {_fmt(gradual)}, "
+            f"basic {_fmt(basic)}",
+        )
+
+    return judge
+
+
 #: The learners whose trajectories the conclusion describes (Figs. 5 and 6).
 SAFE_RUNS = (("fig5", "bypass-random"), ("fig6", "gradual"), ("fig6-traps", "gradual"))
 
@@ -164,6 +255,10 @@ CLAIMS: tuple[Claim, ...] = (
         "negative reaches the criterion in at least half of the seeds, and the median episodes of "
         "basic (unreached = infinite) are at least 5 times negative's",
         _fig3,
+        "negative knows the obstacle (its mean reflexes over 10 training episodes stay <= 1 from "
+        "then on) in at least half of the seeds, and basic's median episodes until it knows it "
+        "(never = infinite) are at least 5 times negative's",
+        _fig3_quantity,
     ),
     Claim(
         "fig4",
@@ -172,6 +267,10 @@ CLAIMS: tuple[Claim, ...] = (
         "the final greedy success rate (median over seeds) of negative and of negative+stuck are "
         "both at least 0.10 below basic's",
         _fig4,
+        "the median shares of frozen rollouts that are traps (circling a local maximum of V with "
+        "<= 1 contact) of negative and of negative+stuck are each at least 0.10 above basic's, "
+        "and traps are at least half of each one's failed rollouts (median over seeds)",
+        _fig4_quantity,
     ),
     Claim(
         "fig5",
@@ -179,6 +278,10 @@ CLAIMS: tuple[Claim, ...] = (
         "bypass-random or bypass-fixed reaches the criterion in at least half of the seeds with a "
         "median of at most 100 episodes",
         _fig5,
+        "after 40 training episodes the learning robot of bypass-random or bypass-fixed (learning "
+        "and behaviours on) has a median success of at least 0.9 and a median path ratio of at "
+        "most 1.5 from the 100 blocked starts (medians over seeds)",
+        _fig5_quantity,
     ),
     Claim(
         "fig6",
@@ -187,6 +290,9 @@ CLAIMS: tuple[Claim, ...] = (
         "gradual reaches the criterion in at least half of the seeds (within the episode budget) "
         "and basic in at most a tenth",
         _gradual("fig6"),
+        "gradual's median training success from starts in the far third of the map by path "
+        "(episodes 450-549) is at least 0.5, and basic's at most 0.1",
+        _gradual_quantity("fig6"),
     ),
     Claim(
         "fig6-thick",
@@ -194,12 +300,16 @@ CLAIMS: tuple[Claim, ...] = (
         "(paper-fig6-thick)",
         "as fig6",
         _gradual("fig6-thick"),
+        "as fig6",
+        _gradual_quantity("fig6-thick"),
     ),
     Claim(
         "fig6-traps",
         "the same, on the second complicated environment (paper-fig6-traps)",
         "as fig6",
         _gradual("fig6-traps"),
+        "as fig6",
+        _gradual_quantity("fig6-traps"),
     ),
     Claim(
         "safe",
@@ -259,6 +369,13 @@ def judge_claims(
                 "evidence": j.evidence,
                 "effects": effects_of(claim.name, exps),
             }
+            if claim.judge_quantity is not None:
+                jq = claim.judge_quantity(exps)
+                per[reading]["quantity"] = {
+                    "holds": jq.holds,
+                    "evidence": jq.evidence,
+                    "effects": quantities_of(claim.name, exps),
+                }
             lenient = _under_lenient(exps)
             if lenient is not None:
                 jl = claim.judge(lenient, planners)
@@ -274,6 +391,10 @@ def judge_claims(
                 "verdict": verdict({r: p["holds"] for r, p in per.items()}),
                 "verdict_lenient": verdict(
                     {r: p["lenient"]["holds"] for r, p in per.items() if "lenient" in p}
+                ),
+                "quantity_rule": claim.quantity,
+                "verdict_quantity": verdict(
+                    {r: p["quantity"]["holds"] for r, p in per.items() if "quantity" in p}
                 ),
             }
         )

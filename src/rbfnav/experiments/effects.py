@@ -193,3 +193,227 @@ def format_effect(e: dict) -> str:
 
     lo, hi = e["ci95"]
     return f"{f(e['value'])} [{f(lo)}, {f(hi)}]"
+
+
+# --- the paper's own quantities (protocol.py), each with its interval --------------------------
+
+
+def per_seed(e: dict | None, get: Callable[[dict], float | None], missing: float) -> np.ndarray:
+    """One figure per seed from the runs' ``quantities`` (``missing`` where ``get`` gives None:
+    inf for an episode count never reached, NaN for a figure that does not exist, such as the
+    trap share of a run without failures)."""
+    out = []
+    for q in (e or {}).get("quantities") or []:
+        v = None if q is None else get(q)
+        out.append(missing if v is None else float(v))
+    return np.array(out, dtype=float)
+
+
+def _share(part: float, whole: float) -> float | None:
+    return part / whole if whole else None
+
+
+def trap_rate(q: dict) -> float:
+    t = q["traps"]
+    return t["traps"] / t["rollouts"]
+
+
+def trap_share(q: dict) -> float | None:
+    t = q["traps"]
+    return _share(t["traps"], t["failures"])
+
+
+def door_below(room: str) -> Callable[[dict], float]:
+    def get(q: dict) -> float:
+        door, centre = q["doors"][room]
+        return float(door < centre)
+
+    return get
+
+
+def at40(which: str, key: str) -> Callable[[dict], float | None]:
+    def get(q: dict) -> float | None:
+        return q[which][key]
+
+    return get
+
+
+def frozen40_trap_share(q: dict) -> float | None:
+    t = q["frozen"]["traps"]
+    return _share(t["traps"], t["failures"])
+
+
+def band(name: str) -> Callable[[dict], float | None]:
+    def get(q: dict) -> float | None:
+        wins, n = q["bands"][name]
+        return _share(wins, n)
+
+    return get
+
+
+def _mean(a: np.ndarray) -> np.ndarray:
+    return a.mean(axis=-1)
+
+
+def _knows_effects(b: dict, n: dict) -> list[dict[str, Any]]:
+    """Fig. 3: when basic and negative know the obstacle, and their ratio."""
+    knows = [per_seed(x, lambda q: q["knows_obstacle"], math.inf) for x in (b, n)]
+    out = [
+        _effect(
+            "knows the obstacle: basic over negative",
+            "median episodes until the mean reflexes over 10 training episodes stay <= 1, "
+            "basic's over negative's (never = inf)",
+            10.0,
+            "about 10 (Fig. 3b: negative knows the obstacle after 10 episodes)",
+            _speed_up,
+            knows,
+        )
+    ]
+    for name, k in zip(("basic", "negative"), knows, strict=True):
+        out.append(
+            _effect(
+                f"knows the obstacle: {name}",
+                "median episodes until the mean reflexes over 10 training episodes stay <= 1 "
+                "(never = inf)",
+                10.0 if name == "negative" else None,
+                "after 10 episodes" if name == "negative" else "(not given)",
+                _median,
+                [k],
+            )
+        )
+    return out
+
+
+def _trap_effects(b: dict, n: dict, s: dict) -> list[dict[str, Any]]:
+    """Fig. 4: the traps of negative and negative+stuck against basic's, and the doors."""
+    out = []
+    for name, e in (("negative", n), ("negative+stuck", s)):
+        out.append(
+            _effect(
+                f"trap rate of {name} minus basic's",
+                "median share of the 100 frozen rollouts that are traps (circling a local "
+                f"maximum of V with <= 1 contact), {name}'s minus basic's",
+                None,
+                f"{name} trapped in the rooms",
+                _gap,
+                [per_seed(e, trap_rate, math.nan), per_seed(b, trap_rate, math.nan)],
+            )
+        )
+    for name, e in (("basic", b), ("negative", n), ("negative+stuck", s)):
+        trapped = name != "basic"
+        out.append(
+            _effect(
+                f"share of {name}'s failures that are traps",
+                "median over seeds (with failures) of traps / failed frozen rollouts",
+                1.0 if trapped else None,
+                "the failures are traps" if trapped else "(not given)",
+                _median,
+                [per_seed(e, trap_share, math.nan)],
+            )
+        )
+    for room in ("A", "B"):
+        for name, e in (("negative", n), ("negative+stuck", s), ("basic", b)):
+            out.append(
+                _effect(
+                    f"room {room}'s door below its centre, {name}",
+                    "share of seeds whose final V at the door is below V at the room's centre",
+                    1.0 if name == "negative" else None,
+                    "local minima in the entrance (Fig. 4b)" if name == "negative" else "",
+                    _mean,
+                    [per_seed(e, door_below(room), math.nan)],
+                )
+            )
+    return out
+
+
+def _at40_effects(variant: str, e: dict) -> list[dict[str, Any]]:
+    """Fig. 5: a bypass variant after 40 episodes, learning and frozen, and its traps."""
+    out = []
+    for which, who in (("learning", "the learning robot"), ("frozen", "frozen")):
+        paper = which == "learning"
+        out.append(
+            _effect(
+                f"{variant} at episode 40, {who}: success",
+                "median over seeds of the success rate from the 100 blocked starts",
+                1.0 if paper else None,
+                "reaches the target (Fig. 5b)" if paper else "",
+                _median,
+                [per_seed(e, at40(which, "success_rate"), math.nan)],
+            )
+        )
+        out.append(
+            _effect(
+                f"{variant} at episode 40, {who}: median path ratio",
+                "median over seeds of the median path ratio (failures as inf)",
+                1.0 if paper else None,
+                "very close to optimal (Fig. 5b)" if paper else "",
+                _median,
+                [per_seed(e, at40(which, "path_ratio_median"), math.inf)],
+            )
+        )
+    out.append(
+        _effect(
+            f"{variant} at episode 40: share of frozen failures that are traps",
+            "median over seeds (with failures) of traps / failed frozen rollouts",
+            None,
+            "(not given)",
+            _median,
+            [per_seed(e, frozen40_trap_share, math.nan)],
+        )
+    )
+    return out
+
+
+def _band_effects(b: dict, g: dict) -> list[dict[str, Any]]:
+    """Fig. 6: training success by band of path distance, gradual against basic."""
+    out = [
+        _effect(
+            "far starts' training success at ~500 episodes: gradual minus basic",
+            "median over seeds of the training success of episodes 450-549 started in the "
+            "far third of the map by path, gradual's minus basic's",
+            1.0,
+            "gradual reaches from far starts, basic never (1 against 0)",
+            _gap,
+            [per_seed(g, band("far"), math.nan), per_seed(b, band("far"), math.nan)],
+        )
+    ]
+    for name, e in (("gradual", g), ("basic", b)):
+        for third in ("near", "middle", "far"):
+            out.append(
+                _effect(
+                    f"{name}: training success at ~500 episodes, {third} starts",
+                    "median over seeds of the success of training episodes 450-549 started "
+                    f"in the {third} third of the map by path",
+                    None,
+                    "",
+                    _median,
+                    [per_seed(e, band(third), math.nan)],
+                )
+            )
+    return out
+
+
+def quantities_of(claim: str, exps: dict[tuple[str, str], dict]) -> list[dict[str, Any]]:
+    """The paper's own quantity of ``claim`` (protocol.py's definitions) with 95 % bootstrap
+    intervals over seeds, from one reading's experiments; an empty list when they were not run
+    or the runs predate the quantities."""
+
+    def get(*variants: str) -> list[dict] | None:
+        found = [exps.get((claim, v)) for v in variants]
+        ok = all(e and any(q is not None for q in e.get("quantities") or []) for e in found)
+        return found if ok else None  # type: ignore[return-value]
+
+    if claim == "fig3" and (found := get("basic", "negative")):
+        return _knows_effects(*found)
+    if claim == "fig4" and (found := get("basic", "negative", "negative+stuck")):
+        return _trap_effects(*found)
+    if claim == "fig5":
+        return [
+            e
+            for v in ("bypass-random", "bypass-fixed")
+            if (f := get(v))
+            for e in _at40_effects(v, f[0])
+        ]
+    if claim in ("fig6", "fig6-thick", "fig6-traps") and (found := get("basic", "gradual")):
+        return _band_effects(*found)
+    return []

@@ -453,3 +453,152 @@ def summarise(values: list[int | None]) -> dict:
         else:
             out[name] = float(reached[lo] + (reached[hi] - reached[lo]) * (pos - lo))
     return out
+
+
+# --- the paper's own quantities ---------------------------------------------------------------
+#
+# Criterion v2 judges a frozen policy. The paper's figures show other things: Fig. 3 the
+# learning robot that stops trying to go through the obstacle, Fig. 4 the robot that circles a
+# local maximum of V in a room, Fig. 5 the learning robot's trajectory after 40 episodes, Fig. 6
+# which starts training reaches from. Each is measured here, as defined before the runs that
+# report it (docs/reproduction.md, "The paper's quantities").
+
+#: Fig. 3: training episodes averaged in one window of the "knows the obstacle" test.
+KNOWS_WINDOW = 10
+#: Fig. 3: the most reflexes per training episode, averaged over a window, of a robot that
+#: "knows the obstacle position and doesn't try to move close to it".
+KNOWS_REFLEXES = 1.0
+
+
+def knows_obstacle(
+    reflexes: Sequence[int], window: int = KNOWS_WINDOW, most: float = KNOWS_REFLEXES
+) -> int | None:
+    """Fig. 3's quantity: the first episode count e after which the learning robot's mean
+    reflexes over every ``window`` consecutive training episodes stay at most ``most`` (the
+    windows starting at episode e, e + 1, ... up to the last full window of the run); None when
+    the run's last window is above it (or the run has fewer than ``window`` episodes)."""
+    r = np.asarray(reflexes, dtype=float)
+    if r.size < window:
+        return None
+    sums = np.convolve(r, np.ones(window), mode="valid")  # sums[j] = r[j:j + window].sum()
+    above = np.flatnonzero(sums > most * window + 1e-9)
+    if above.size == 0:
+        return 0
+    e = int(above[-1]) + 1
+    return e if e < sums.size else None
+
+
+@dataclass(frozen=True)
+class TrapTest:
+    """When a failed rollout is a *trap* (Figs. 4 and 5): it ends circling a local maximum of V
+    with at most ``contacts`` contacts, instead of pressing on against an obstacle."""
+
+    tail_steps: int = 2000
+    """Simulation steps at the end of the rollout (200 learning steps) that must stay near one
+    point."""
+    radius: float = 0.5
+    """Metres from the tail's centroid that every point of the tail stays within (2.5 step
+    lengths: circling, not travelling)."""
+    contacts: int = 1
+    """Most contacts (reflexes and bypasses) of the whole rollout."""
+    ring: float = 1.0
+    """Metres around the tail's highest point of V at which V must be lower (at every point of a
+    ring of ``ring_points`` where the body fits): a local maximum."""
+    ring_points: int = 16
+
+
+TRAP = TrapTest()
+
+
+def circling(path: np.ndarray, test: TrapTest = TRAP) -> bool:
+    """True when the path's last ``tail_steps`` stay within ``radius`` of their centroid (and
+    the path has that many steps)."""
+    if path.shape[0] <= test.tail_steps:
+        return False
+    tail = path[-test.tail_steps :]
+    c = tail.mean(axis=0)
+    return bool(np.hypot(tail[:, 0] - c[0], tail[:, 1] - c[1]).max() <= test.radius)
+
+
+def local_maximum(
+    prbf: PRBF, world: World, robot_radius: float, path: np.ndarray, test: TrapTest = TRAP
+) -> bool:
+    """True when the tail's point of highest V is higher than V at every point of the ring
+    around it where the robot's body fits (inside the world)."""
+    tail = path[-test.tail_steps :]
+    v = prbf(tail[:, 0], tail[:, 1])
+    px, py = tail[int(np.argmax(v))]
+    a = 2.0 * np.pi * np.arange(test.ring_points) / test.ring_points
+    rx, ry = px + test.ring * np.cos(a), py + test.ring * np.sin(a)
+    xmin, ymin, xmax, ymax = world.bounds
+    inside = (rx > xmin) & (rx < xmax) & (ry > ymin) & (ry < ymax)
+    rx, ry = rx[inside], ry[inside]
+    free = world.clearance(rx, ry) >= robot_radius
+    if not free.any():
+        return True
+    return bool(float(v.max()) > float(prbf(rx[free], ry[free]).max()))
+
+
+def traps(
+    ev: Evaluation, prbf: PRBF, world: World, robot_radius: float, test: TrapTest = TRAP
+) -> dict:
+    """Figs. 4 and 5: the failed rollouts of a complete evaluation with paths, counted as
+    ``failures``, ``circling`` (their tail circles one point, whatever their contacts) and
+    ``traps`` (circling a local maximum of V with at most ``test.contacts`` contacts)."""
+    if len(ev.paths) != len(ev.rollouts):
+        raise ValueError("traps need the evaluation's paths (keep_paths=True)")
+    out = {"rollouts": len(ev.rollouts), "failures": 0, "circling": 0, "traps": 0}
+    for rollout, path in zip(ev.rollouts, ev.paths, strict=True):
+        if rollout.success:
+            continue
+        out["failures"] += 1
+        if not circling(path, test):
+            continue
+        out["circling"] += 1
+        if rollout.contacts <= test.contacts and local_maximum(
+            prbf, world, robot_radius, path, test
+        ):
+            out["traps"] += 1
+    return out
+
+
+def door_values(prbf: PRBF, rooms: dict[str, tuple[tuple[float, float], tuple[float, float]]]):
+    """Fig. 4b: V at each room's door and at its centre, ``{room: [V(door), V(centre)]}``; the
+    paper's "local minima in the entrance" are doors below their room's centre."""
+    return {
+        name: [float(prbf(*door)), float(prbf(*centre))] for name, (door, centre) in rooms.items()
+    }
+
+
+#: Fig. 6: the training episodes whose success by start band is reported (the paper: "after
+#: finishing the learning process (about 500 episodes)").
+BAND_EPISODES = (450, 550)
+#: Fig. 6: the bands of the starts' path distance from the target, as fractions of the map's
+#: farthest start point by path: near, middle and far thirds.
+BANDS = (("near", 0.0, 1 / 3), ("middle", 1 / 3, 2 / 3), ("far", 2 / 3, math.inf))
+
+
+def band_success(
+    starts: Sequence[tuple[float, float]],
+    successes: Sequence[bool],
+    distance,
+    farthest: float,
+    episodes: tuple[int, int] = BAND_EPISODES,
+) -> dict[str, list[int]]:
+    """Fig. 6's quantity: training episodes ``episodes[0]`` to ``episodes[1] - 1`` (or the
+    run's last ``episodes[1] - episodes[0]`` when it stopped earlier, at the criterion) by the
+    band of their start's path distance ``distance(x, y)`` from the target, as
+    ``{band: [successes, episodes]}``."""
+    n = len(successes)
+    width = episodes[1] - episodes[0]
+    hi = min(episodes[1], n)
+    lo = max(0, min(episodes[0], hi - width))
+    out = {name: [0, 0] for name, _, _ in BANDS}
+    for k in range(lo, hi):
+        d = distance(*starts[k]) / farthest
+        for name, a, b in BANDS:
+            if a <= d < b:
+                out[name][0] += int(bool(successes[k]))
+                out[name][1] += 1
+                break
+    return out

@@ -25,7 +25,7 @@ from ..learning.model import Model
 from ..learning.prbf import PRBF
 from ..maps import load_map
 from ..planners import mapped
-from ..policy.evaluation import evaluate_planner
+from ..policy.evaluation import evaluate, evaluate_planner, geodesic
 from ..sim import Simulation
 from . import report
 from .claims import SAFE_RUNS, judge_claims
@@ -34,14 +34,18 @@ from .protocol import (
     CRITERIA,
     LENIENT,
     Criterion,
+    band_success,
     criterion_from,
     criterion_starts,
+    door_values,
     finite_or_none,
+    knows_obstacle,
     learner_evaluation,
     lenient_of,
     median_none_as_inf,
     run_to_criterion,
     summarise,
+    traps,
 )
 from .readings import DEFAULT, Reading, load_reading, reading_list
 from .study import Study, run_study
@@ -90,6 +94,15 @@ class Figure:
 
 NEGATIVE = {"negative_reward": 1e-4}  # section 4.1: 0.0001, with r = 10 only at the end
 ROOMS = (0.0, 2.5, 6.5, 8.0)  # the bounded rooms of paper-fig4
+#: Fig. 4b: each bounded room of paper-fig4, (the middle of its door, its centre).
+ROOM_DOORS = {
+    "A": ((0.7, 4.65), (2.0, 6.35)),
+    "B": ((0.7, 3.35), (2.0, 1.65)),
+    "C": ((7.25, 7.0), (7.25, 6.05)),
+}
+#: Fig. 5: the training episodes after which the learning robot is measured ("the trajectory
+#: after 40 learning episodes").
+FIG5_EPISODES = 40
 # section 4.3, judged on three complicated environments (paper-fig6, its thick-walled twin and
 # paper-fig6-traps)
 GRADUAL = {"basic": {}, "gradual": {"gradual_r0": 1.0, "gradual_dr": 0.05}}
@@ -195,7 +208,9 @@ def _run_job(job: dict) -> dict:
     lenient = lenient_of(crit)
     r = run_to_criterion(world, config, job["seed"], crit, lenient=lenient)
     starts = criterion_starts(world, config, crit)
-    final = _final_of(learner_evaluation(r.learner, crit, starts))
+    traced = job["figure"] in ("fig4", "fig5")  # their quantities read the rollouts' paths
+    last = learner_evaluation(r.learner, crit, starts, keep_paths=traced)
+    final = _final_of(last)
     untrained = None
     if r.untrained is not None:
         untrained = {"met": r.untrained.met}
@@ -223,6 +238,74 @@ def _run_job(job: dict) -> dict:
         "untrained": untrained,
         "met_before_learning": r.met_before_learning,
         "final": final,
+        "quantities": _quantities(job, world, config, crit, r, starts, last),
+    }
+
+
+def _quantities(job: dict, world, config: Config, crit: Criterion, r, starts, last) -> dict:
+    """The paper's own quantity of the job's figure (protocol.py, "the paper's own
+    quantities"), from the run ``r`` and its last full evaluation ``last``."""
+    figure = job["figure"]
+    learner = r.learner
+    if figure == "fig3":
+        reflexes = [e.reflexes for e in learner.history]
+        return {
+            "knows_obstacle": knows_obstacle(reflexes),
+            "reflexes_first_10": float(np.mean(reflexes[:10])) if reflexes else None,
+        }
+    if figure == "fig4":
+        return {
+            "traps": traps(last, learner.prbf, world, config.robot_radius),
+            "doors": door_values(learner.prbf, ROOM_DOORS),
+        }
+    if figure == "fig5":
+        return {
+            "traps": traps(last, learner.prbf, world, config.robot_radius),
+            # at episode 40, or at the end of a smaller budget
+            **_at_episode(
+                world, config, job["seed"], crit, starts, min(FIG5_EPISODES, crit.max_episodes)
+            ),
+        }
+    geo = geodesic(world, config.robot_radius)
+    history = learner.history
+    return {
+        "bands": band_success(
+            [(e.start_x, e.start_y) for e in history],
+            [e.success for e in history],
+            geo,
+            learner.free.farthest("path"),
+        )
+    }
+
+
+def _at_episode(world, config: Config, seed: int, crit: Criterion, starts, episodes: int) -> dict:
+    """Fig. 5's quantity: the learner of the run's seed after ``episodes`` training episodes
+    (the run's own learner then: its checks do not touch it), measured from the criterion's
+    starts as the learning robot (learning and behaviours on, each rollout from those weights)
+    and frozen (the criterion's greedy evaluation), with the frozen failures' traps."""
+    learner = TDLearner(world, config, seed=seed)
+    learner.learn(episodes)
+    learning = evaluate(
+        world, learner.prbf, config, starts=starts, seed=crit.eval_seed, keep_paths=False,
+        clearance=False, optimum=crit.optimum, learning=True,
+    )  # fmt: skip
+    frozen = learner_evaluation(learner, crit, starts, keep_paths=True, clearance=False)
+    return {
+        "episodes": episodes,
+        "learning": _rates_of(learning),
+        "frozen": {
+            **_rates_of(frozen),
+            "traps": traps(frozen, learner.prbf, world, config.robot_radius),
+        },
+    }
+
+
+def _rates_of(ev) -> dict:
+    """Success, median and 90th-percentile path ratio (failures as +inf; None when infinite)."""
+    return {
+        "success_rate": ev.success_rate,
+        "path_ratio_median": finite_or_none(ev.path_ratio_quantile(0.5)),
+        "path_ratio_p90": finite_or_none(ev.path_ratio_p90),
     }
 
 
@@ -391,6 +474,7 @@ def _experiment(reading: Reading, name: str, variant: str, rs: list[dict]) -> di
         "met_before_learning": sum(bool(r.get("met_before_learning")) for r in rs),
         "final": _final_medians(rs),
         "final_success_rates": [(r.get("final") or {}).get("success_rate") for r in rs],
+        "quantities": [r.get("quantities") for r in rs],
         "lenient": _lenient(rs),
     }
 
@@ -612,6 +696,36 @@ def _claim_section(claim: dict) -> list[str]:
             "How large the effect is (95% bootstrap interval over seeds):",
             "",
             *report.table(["reading", "effect", "here [95% CI]", "the paper"], effects),
+            "",
+        ]
+    return lines + _quantity_section(claim)
+
+
+def _quantity_section(claim: dict) -> list[str]:
+    """A claim judged by the paper's own quantity: the verdict under every reading, then the
+    quantities with their intervals."""
+    judged = {r: j["quantity"] for r, j in claim["readings"].items() if "quantity" in j}
+    if not judged:
+        return []
+    yes_no = {True: "yes", False: "no", None: report.MISSING}
+    rows = [[r, yes_no[q["holds"]], q["evidence"]] for r, q in judged.items()]
+    values = [
+        [r, e["name"], format_effect(e), e["paper_text"]]
+        for r, q in judged.items()
+        for e in q.get("effects", [])
+    ]
+    lines = [
+        f"By the paper's own quantity: {claim.get('verdict_quantity', 'not judged')}. The rule: "
+        f"{claim.get('quantity_rule', '')}.",
+        "",
+        *report.table(["reading", "holds", "the figures"], rows),
+        "",
+    ]
+    if values:
+        lines += [
+            "The paper's quantities (95% bootstrap interval over seeds):",
+            "",
+            *report.table(["reading", "quantity", "here [95% CI]", "the paper"], values),
             "",
         ]
     return lines

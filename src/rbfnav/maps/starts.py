@@ -133,10 +133,35 @@ class FreeSpace:
         cx, cy = self._centres(self._flat)
         return np.hypot(cx - self.world.target[0], cy - self.world.target[1])
 
+    @cached_property
+    def _path_distances(self) -> np.ndarray:
+        """Each allowed cell's shortest-path distance to the target disc for the robot's body
+        (obstacles grown by its radius; :meth:`World.geodesic_field`), for a start disc measured
+        by path (``gradual_metric: path``)."""
+        if self.world.large:
+            raise ConfigError(
+                "a start disc measured by path needs the whole map's geodesic: not on a large map",
+                field="gradual_metric",
+            )
+        field, _ = self.world.geodesic_field(self.robot_radius)
+        d = field.reshape(-1)[self._flat]
+        # a cell the march leaves unreached (a sliver the raster's rounding cuts off) sorts last
+        return np.where(np.isfinite(d), d, np.inf)
+
+    def distances(self, metric: str = "euclid") -> np.ndarray:
+        """Each allowed cell's distance to the target: straight ('euclid') or by path ('path')."""
+        return self._path_distances if metric == "path" else self._distances
+
     @property
     def max_distance(self) -> float:
         """Distance from the target to the farthest allowed cell."""
         return float(self._distances.max())
+
+    def farthest(self, metric: str = "euclid") -> float:
+        """Distance from the target to the farthest allowed cell, by ``metric`` (a cell the
+        path's march does not reach left out)."""
+        d = self.distances(metric)
+        return float(d[np.isfinite(d)].max())
 
     def check(self) -> None:
         """Raise :class:`ConfigError` now if no start can be drawn (the target unreachable): the
@@ -173,9 +198,11 @@ class FreeSpace:
         self._windows[radius] = out = StartCells(ok, i0, j0, nx)
         return out
 
-    def sample(self, rng: np.random.Generator, radius: float = math.inf) -> tuple[float, float]:
-        """A uniform random start in the free space, within ``radius`` of the target (on a large
-        world, from the cells :meth:`_local` finds)."""
+    def sample(
+        self, rng: np.random.Generator, radius: float = math.inf, metric: str = "euclid"
+    ) -> tuple[float, float]:
+        """A uniform random start in the free space, within ``radius`` of the target by
+        ``metric`` (on a large world, from the cells :meth:`_local` finds; straight distances)."""
         idx = None
         near: StartCells | None = None
         if math.isfinite(radius) and self.world.large:  # never the whole raster's free space
@@ -185,7 +212,7 @@ class FreeSpace:
         else:
             flat = self._flat
         if math.isfinite(radius) and not self.world.large:
-            d = self._distances
+            d = self.distances(metric)
             idx = np.flatnonzero(d <= radius)
             if idx.size == 0:  # the disc is still inside the target: the nearest ring
                 idx = np.flatnonzero(d <= d.min() + 2 * self.world.raster_resolution())
@@ -223,26 +250,40 @@ class UniformStarts:
 
 @dataclass
 class GradualStarts:
-    """Gradual learning (section 4.3): starts in a disc around the target growing by ``dr`` per episode."""
+    """Gradual learning (section 4.3): starts in a disc around the target growing by ``dr`` per
+    episode, its radius bounding the straight distance from the target or, with ``metric``
+    'path', the body's shortest way to it."""
 
     free: FreeSpace
     r0: float
     dr: float
+    metric: str = "euclid"
 
     def radius(self, episode: int) -> float:
         """Start-disc radius in ``episode`` (0-based); infinite once the disc covers the free space."""
         r = self.r0 + self.dr * episode
-        return math.inf if r >= self.free.max_distance else r
+        return math.inf if r >= self.free.farthest(self.metric) else r
 
     def __call__(self, episode: int, rng: np.random.Generator) -> tuple[float, float]:
-        return self.free.sample(rng, self.radius(episode))
+        return self.free.sample(rng, self.radius(episode), self.metric)
+
+
+def gradual_growth(free: FreeSpace, config: Config) -> float:
+    """The start disc's growth per episode: ``gradual_dr``, or with ``gradual_episodes`` the
+    growth that takes the disc from ``gradual_r0`` to the map's farthest start point (by
+    ``gradual_metric``) in that many episodes, measured on the map before training."""
+    if config.gradual_episodes is None or config.gradual_r0 is None:
+        return config.gradual_dr
+    far = free.farthest(config.gradual_metric)
+    return max(far - config.gradual_r0, 0.0) / config.gradual_episodes
 
 
 def sampler(world: World, config: Config, free: FreeSpace | None = None):
     """The start sampler ``config`` asks for."""
     free = free or FreeSpace(world, config.robot_radius)
     if config.gradual_r0 is not None:
-        return GradualStarts(free, config.gradual_r0, config.gradual_dr)
+        dr = gradual_growth(free, config)
+        return GradualStarts(free, config.gradual_r0, dr, config.gradual_metric)
     return UniformStarts(free)
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 import shapely
+import skfmm
 from scipy import ndimage
 
 from ..errors import MapError
@@ -544,6 +545,30 @@ class World:
     def raster_clearance(self) -> np.ndarray:
         """Distance from each raster cell centre to the nearest occupied cell or the border wall."""
         return self.raster.clearance()
+
+    def geodesic_field(
+        self, inflate: float = 0.0, cells: tuple[int, int, int, int] | None = None
+    ) -> tuple[np.ndarray, Raster]:
+        """Shortest-path distance from each raster cell centre to the target disc, by fast
+        marching (scikit-fmm), and the raster it is on; NaN where unreachable.
+
+        With ``inflate`` > 0 the obstacles are first grown by that many metres (outside the
+        target disc): the shortest way of a body that keeps that clearance. ``cells`` =
+        (i0, i1, j0, j1): only that block of the raster, whose edge then counts as a wall.
+        """
+        full = self.raster
+        i0, i1, j0, j1 = cells or (0, full.shape[1], 0, full.shape[0])
+        r = full.window(i0, i1, j0, j1)
+        xs, ys = r.centres()
+        tx, ty = self.target
+        phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - self.target_radius
+        blocked = r.occupied
+        if inflate > 0:
+            near = self.raster_clearance[j0:j1, i0:i1] < inflate
+            blocked = blocked | (near & (phi > 0))
+        d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
+        dist = np.ma.filled(d.astype(np.float64), np.nan)
+        return np.maximum(dist, 0.0), r
 
     # --- serialisation ------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:

@@ -17,7 +17,6 @@ from dataclasses import asdict, dataclass, replace
 from typing import Any, NamedTuple, Protocol
 
 import numpy as np
-import skfmm
 
 from ..config import Config
 from ..errors import ConfigError
@@ -189,20 +188,7 @@ class Geodesic:
     def __init__(
         self, world: World, inflate: float = 0.0, cells: tuple[int, int, int, int] | None = None
     ):
-        full = world.raster
-        i0, i1, j0, j1 = cells or (0, full.shape[1], 0, full.shape[0])
-        r = full.window(i0, i1, j0, j1)
-        xs, ys = r.centres()
-        tx, ty = world.target
-        phi = np.hypot(xs[None, :] - tx, ys[:, None] - ty) - world.target_radius
-        blocked = r.occupied
-        if inflate > 0:
-            near = world.raster_clearance[j0:j1, i0:i1] < inflate
-            blocked = blocked | (near & (phi > 0))
-        d = skfmm.distance(np.ma.MaskedArray(phi, blocked), dx=[r.hy, r.hx])
-        dist = np.ma.filled(d.astype(np.float64), np.nan)
-        self.distance = np.maximum(dist, 0.0)
-        self.raster = r
+        self.distance, self.raster = world.geodesic_field(inflate, cells)
 
     def __call__(self, x: float, y: float) -> float:
         """Geodesic distance from (x, y), bilinear between cell centres (NaN where unreachable)."""
@@ -391,8 +377,14 @@ def evaluate(
     optimum: str = "point",
     cut_ratio: float | None = None,
     memory: np.ndarray | None = None,
+    learning: bool = False,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
+
+    With ``learning`` the rollouts are the learning robot's instead: each is a training episode
+    (equation 6 on, with every behaviour of the configuration) from the weights as given, on a
+    copy of them that is set back before the next rollout, so that ``prbf`` is not changed and
+    every rollout starts from the same value function.
 
     With ``max_failures`` the evaluation stops at the failure after that many,
     and with ``max_slow = (ratio, n)`` at the successful rollout after the
@@ -423,13 +415,16 @@ def evaluate(
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
-    sim, reset = _greedy_simulation(world, config, prbf, memory)
+    if learning:
+        sim, reset = _learning_simulation(world, config, prbf)
+    else:
+        sim, reset = _greedy_simulation(world, config, prbf, memory)
 
     def run(k: int, max_length: float):
         reset()
         rng = np.random.default_rng([seed, k])
         heading = 2.0 * math.pi * rng.random()
-        return sim.episode(starts[k], heading, rng, learn=False, max_length=max_length)
+        return sim.episode(starts[k], heading, rng, learn=learning, max_length=max_length)
 
     return _judged(
         world,
@@ -443,6 +438,21 @@ def evaluate(
         clearance,
         progress_bar,
     )
+
+
+def _learning_simulation(
+    world: World, config: Config, prbf: PRBF
+) -> tuple[Simulation, Callable[[], None]]:
+    """The :class:`Simulation` of the learning robot's rollouts (:func:`evaluate` with
+    ``learning``): on a copy of ``prbf`` whose weights are set back to ``prbf``'s before each."""
+    if config.greedy_planning != "off" or config.dyna != "off" or config.replay_sweeps > 0:
+        raise ConfigError(
+            "the learning robot's rollouts are the paper's learner's: they take no Dyna "
+            "planning nor replay",
+            field="learning",
+        )
+    sim = Simulation(world, config, prbf.copy(), remember=False)
+    return sim, lambda: sim.prbf.set_weights(prbf)
 
 
 def _greedy_simulation(

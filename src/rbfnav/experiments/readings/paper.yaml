@@ -22,8 +22,15 @@ config:
   # The greedy search tests V "in a radius defining possible robot positions": every point of the
   # circle (Fig. 2); the sensors only look "on its movement way".
   candidate_filter: "off"
-  # Equation (6) backs x_{t-1} up from x_t with one gamma: learning stops during a reflex or bypass.
+  # Equation (6) backs x_{t-1} up from x_t with one gamma: the reflex is part of the interval
+  # between two learning steps ("in each learning step t ..., if there is no obstacle").
   discount: interval
+  # Section 4.2: "stopping the learning in a moment of approaching an obstacle and starting
+  # moving around it ...; after finishing bypassing phase, the robot went back to the described
+  # earlier learning mode". Learning stops: no update of equation (6) spans the bypass, which
+  # would back the state before it up from V up to 8 m further on (docs/algorithm.md, "Learning
+  # across a bypass"; the one-gamma bridge is the bypass-bridge reading).
+  bypass_learning: stop
   # "the RBF neuron which is closest to real state x_{t-1}": the target neuron is a neuron of the
   # network, so it is updated when as close as a grid neuron (the target on a grid node).
   nearest_tie: target

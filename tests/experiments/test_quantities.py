@@ -1,0 +1,207 @@
+"""The paper's own quantities (protocol.py): what each measures, on hand-made data and runs,
+and the claims judged by them."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rbfnav import Config, load_map
+from rbfnav.experiments.claims import judge_claims
+from rbfnav.experiments.effects import quantities_of
+from rbfnav.experiments.protocol import (
+    TrapTest,
+    band_success,
+    circling,
+    door_values,
+    knows_obstacle,
+    traps,
+)
+from rbfnav.learning.learner import TDLearner
+from rbfnav.learning.prbf import PRBF
+from rbfnav.policy.evaluation import Evaluation, Rollout, evaluate
+
+
+def test_knows_the_obstacle_after_the_last_window_above_one_reflex():
+    assert knows_obstacle([0] * 30) == 0
+    # windows of 10 episodes from episode 8 on hold at most 10 reflexes
+    assert knows_obstacle([5] * 10 + [0] * 20) == 8
+    # a relapse later counts: the robot knows it only after the last window above
+    assert knows_obstacle([0] * 10 + [12] + [0] * 20) == 11
+    assert knows_obstacle([0] * 25 + [5] * 5) is None  # the run's last window is above
+    assert knows_obstacle([0] * 9) is None  # no full window
+    assert knows_obstacle([1] * 20) == 0  # exactly one reflex an episode is <= 1
+
+
+def _circle(centre, radius, n):
+    a = np.linspace(0, 40 * np.pi, n)
+    return np.column_stack([centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)])
+
+
+def _rollout(success, contacts):
+    return Rollout((0.0, 0.0), success, 0, 1.0, 1.0, 1.0 if success else math.nan, 0.1, contacts)
+
+
+def test_a_trap_circles_a_local_maximum_of_v_with_few_contacts():
+    world = load_map("paper-fig3")
+    config = Config(init="constant", init_scale=0.0)
+    prbf = PRBF.for_world(world, config, np.random.default_rng(0))
+    bump = prbf.nearest(2.0, 2.0)
+    prbf.weights[bump] = 1.0  # a local maximum of V at (2, 2)
+    test = TrapTest(tail_steps=500)
+    travel = np.column_stack([np.linspace(1.0, 2.0, 300), np.full(300, 2.0)])
+    circle = _circle((2.0, 2.0), 0.15, 600)
+    trapped = np.vstack([travel, circle])
+    assert circling(trapped, test) and not circling(travel, test)
+    wide = _circle((2.0, 2.0), 0.8, 600)  # travels round at 0.8 m: not circling one point
+    away = _circle((7.0, 8.0), 0.15, 600)  # circles where V is flat: no local maximum
+    ev = Evaluation(
+        [_rollout(s, c) for s, c in ((True, 0), (False, 0), (False, 3), (False, 0), (False, 1))],
+        [travel, trapped, trapped, wide, away],
+    )
+    out = traps(ev, prbf, world, 0.1, test)
+    assert out == {"rollouts": 5, "failures": 4, "circling": 3, "traps": 1}
+    with pytest.raises(ValueError, match="paths"):
+        traps(Evaluation(ev.rollouts, []), prbf, world, 0.1, test)
+
+
+def test_door_values_read_v_at_doors_and_centres():
+    world = load_map("paper-fig4")
+    prbf = PRBF.for_world(world, Config(), np.random.default_rng(0))
+    rooms = {"A": ((0.7, 4.65), (2.0, 6.35))}
+    (door, centre) = door_values(prbf, rooms)["A"]
+    assert door == pytest.approx(float(prbf(0.7, 4.65))) and centre == float(prbf(2.0, 6.35))
+
+
+def test_band_success_counts_the_window_of_episodes_by_path_third():
+    starts = [(float(k % 3), 0.0) for k in range(600)]  # distances 0, 1, 2 in turn
+    wins = [k % 2 == 0 for k in range(600)]
+    out = band_success(starts, wins, lambda x, y: x, 3.0)
+    # episodes 450..549: 100 episodes, a third of them in each band (distance / 3)
+    assert sum(n for _, n in out.values()) == 100
+    assert out["near"][1] == 34 and out["middle"][1] == 33 and out["far"][1] == 33
+    short = band_success(starts[:120], wins[:120], lambda x, y: x, 3.0)
+    assert sum(n for _, n in short.values()) == 100  # the run's last 100 episodes
+    assert sum(n for _, n in band_success(starts[:40], wins[:40], lambda x, y: x, 3).values()) == 40
+
+
+def test_the_learning_robots_rollouts_learn_from_the_same_weights_and_change_none():
+    world = load_map("paper-fig3")
+    config = Config(init_scale=0.001)
+    learner = TDLearner(world, config, seed=0)
+    learner.learn(3)
+    before = learner.prbf.weights.copy()
+    starts = [(1.5, 5.0), (1.5, 5.0), (2.0, 2.0)]
+    a = evaluate(world, learner.prbf, config, starts=starts, seed=3, learning=True)
+    b = evaluate(world, learner.prbf, config, starts=starts, seed=3, learning=True)
+    frozen = evaluate(world, learner.prbf, config, starts=starts, seed=3)
+    assert np.array_equal(learner.prbf.weights, before)
+    assert [r.steps for r in a.rollouts] == [r.steps for r in b.rollouts]
+    # the same start and seed from the same weights: the first two rollouts are one rollout
+    assert a.rollouts[0].steps == evaluate(world, learner.prbf, config, starts=starts[:1],
+                                           seed=3, learning=True).rollouts[0].steps  # fmt: skip
+    assert [r.steps for r in a.rollouts] != [r.steps for r in frozen.rollouts]
+
+
+def _exp(figure, variant, quantities, reading="paper"):
+    return {
+        "reading": reading,
+        "figure": figure,
+        "map": "paper-" + figure,
+        "variant": variant,
+        "median_episodes": None,
+        "reached_fraction": 0.0,
+        "met_before_learning": 0,
+        "final": None,
+        "episodes_to_criterion": [None] * len(quantities),
+        "final_success_rates": [],
+        "quantities": quantities,
+    }
+
+
+def _claim(claims, name):
+    return next(c for c in claims if c["claim"] == name)
+
+
+def test_fig3_is_judged_by_when_the_robot_knows_the_obstacle():
+    fast = [_exp("fig3", "basic", [{"knows_obstacle": 60}] * 4),
+            _exp("fig3", "negative", [{"knows_obstacle": 5}] * 4)]  # fmt: skip
+    claim = _claim(judge_claims(fast, {}, ["paper"]), "fig3")
+    assert claim["readings"]["paper"]["quantity"]["holds"] is True
+    ratio = claim["readings"]["paper"]["quantity"]["effects"][0]
+    assert ratio["value"] == 12.0 and ratio["paper"] == 10.0
+    slow = [fast[0], _exp("fig3", "negative", [{"knows_obstacle": 30}] * 4)]
+    assert (
+        _claim(judge_claims(slow, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]["holds"]
+        is False
+    )
+    never = [fast[0], _exp("fig3", "negative", [{"knows_obstacle": None}] * 4)]
+    assert "verdict_quantity" in _claim(judge_claims(never, {}, ["paper"]), "fig3")
+    assert (
+        _claim(judge_claims(never, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]["holds"]
+        is False
+    )
+
+
+def _fig4(rate, failures, doors=(1.0, 2.0)):
+    return {"traps": {"rollouts": 100, "failures": failures, "circling": rate, "traps": rate},
+            "doors": {"A": list(doors), "B": list(doors), "C": list(doors)}}  # fmt: skip
+
+
+def test_fig4_is_judged_by_the_traps():
+    def runs(neg, stuck):
+        return [
+            _exp("fig4", "basic", [_fig4(5, 30)] * 3),
+            _exp("fig4", "negative", [_fig4(neg, 60)] * 3),
+            _exp("fig4", "negative+stuck", [_fig4(stuck, 60)] * 3),
+        ]
+
+    holds = _claim(judge_claims(runs(40, 35), {}, ["paper"]), "fig4")["readings"]["paper"]
+    assert holds["quantity"]["holds"] is True
+    # the stuck check clears the traps: the claim's second half fails
+    assert not _claim(judge_claims(runs(40, 10), {}, ["paper"]), "fig4")["readings"]["paper"][
+        "quantity"
+    ]["holds"]
+    effects = {e["name"]: e for e in quantities_of("fig4", {(e["figure"], e["variant"]): e
+                                                            for e in runs(40, 35)})}  # fmt: skip
+    assert effects["trap rate of negative minus basic's"]["value"] == pytest.approx(0.35)
+    assert effects["room A's door below its centre, negative"]["value"] == 1.0
+
+
+def _fig5(success, ratio):
+    at = {"success_rate": success, "path_ratio_median": ratio, "path_ratio_p90": None}
+    traps_ = {"rollouts": 100, "failures": 0, "circling": 0, "traps": 0}
+    return {"traps": traps_, "episodes": 40, "learning": at, "frozen": {**at, "traps": traps_}}
+
+
+def test_fig5_is_judged_by_the_learning_robot_at_episode_40():
+    def runs(ratio):
+        return [_exp("fig5", "bypass-random", [_fig5(1.0, None)] * 3),
+                _exp("fig5", "bypass-fixed", [_fig5(0.95, ratio)] * 3)]  # fmt: skip
+
+    assert _claim(judge_claims(runs(1.3), {}, ["paper"]), "fig5")["readings"]["paper"]["quantity"][
+        "holds"
+    ]
+    assert not _claim(judge_claims(runs(1.7), {}, ["paper"]), "fig5")["readings"]["paper"][
+        "quantity"
+    ]["holds"]
+
+
+def test_fig6_is_judged_by_far_starts_after_about_500_episodes():
+    def q(far):
+        return {"bands": {"near": [10, 10], "middle": [5, 10], "far": far}}
+
+    def runs(gradual_far, basic_far):
+        return [_exp("fig6", "basic", [q(basic_far)] * 3),
+                _exp("fig6", "gradual", [q(gradual_far)] * 3)]  # fmt: skip
+
+    assert _claim(judge_claims(runs([8, 10], [0, 10]), {}, ["paper"]), "fig6")["readings"]["paper"][
+        "quantity"
+    ]["holds"]
+    assert not _claim(judge_claims(runs([8, 10], [3, 10]), {}, ["paper"]), "fig6")["readings"][
+        "paper"
+    ]["quantity"]["holds"]
+    # gradual never started far: not a yes
+    assert not _claim(judge_claims(runs([0, 0], [0, 10]), {}, ["paper"]), "fig6")["readings"][
+        "paper"
+    ]["quantity"]["holds"]
