@@ -7,19 +7,22 @@ import numpy as np
 import pytest
 
 from rbfnav import Config, load_map
+from rbfnav.experiments import protocol
 from rbfnav.experiments.claims import judge_claims
 from rbfnav.experiments.effects import quantities_of
 from rbfnav.experiments.protocol import (
+    TRAP,
     TrapTest,
     band_success,
     circling,
     door_values,
     knows_obstacle,
+    tail_contacts,
     traps,
 )
 from rbfnav.learning.learner import TDLearner
 from rbfnav.learning.prbf import PRBF
-from rbfnav.policy.evaluation import Evaluation, Rollout, evaluate
+from rbfnav.policy.evaluation import Evaluation, Rollout, evaluate, replay_rollout
 
 
 def test_knows_the_obstacle_after_the_last_window_above_one_reflex():
@@ -42,7 +45,7 @@ def _rollout(success, contacts):
     return Rollout((0.0, 0.0), success, 0, 1.0, 1.0, 1.0 if success else math.nan, 0.1, contacts)
 
 
-def test_a_trap_circles_a_local_maximum_of_v_with_few_contacts():
+def test_a_trap_circles_a_local_maximum_of_v_with_few_contacts(monkeypatch):
     world = load_map("paper-fig3")
     config = Config(init="constant", init_scale=0.0)
     prbf = PRBF.for_world(world, config, np.random.default_rng(0))
@@ -53,16 +56,46 @@ def test_a_trap_circles_a_local_maximum_of_v_with_few_contacts():
     circle = _circle((2.0, 2.0), 0.15, 600)
     trapped = np.vstack([travel, circle])
     assert circling(trapped, test) and not circling(travel, test)
+    # an escape of 60 steps (12% of the tail) away and back does not end the circling; 150 do
+    out_and_back = np.column_stack([np.linspace(2.0, 3.2, 30), np.full(30, 2.0)])
+    escape = np.vstack([travel, circle[:300], out_and_back, out_and_back[::-1], circle[300:]])
+    assert circling(escape, test)
+    far = np.vstack([travel, circle[:200], np.repeat(out_and_back, 5, axis=0), circle[200:]])
+    assert not circling(far, test)
     wide = _circle((2.0, 2.0), 0.8, 600)  # travels round at 0.8 m: not circling one point
     away = _circle((7.0, 8.0), 0.15, 600)  # circles where V is flat: no local maximum
     ev = Evaluation(
         [_rollout(s, c) for s, c in ((True, 0), (False, 0), (False, 3), (False, 0), (False, 1))],
         [travel, trapped, trapped, wide, away],
     )
-    out = traps(ev, prbf, world, 0.1, test)
-    assert out == {"rollouts": 5, "failures": 4, "circling": 3, "traps": 1}
+    # the rollout with 3 contacts: a trap when they came before its tail, not when in it
+    monkeypatch.setattr(protocol, "tail_contacts", lambda *a, **k: 2)
+    assert traps(ev, prbf, world, config, 0, test) == {
+        "rollouts": 5, "failures": 4, "circling": 3, "traps": 1,
+    }  # fmt: skip
+    monkeypatch.setattr(protocol, "tail_contacts", lambda *a, **k: 0)
+    assert traps(ev, prbf, world, config, 0, test)["traps"] == 2
     with pytest.raises(ValueError, match="paths"):
-        traps(Evaluation(ev.rollouts, []), prbf, world, 0.1, test)
+        traps(Evaluation(ev.rollouts, []), prbf, world, config, 0, test)
+
+
+def test_tail_contacts_are_the_rollouts_contacts_less_those_before_its_tail():
+    world = load_map("paper-fig4")
+    config = Config(init_scale=1e-5, negative_reward=1e-4, sigma=0.25)
+    learner = TDLearner(world, config, seed=0)
+    learner.learn(30)
+    starts = [(2.0, 6.5), (2.0, 1.5), (1.0, 7.5), (3.0, 2.0)]
+    ev = evaluate(world, learner.prbf, config, starts=starts, seed=0)
+    checked = 0
+    for k, (r, path) in enumerate(zip(ev.rollouts, ev.paths, strict=True)):
+        # the rollout replayed in full is the rollout
+        full = replay_rollout(world, learner.prbf, config, starts[k], 0, k, math.inf)
+        assert full.steps == r.steps and full.reflexes + full.bypasses == r.contacts
+        if path.shape[0] > TRAP.tail_steps:
+            n = tail_contacts(world, learner.prbf, config, starts[k], 0, k, path, r.contacts)
+            assert 0 <= n <= r.contacts
+            checked += 1
+    assert checked > 0
 
 
 def test_door_values_read_v_at_doors_and_centres():
@@ -135,6 +168,10 @@ def test_fig3_is_judged_by_when_the_robot_knows_the_obstacle():
         _claim(judge_claims(slow, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]["holds"]
         is False
     )
+    # neither robot ever meets the obstacle (knows it at 0): no speed-up, not a yes
+    zero = [_exp("fig3", v, [{"knows_obstacle": 0}] * 4) for v in ("basic", "negative")]
+    judged = _claim(judge_claims(zero, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]
+    assert judged["holds"] is False and judged["effects"][0]["value"] == 0.0
     never = [fast[0], _exp("fig3", "negative", [{"knows_obstacle": None}] * 4)]
     assert "verdict_quantity" in _claim(judge_claims(never, {}, ["paper"]), "fig3")
     assert (

@@ -165,7 +165,8 @@ def _fig3_quantity(exps: Experiments) -> Judgement:
     knows = [per_seed(e, lambda q: q["knows_obstacle"], math.inf) for e in found]
     b, n = (float(np.median(k)) for k in knows)
     share = float(np.isfinite(knows[1]).mean())
-    holds = share >= 0.5 and b >= 5.0 * n
+    # counted from one episode: a robot that never meets the obstacle knows it at 0 as well
+    holds = share >= 0.5 and b >= 5.0 * max(n, 1.0)
     ratio = b / max(n, 1.0) if math.isfinite(n) else math.nan
     return Judgement(
         holds,

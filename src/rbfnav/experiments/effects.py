@@ -255,6 +255,12 @@ def _mean(a: np.ndarray) -> np.ndarray:
     return a.mean(axis=-1)
 
 
+def _knows_ratio(basic: np.ndarray, negative: np.ndarray) -> np.ndarray:
+    """Basic's median over negative's, negative's counted from one episode (0 / 0 is no
+    speed-up: neither robot ever had to learn the obstacle)."""
+    return _ratio(_median(basic), np.maximum(_median(negative), 1.0))
+
+
 def _knows_effects(b: dict, n: dict) -> list[dict[str, Any]]:
     """Fig. 3: when basic and negative know the obstacle, and their ratio."""
     knows = [per_seed(x, lambda q: q["knows_obstacle"], math.inf) for x in (b, n)]
@@ -262,10 +268,10 @@ def _knows_effects(b: dict, n: dict) -> list[dict[str, Any]]:
         _effect(
             "knows the obstacle: basic over negative",
             "median episodes until the mean reflexes over 10 training episodes stay <= 1, "
-            "basic's over negative's (never = inf)",
+            "basic's over negative's (at least 1; never = inf)",
             10.0,
             "about 10 (Fig. 3b: negative knows the obstacle after 10 episodes)",
-            _speed_up,
+            _knows_ratio,
             knows,
         )
     ]

@@ -28,7 +28,7 @@ from ..config import Config
 from ..learning.learner import TDLearner
 from ..learning.prbf import PRBF
 from ..maps.world import World
-from ..policy.evaluation import Evaluation, eval_starts, evaluate
+from ..policy.evaluation import Evaluation, eval_starts, evaluate, replay_rollout
 
 
 @dataclass(frozen=True)
@@ -490,44 +490,51 @@ def knows_obstacle(
 
 @dataclass(frozen=True)
 class TrapTest:
-    """When a failed rollout is a *trap* (Figs. 4 and 5): it ends circling a local maximum of V
-    with at most ``contacts`` contacts, instead of pressing on against an obstacle."""
+    """When a failed rollout is a *trap* (Figs. 4 and 5): it ends circling a local maximum of V,
+    meeting at most ``contacts`` obstacles while it circles, instead of pressing on against one."""
 
     tail_steps: int = 2000
-    """Simulation steps at the end of the rollout (200 learning steps) that must stay near one
-    point."""
+    """Simulation steps at the end of the rollout (200 learning steps) that must circle."""
     radius: float = 0.5
-    """Metres from the tail's centroid that every point of the tail stays within (2.5 step
+    """Metres from the tail's median point within which the circling points stay (2.5 step
     lengths: circling, not travelling)."""
+    share: float = 0.85
+    """Least share of the tail's points within ``radius``: a stuck check's escape (250 steps,
+    one at most in a tail) takes the robot away for a moment without ending the trap."""
     contacts: int = 1
-    """Most contacts (reflexes and bypasses) of the whole rollout."""
+    """Most contacts (reflexes and bypasses) in the tail."""
     ring: float = 1.0
-    """Metres around the tail's highest point of V at which V must be lower (at every point of a
-    ring of ``ring_points`` where the body fits): a local maximum."""
+    """Metres around the circling points' highest V at which V must be lower (at every point of
+    a ring of ``ring_points`` where the body fits): a local maximum."""
     ring_points: int = 16
 
 
 TRAP = TrapTest()
 
 
-def circling(path: np.ndarray, test: TrapTest = TRAP) -> bool:
-    """True when the path's last ``tail_steps`` stay within ``radius`` of their centroid (and
-    the path has that many steps)."""
+def _circled(path: np.ndarray, test: TrapTest) -> np.ndarray | None:
+    """The tail's points within ``radius`` of its median point when they are at least ``share``
+    of the tail (the path circles one point), else None."""
     if path.shape[0] <= test.tail_steps:
-        return False
+        return None
     tail = path[-test.tail_steps :]
-    c = tail.mean(axis=0)
-    return bool(np.hypot(tail[:, 0] - c[0], tail[:, 1] - c[1]).max() <= test.radius)
+    m = np.median(tail, axis=0)
+    near = np.hypot(tail[:, 0] - m[0], tail[:, 1] - m[1]) <= test.radius
+    return tail[near] if near.mean() >= test.share else None
+
+
+def circling(path: np.ndarray, test: TrapTest = TRAP) -> bool:
+    """True when the path's last ``tail_steps`` circle one point (see :class:`TrapTest`)."""
+    return _circled(path, test) is not None
 
 
 def local_maximum(
-    prbf: PRBF, world: World, robot_radius: float, path: np.ndarray, test: TrapTest = TRAP
+    prbf: PRBF, world: World, robot_radius: float, points: np.ndarray, test: TrapTest = TRAP
 ) -> bool:
-    """True when the tail's point of highest V is higher than V at every point of the ring
-    around it where the robot's body fits (inside the world)."""
-    tail = path[-test.tail_steps :]
-    v = prbf(tail[:, 0], tail[:, 1])
-    px, py = tail[int(np.argmax(v))]
+    """True when the highest V at ``points`` is higher than V at every point of the ring around
+    it where the robot's body fits (inside the world)."""
+    v = prbf(points[:, 0], points[:, 1])
+    px, py = points[int(np.argmax(v))]
     a = 2.0 * np.pi * np.arange(test.ring_points) / test.ring_points
     rx, ry = px + test.ring * np.cos(a), py + test.ring * np.sin(a)
     xmin, ymin, xmax, ymax = world.bounds
@@ -539,24 +546,41 @@ def local_maximum(
     return bool(float(v.max()) > float(prbf(rx[free], ry[free]).max()))
 
 
+def tail_contacts(
+    world: World, prbf: PRBF, config: Config, start, seed: int, k: int, path: np.ndarray,
+    contacts: int, test: TrapTest = TRAP,
+) -> int:  # fmt: skip
+    """Contacts of rollout ``k`` (``seed``, as :func:`evaluate` ran it) in its last
+    ``tail_steps``: its ``contacts`` less those of the same rollout run again up to the tail."""
+    head = path[: path.shape[0] - test.tail_steps]
+    before = float(np.hypot(*np.diff(head, axis=0).T).sum()) if head.shape[0] > 1 else 0.0
+    run = replay_rollout(world, prbf, config, start, seed, k, before)
+    return contacts - int(run.reflexes + run.bypasses)
+
+
 def traps(
-    ev: Evaluation, prbf: PRBF, world: World, robot_radius: float, test: TrapTest = TRAP
+    ev: Evaluation, prbf: PRBF, world: World, config: Config, seed: int, test: TrapTest = TRAP
 ) -> dict:
-    """Figs. 4 and 5: the failed rollouts of a complete evaluation with paths, counted as
-    ``failures``, ``circling`` (their tail circles one point, whatever their contacts) and
-    ``traps`` (circling a local maximum of V with at most ``test.contacts`` contacts)."""
+    """Figs. 4 and 5: the failed rollouts of a complete frozen evaluation with paths (run with
+    ``seed``), counted as ``failures``, ``circling`` (their tail circles one point, whatever
+    their contacts) and ``traps`` (circling a local maximum of V with at most ``test.contacts``
+    contacts in the tail)."""
     if len(ev.paths) != len(ev.rollouts):
         raise ValueError("traps need the evaluation's paths (keep_paths=True)")
     out = {"rollouts": len(ev.rollouts), "failures": 0, "circling": 0, "traps": 0}
-    for rollout, path in zip(ev.rollouts, ev.paths, strict=True):
+    for k, (rollout, path) in enumerate(zip(ev.rollouts, ev.paths, strict=True)):
         if rollout.success:
             continue
         out["failures"] += 1
-        if not circling(path, test):
+        points = _circled(path, test)
+        if points is None:
             continue
         out["circling"] += 1
-        if rollout.contacts <= test.contacts and local_maximum(
-            prbf, world, robot_radius, path, test
+        if not local_maximum(prbf, world, config.robot_radius, points, test):
+            continue
+        if rollout.contacts <= test.contacts or (
+            tail_contacts(world, prbf, config, rollout.start, seed, k, path, rollout.contacts, test)
+            <= test.contacts
         ):
             out["traps"] += 1
     return out

@@ -255,12 +255,12 @@ def _quantities(job: dict, world, config: Config, crit: Criterion, r, starts, la
         }
     if figure == "fig4":
         return {
-            "traps": traps(last, learner.prbf, world, config.robot_radius),
+            "traps": traps(last, learner.prbf, world, config, crit.eval_seed),
             "doors": door_values(learner.prbf, ROOM_DOORS),
         }
     if figure == "fig5":
         return {
-            "traps": traps(last, learner.prbf, world, config.robot_radius),
+            "traps": traps(last, learner.prbf, world, config, crit.eval_seed),
             # at episode 40, or at the end of a smaller budget
             **_at_episode(
                 world, config, job["seed"], crit, starts, min(FIG5_EPISODES, crit.max_episodes)
@@ -295,7 +295,7 @@ def _at_episode(world, config: Config, seed: int, crit: Criterion, starts, episo
         "learning": _rates_of(learning),
         "frozen": {
             **_rates_of(frozen),
-            "traps": traps(frozen, learner.prbf, world, config.robot_radius),
+            "traps": traps(frozen, learner.prbf, world, config, crit.eval_seed),
         },
     }
 

@@ -440,6 +440,20 @@ def evaluate(
     )
 
 
+def replay_rollout(
+    world: World, prbf: PRBF, config: Config, start: tuple[float, float], seed: int, k: int,
+    max_length: float,
+):  # fmt: skip
+    """Rollout ``k`` of :func:`evaluate` with ``seed`` from ``start`` again, greedy and frozen,
+    stopped once its path is longer than ``max_length`` metres: the same rollout up to there
+    (its counts then tell what happened in that first part)."""
+    sim, reset = _greedy_simulation(world, config, prbf, None)
+    reset()
+    rng = np.random.default_rng([seed, k])
+    heading = 2.0 * math.pi * rng.random()
+    return sim.episode(start, heading, rng, learn=False, max_length=max_length)
+
+
 def _learning_simulation(
     world: World, config: Config, prbf: PRBF
 ) -> tuple[Simulation, Callable[[], None]]:
