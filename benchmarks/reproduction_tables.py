@@ -2,8 +2,9 @@
 
     python benchmarks/reproduction_tables.py [docs/reproduction/summary.json]
 
-Prints five markdown tables, readings as columns: the claims' verdicts under criterion v2 and
-under the lenient criterion, each claim's effect sizes with their 95% bootstrap intervals beside
+Prints seven markdown tables, readings as columns: the claims' verdicts under criterion v2,
+under the lenient criterion and by the paper's own quantities, those quantities with their 95%
+bootstrap intervals, each claim's effect sizes with their 95% bootstrap intervals beside
 the paper's figure, the median episodes to criterion (and the reached fraction) of every
 experiment, and the full greedy evaluation where every run stopped (success / median /
 90th-percentile path ratio, failures as inf; medians over seeds).
@@ -43,6 +44,24 @@ def main() -> None:
     for c in d["claims"]:
         cells = [_holds((c["readings"][r].get("lenient") or {}).get("holds")) for r in readings]
         print(f"| {c['claim']} | " + " | ".join(cells) + f" | {c.get('verdict_lenient', 'n/a')} |")
+    print(f"\n| claim (the paper's quantity) | {head} | verdict |")
+    print("|---|" + "---|" * len(readings) + "---|")
+    for c in d["claims"]:
+        if not any("quantity" in c["readings"][r] for r in readings):
+            continue
+        cells = [_holds((c["readings"][r].get("quantity") or {}).get("holds")) for r in readings]
+        print(f"| {c['claim']} | " + " | ".join(cells) + f" | {c.get('verdict_quantity')} |")
+    print(f"\n| claim | the paper's quantity | the paper | {head} |")
+    print("|---|---|---|" + "---|" * len(readings))
+    for c in d["claims"]:
+        per = {r: (c["readings"][r].get("quantity") or {}).get("effects", []) for r in readings}
+        names = dict.fromkeys((e["name"], e["paper_text"]) for r in readings for e in per[r])
+        for name, paper in names:
+            cells = []
+            for r in readings:
+                found = [e for e in per[r] if e["name"] == name]
+                cells.append(format_effect(found[0]) if found else "n/a")
+            print(f"| {c['claim']} | {name} | {paper} | " + " | ".join(cells) + " |")
     print(f"\n| claim | effect | the paper | {head} |")
     print("|---|---|---|" + "---|" * len(readings))
     for c in d["claims"]:

@@ -137,3 +137,22 @@ def test_the_animation_keeps_its_layout_and_has_a_colour_bar(tmp_path):
     assert all(np.abs(b - bars[0]).mean() < 4 for b in bars)
     bar = bars[0].astype(np.uint8)
     assert len(np.unique(bar.reshape(-1, 3), axis=0)) > 20  # a colour ramp, not background
+
+
+def test_a_quantity_across_readings_is_drawn_with_its_intervals(tmp_path):
+    import math
+
+    from rbfnav.viz.plotting import quantity_figure, save_figure
+
+    series = {
+        "basic": [("paper", 56.0, 40.0, 70.0), ("small-init", math.inf, 29.0, math.inf)],
+        "negative": [("paper", 28.0, 20.0, 35.0), ("small-init", 1.0, 1.0, 2.0)],
+    }
+    fig = quantity_figure("Fig. 3", series, "episodes", log=True, line=10.0)
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["paper", "small-init"]
+    # two error-bar series, and the infinite value drawn as a triangle at the top
+    triangles = [ln for ln in ax.get_lines() if ln.get_marker() == "^"]
+    assert len(triangles) == 1 and triangles[0].get_xdata()[0] > 0.5
+    save_figure(fig, tmp_path / "q.png")
+    assert (tmp_path / "q.png").stat().st_size > 1000

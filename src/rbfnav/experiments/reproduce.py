@@ -10,6 +10,7 @@ its built-in map with seeds 0..19, measures each run against the criterion
 from __future__ import annotations
 
 import json
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -812,11 +813,80 @@ def reproduce(
     suffix = {r.name: "" if len(readings) == 1 else f"-{r.name}" for r in readings}
     _write_pictures(out, of["illustrate"], suffix)
     _write_curves(out, runs, readings, criterion, suffix)
+    _write_quantities(out, summary["claims"])
     # compact: a reproduction under every reading holds thousands of runs' curves
     text = json.dumps(summary, separators=(",", ":"))
     atomic_write(out / "summary.json", lambda f: f.write(text.encode()))
     atomic_write(out / "summary.md", lambda f: f.write(summary_markdown(summary, command).encode()))
     return summary
+
+
+#: The picture of each claim's own quantity across readings (``quantity-CLAIM.png``): its
+#: title, the y axis, the series (label, the quantity's name in summary.json), a log axis, and
+#: the rule's threshold.
+_FIG6_BANDS = (
+    ("gradual", "gradual: training success at ~500 episodes, far starts"),
+    ("basic", "basic: training success at ~500 episodes, far starts"),
+)
+QUANTITY_PLOTS: dict[str, tuple[str, str, tuple[tuple[str, str], ...], bool, float | None]] = {
+    "fig3": ("Fig. 3: episodes until the learning robot knows the obstacle",
+             "episodes (mean reflexes over 10 stay <= 1)",
+             (("basic", "knows the obstacle: basic"),
+              ("negative", "knows the obstacle: negative")), True, 10.0),
+    "fig4": ("Fig. 4: traps in the rooms, against basic",
+             "share of rollouts trapped, minus basic's",
+             (("negative", "trap rate of negative minus basic's"),
+              ("negative+stuck", "trap rate of negative+stuck minus basic's")), False, 0.1),
+    "fig5": ("Fig. 5: the learning robot after 40 episodes",
+             "median path ratio (failures as inf)",
+             (("bypass-random, learning", "bypass-random at episode 40, the learning robot: "
+               "median path ratio"),
+              ("bypass-fixed, learning", "bypass-fixed at episode 40, the learning robot: "
+               "median path ratio"),
+              ("bypass-random, frozen", "bypass-random at episode 40, frozen: median path ratio"),
+              ("bypass-fixed, frozen", "bypass-fixed at episode 40, frozen: median path ratio")),
+             False, 1.5),
+    "fig6": ("Fig. 6 (paper-fig6): training success from far starts at ~500 episodes",
+             "training success, far third by path", _FIG6_BANDS, False, 0.5),
+    "fig6-thick": ("Fig. 6 (paper-fig6-thick): training success from far starts at ~500 "
+                   "episodes", "training success, far third by path", _FIG6_BANDS, False, 0.5),
+    "fig6-traps": ("Fig. 6 (paper-fig6-traps): training success from far starts at ~500 "
+                   "episodes", "training success, far third by path", _FIG6_BANDS, False, 0.5),
+}  # fmt: skip
+
+
+def _as_float(v: float | str) -> float:
+    return {"inf": math.inf, "-inf": -math.inf, "undefined": math.nan}.get(v, v)  # type: ignore[arg-type]
+
+
+def quantity_series(claim: dict, names: tuple[tuple[str, str], ...]) -> dict[str, list]:
+    """A claim's quantities ``names`` (label, name) as (reading, value, low, high) per reading
+    that has them, for :func:`rbfnav.viz.plotting.quantity_figure`."""
+    series: dict[str, list] = {label: [] for label, _ in names}
+    for reading, j in claim["readings"].items():
+        found = {e["name"]: e for e in (j.get("quantity") or {}).get("effects", [])}
+        for label, name in names:
+            e = found.get(name)
+            if e is not None and "value" in e:
+                lo, hi = e["ci95"]
+                series[label].append((reading, _as_float(e["value"]), _as_float(lo), _as_float(hi)))
+    return series
+
+
+def _write_quantities(out: Path, claims: list[dict]) -> None:
+    """A picture per claim of its own quantity across the readings."""
+    from ..viz import plotting
+
+    for claim in claims:
+        spec = QUANTITY_PLOTS.get(claim["claim"])
+        if spec is None:
+            continue
+        title, ylabel, names, log, line = spec
+        series = quantity_series(claim, names)
+        if not any(series.values()):
+            continue
+        picture = plotting.quantity_figure(title, series, ylabel, log=log, line=line)
+        plotting.save_figure(picture, out / f"quantity-{claim['claim']}.png")
 
 
 def _write_pictures(out: Path, pictures: list[dict], suffix: dict[str, str]) -> None:

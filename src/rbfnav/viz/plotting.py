@@ -477,3 +477,54 @@ def show_env_frame(world: World, path: np.ndarray, fig, pause: float):
 def close(fig) -> None:
     """Close a figure made by :func:`show_env_frame`."""
     plt.close(fig)
+
+
+def quantity_figure(
+    title: str,
+    series: dict[str, list[tuple[str, float, float, float]]],
+    ylabel: str,
+    *,
+    log: bool = False,
+    line: float | None = None,
+) -> Figure:
+    """One of the paper's quantities across readings: per series (a variant, or a difference
+    of two), its value and 95% interval under each reading as a point with an error bar.
+
+    ``series[label]`` lists (reading, value, low, high); NaN is not drawn, and an infinite
+    value or bound is drawn at the top edge with an upward triangle. ``line``: a threshold of
+    the claim's rule, dotted.
+    """
+    readings = list(dict.fromkeys(r for rows in series.values() for r, *_ in rows))
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.75 * len(readings) + 2.5), 4.2))
+    finite = [v for rows in series.values() for _, *vals in rows for v in vals if np.isfinite(v)]
+    top = max([*finite, *([] if line is None else [line])], default=1.0)
+    top = top * (3.0 if log else 1.15) if top > 0 else 1.0
+    width = 0.7 / max(len(series), 1)
+    for k, (label, rows) in enumerate(series.items()):
+        xs, ys, lo, hi, up = [], [], [], [], []
+        for reading, v, a, b in rows:
+            x = readings.index(reading) + (k - (len(series) - 1) / 2) * width
+            if np.isnan(v):
+                continue
+            if np.isinf(v):
+                up.append(x)
+                continue
+            xs.append(x)
+            ys.append(v)
+            lo.append(v - a if np.isfinite(a) else 0.0)
+            hi.append((b if np.isfinite(b) else top) - v)
+        bars = ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o", capsize=3, label=label)
+        if up:
+            color = bars[0].get_color()
+            ax.plot(up, [top] * len(up), "^", color=color, markersize=8)
+    if line is not None:
+        ax.axhline(line, color="0.4", linestyle=":", linewidth=1)
+    if log:
+        ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_xticks(range(len(readings)), readings, rotation=35, ha="right")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8, loc="best")
+    ax.grid(axis="y", alpha=0.3)
+    ax.set_xlim(-0.6, len(readings) - 0.4)
+    _title(fig, title + " (95% bootstrap intervals over seeds; ▲: infinite)")
+    return fig
