@@ -543,3 +543,16 @@ def test_evaluate_and_plot_take_a_run_folder(tmp_path, capsys):
     assert main(["plot", str(out), "--out", str(tmp_path / "f.png"), "--starts", "2"]) == 0
     code, err = in_process(["evaluate", tmp_path], capsys)
     assert code == 2 and "without a model.npz or checkpoint.npz" in err
+
+
+@pytest.mark.parametrize("command", ["train", "evaluate", "plot"])
+def test_a_negative_seed_is_refused_in_one_line(tmp_path, capsys, command):
+    out = tmp_path / "o"
+    args = {
+        "train": ["train", "paper-fig3", "--out", str(out), "--episodes", "1"],
+        "evaluate": ["evaluate", str(out / "model.npz")],
+        "plot": ["plot", str(out / "model.npz"), "--out", str(tmp_path / "f.png")],
+    }[command]
+    code, err = in_process([*args, "--seed", "-1"], capsys)
+    assert code == 2 and err.strip() == "rbfnav: error: command line: --seed: must be >= 0, got -1"
+    assert not out.exists() and not (tmp_path / "f.png").exists()

@@ -533,6 +533,13 @@ def _load_map(spec: str, target: tuple[float, float] | None):
         ) from None
 
 
+def _seeds_checked(args) -> None:
+    """Refuse a negative ``--seed`` of any command: numpy's generators take seeds >= 0 only."""
+    seed = getattr(args, "seed", None)
+    if isinstance(seed, int) and seed < 0:
+        raise ConfigError(f"must be >= 0, got {seed}", source="command line", field="--seed")
+
+
 def _positive(n: int, name: str) -> None:
     if n < 1:
         raise ConfigError(f"must be >= 1, got {n}", source="command line", field=name)
@@ -979,6 +986,7 @@ def main(argv: list[str] | None = None) -> int:
 
     matplotlib.use("Agg")  # the commands only write image files
     try:
+        _seeds_checked(args)
         # SIGTERM (a scheduler, ``kill``) ends a command as Ctrl-C does, and a second signal
         # never interrupts the clean-up of the first (rbfnav.interrupts)
         with interrupts.once(to_the_end=True):

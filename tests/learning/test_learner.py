@@ -282,3 +282,11 @@ def test_the_ring_keeps_the_greedy_policy_out_of_walls():
 
     assert way(paper.predict(obs)[0]) < agent.config.step_length
     assert way(agent.predict(obs)[0]) >= agent.config.step_length
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "0", True])
+def test_a_seed_that_numpy_cannot_take_is_refused_by_name(seed):
+    world = World((0.0, 0.0, 4.0, 4.0), (3.0, 2.0), 0.3, [])
+    with pytest.raises(ValueError, match=r"^seed must be"):
+        TDLearner(world, seed=seed)
+    assert TDLearner(world, seed=np.int64(3)).seed == 3

@@ -165,3 +165,8 @@ def test_sb3_eval_and_checkpoint_callbacks_work_unchanged(tmp_path):
 def test_a_callback_of_another_kind_is_refused():
     with pytest.raises(ConfigError, match="callback"):
         PRBFAgent("paper-fig3", seed=0).learn(10, callback=42)
+
+
+def test_the_agent_refuses_a_negative_seed_by_name():
+    with pytest.raises(ValueError, match=r"^seed must be >= 0, got -1"):
+        PRBFAgent("paper-fig3", seed=-1)

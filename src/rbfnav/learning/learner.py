@@ -22,6 +22,17 @@ from ..sim import EpisodeCounts, Simulation
 from .prbf import PRBF
 
 
+def check_seed(seed: object) -> None:
+    """Raise ValueError naming the seed unless it is None or an integer >= 0 (what numpy's
+    generators take), so that a bad seed fails where it is given, in one line."""
+    if seed is None:
+        return
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise ValueError(f"seed must be an integer >= 0 or None, got {seed!r}")
+    if seed < 0:
+        raise ValueError(f"seed must be >= 0, got {seed}")
+
+
 @dataclass(frozen=True)
 class _Start:
     """Which training episode, and where it started."""
@@ -62,6 +73,7 @@ class TDLearner:
     ):
         self.world = world
         self.config = validate(config or Config())
+        check_seed(seed)
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         fresh = PRBF.for_world(world, self.config, self.rng)
