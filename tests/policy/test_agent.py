@@ -170,3 +170,20 @@ def test_a_callback_of_another_kind_is_refused():
 def test_the_agent_refuses_a_negative_seed_by_name():
     with pytest.raises(ValueError, match=r"^seed must be >= 0, got -1"):
         PRBFAgent("paper-fig3", seed=-1)
+
+
+@pytest.mark.parametrize("vector", ["sb3", "gymnasium"])
+def test_a_vec_env_is_refused_by_name(vector):
+    kwargs = {"map": "paper-fig3"}
+    if vector == "sb3":
+        from stable_baselines3.common.env_util import make_vec_env
+
+        envs = make_vec_env("rbfnav/NavigationDiscrete-v0", n_envs=2, env_kwargs=kwargs)
+    else:
+        envs = gym.make_vec("rbfnav/NavigationDiscrete-v0", num_envs=2, **kwargs)
+    with pytest.raises(ConfigError, match="pass one gymnasium env, not a VecEnv"):
+        PRBFAgent(envs)
+    agent = PRBFAgent("paper-fig3", seed=0)
+    with pytest.raises(ConfigError, match="not a VecEnv"):
+        agent.set_env(envs)
+    envs.close()

@@ -311,3 +311,17 @@ def test_the_banded_geodesic_of_an_unreachable_start_marches_the_whole_map_once(
     outside = band(10.0, 10.0)
     assert band.marches == marches and outside == pytest.approx(Geodesic(world, 0.1)(10, 10))
     assert len(band.bands) == 1  # the boxes inside the whole map's were dropped
+
+
+def test_a_value_function_of_another_map_is_refused_by_name():
+    fig3, depot = load_map("paper-fig3"), load_map("depot")
+    learner = TDLearner(fig3, Config(), seed=0)
+    with pytest.raises(ConfigError, match="not one of depot: its grid spans"):
+        evaluate(depot, learner.prbf, learner.config, n_starts=2)
+    # the same bounds with the target elsewhere: another task too
+    moved = World(fig3.bounds, (2.0, 2.0), fig3.target_radius, fig3.obstacles)
+    with pytest.raises(ConfigError, match="its target is"):
+        evaluate(moved, learner.prbf, learner.config, n_starts=2)
+    # the same bounds and target with other obstacles: a fair test of generalisation
+    open_world = World(fig3.bounds, fig3.target, fig3.target_radius, [])
+    assert evaluate(open_world, learner.prbf, learner.config, n_starts=2).n_starts == 2

@@ -187,6 +187,21 @@ class PRBF:
         self.weights[-1] = other.weights[-1]
         self.tiles[:] = other.tiles
 
+    def misfit(self, world: World) -> str | None:
+        """Why this network is not a value function of ``world`` (None when it is): its grid
+        must span the world's bounds and its extra neuron sit at the world's target."""
+        x0, y0, hx, hy, nx, ny = self.grid
+        xmin, ymin, xmax, ymax = world.bounds
+        span = (x0, y0, x0 + hx * (nx - 1), y0 + hy * (ny - 1))
+        tol = 1e-9 * max(1.0, xmax - xmin, ymax - ymin)
+        if any(abs(a - b) > tol for a, b in zip(span, world.bounds, strict=True)):
+            box = ", ".join(f"{v:g}" for v in span)
+            return f"its grid spans ({box}), the map's bounds are {tuple(world.bounds)}"
+        target = tuple(float(v) for v in self.target)
+        if any(abs(a - b) > tol for a, b in zip(target, world.target, strict=True)):
+            return f"its target is {target}, the map's is {tuple(world.target)}"
+        return None
+
     @classmethod
     def for_world(
         cls,

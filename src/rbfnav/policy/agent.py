@@ -176,6 +176,7 @@ class PRBFAgent:
 
     def set_env(self, env: Any) -> None:
         """Act in ``env``: an ``rbfnav`` environment on the same map; its action space is taken."""
+        _refuse_vec_env(env)
         inner = getattr(env, "unwrapped", env)
         if not hasattr(inner, "world") or not hasattr(inner, "discrete"):
             raise ConfigError(
@@ -318,8 +319,21 @@ class _Hooks:
             self.sb3.on_training_end()
 
 
+def _refuse_vec_env(env: Any) -> None:
+    """A VecEnv (SB3's, or Gymnasium's vector env) is refused by name: the agent runs its own
+    whole episodes in one world, so it takes one environment."""
+    if hasattr(env, "num_envs") and (hasattr(env, "env_method") or hasattr(env, "envs")):
+        raise ConfigError(
+            f"pass one gymnasium env, not a VecEnv ({type(env).__name__} of {env.num_envs}): "
+            "the agent runs its own episodes in one world (make_vec_env(..., n_envs=1) "
+            "or gym.make(...))",
+            field="env",
+        )
+
+
 def _task(env: Any) -> tuple[World, Config, Any]:
     """The world, the base configuration and the environment (or None) of ``env``."""
+    _refuse_vec_env(env)
     inner = getattr(env, "unwrapped", None)
     if inner is not None and hasattr(inner, "world"):
         return inner.world, inner.config, env

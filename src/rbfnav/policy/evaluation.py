@@ -412,6 +412,13 @@ def evaluate(
         raise ConfigError(
             f"must be one of {', '.join(GEODESICS)}, got {optimum!r}", field="optimum"
         )
+    misfit = prbf.misfit(world)
+    if misfit is not None:
+        raise ConfigError(
+            f"the value function is not one of {world.name or 'this map'}: {misfit} (evaluate "
+            "a network on the map it was trained on)",
+            field="prbf",
+        )
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
