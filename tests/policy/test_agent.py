@@ -187,3 +187,21 @@ def test_a_vec_env_is_refused_by_name(vector):
     with pytest.raises(ConfigError, match="not a VecEnv"):
         agent.set_env(envs)
     envs.close()
+
+
+def test_a_model_file_loads_for_predict_and_refuses_learn_in_one_line(tmp_path):
+    from rbfnav.cli import main
+
+    out = tmp_path / "run"
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    trained = PRBFAgent.load(out / "checkpoint.npz")
+    model = PRBFAgent.load(out / "model.npz")
+    assert model.read_only is not None and trained.read_only is None
+    env = gym.make("rbfnav/Navigation-v0", map="paper-fig3")
+    obs, _ = env.reset(seed=0)
+    # the same weights: the same greedy action
+    assert np.array_equal(model.predict(obs)[0], trained.predict(obs)[0])
+    with pytest.raises(ConfigError, match="a model without training state"):
+        model.learn(10)
+    # a run folder reads its checkpoint
+    assert PRBFAgent.load(out).read_only is None

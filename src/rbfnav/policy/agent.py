@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from ..config import Config, from_mapping
-from ..errors import ConfigError
+from ..errors import ConfigError, ModelError
 from ..learning.learner import Episode, TDLearner
+from ..learning.model import load_model
 from ..learning.training import load_checkpoint, save_checkpoint
 from ..maps import load_map
 from ..maps.world import World
@@ -49,6 +50,9 @@ class PRBFAgent:
 
     def _setup(self, learner: TDLearner, env: Any) -> None:
         self.learner = learner
+        #: The model file the agent was read from when it holds no training state (it then
+        #: predicts but cannot learn on); None for an agent that can learn.
+        self.read_only: str | None = None
         #: Environment steps (learning steps) of training so far, as SB3 counts them.
         self.num_timesteps = sum(r.learning_steps for r in learner.history)
         self.env = None
@@ -104,6 +108,12 @@ class PRBFAgent:
         from a callback stops training.
         ``log_interval`` and ``tb_log_name`` are SB3's and unused here.
         """
+        if self.read_only is not None:
+            raise ConfigError(
+                f"this agent was loaded from {self.read_only}, a model without training state: "
+                "it predicts, but cannot learn on (load the run's checkpoint.npz to go on)",
+                field="learn",
+            )
         if total_timesteps < 0:
             raise ConfigError(f"must be >= 0, got {total_timesteps}", field="total_timesteps")
         if reset_num_timesteps:
@@ -210,9 +220,24 @@ class PRBFAgent:
     @classmethod
     def load(cls, path: str | Path, env: Any = None) -> PRBFAgent:
         """Read an agent written by :meth:`save` (or any checkpoint; a name without a suffix is
-        looked for with ``.npz``, as :meth:`save` writes it); ``env`` as in :meth:`set_env`."""
-        learner, _, meta = load_checkpoint(_npz_name(path))
+        looked for with ``.npz``, as :meth:`save` writes it; a run folder is read from its
+        ``checkpoint.npz``, else its ``model.npz``); ``env`` as in :meth:`set_env`.
+
+        A model file without training state (``rbfnav train``'s ``model.npz``) gives an agent
+        that predicts but cannot learn on: :meth:`learn` then says so.
+        """
+        path = _npz_name(path)
+        try:
+            learner, _, meta = load_checkpoint(path)
+            read_only = None
+        except ModelError as exc:
+            if not exc.message.startswith("not a checkpoint"):
+                raise
+            model = load_model(path)  # a model file (``train``'s model.npz): for predict
+            learner = TDLearner(model.world, model.config, prbf=model.prbf)
+            meta, read_only = model.meta, str(path)
         agent = cls.from_learner(learner)
+        agent.read_only = read_only
         spec = meta.get("agent", {})
         agent.discrete, agent.n_headings = (
             bool(spec.get("discrete", False)),
@@ -232,8 +257,11 @@ class PRBFAgent:
 
 
 def _npz_name(path: str | Path) -> Path:
-    """``path``, with ``.npz`` when it has no suffix."""
+    """``path``, with ``.npz`` when it has no suffix; a run folder's checkpoint (or model)."""
     path = Path(path)
+    if path.is_dir():
+        checkpoint = path / "checkpoint.npz"
+        return checkpoint if checkpoint.is_file() else path / "model.npz"
     return path if path.suffix else path.with_name(path.name + ".npz")
 
 
