@@ -141,3 +141,14 @@ def test_the_committed_tables_are_their_summary_json(name):
     s = json.loads((docs / "summary.json").read_text())
     md = summary_markdown(s["cells"], criterion_from(s["criterion"]), s["command"])
     assert md == (docs / "summary.md").read_text()
+
+
+def test_the_variants_preset_may_be_named_preset_and_a_variant_may_name_its_own(tmp_path):
+    text = SPEC.replace("base: fast", "preset: fast").replace(
+        "fast: {}", "fast: {}\n  online: {preset: fast-online}"
+    )
+    spec = load_ablation(write_spec(tmp_path, text))
+    assert spec.variants["fast"] == load_preset("fast")
+    assert spec.variants["online"] == load_preset("fast-online")
+    with pytest.raises(RbfnavError, match="not both"):
+        load_ablation(write_spec(tmp_path, SPEC.replace("base: fast", "base: fast\npreset: fast")))

@@ -165,3 +165,18 @@ def test_intervals_stay_in_range_and_count_the_values_they_use():
     cells = [c.strip() for c in line.strip("|").split("|")]
     assert cells[2] == "2" and cells[6] == "2"  # seeds, and the success-rate values used
     assert cells[9] == "n/a (one value)" and cells[10] == "1"  # the path ratio had one value
+
+
+def test_a_spec_config_may_start_from_a_preset(tmp_path):
+    from rbfnav.config import from_mapping, load_preset
+
+    text = SPEC.replace(
+        "config: {max_steps: 1500}", "config: {preset: fast-online, max_steps: 1500}"
+    )
+    spec = load_spec(write_spec(tmp_path, text))
+    (job, *_) = jobs_of(spec)
+    assert from_mapping(job["config"]) == load_preset("fast-online").replace(
+        max_steps=1500, eta=job["point"]["eta"]
+    )
+    with pytest.raises(ConfigError, match="unknown preset 'nope'"):
+        load_spec(write_spec(tmp_path, SPEC.replace("max_steps: 1500", "preset: nope")))

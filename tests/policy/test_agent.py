@@ -205,3 +205,19 @@ def test_a_model_file_loads_for_predict_and_refuses_learn_in_one_line(tmp_path):
         model.learn(10)
     # a run folder reads its checkpoint
     assert PRBFAgent.load(out).read_only is None
+
+
+def test_a_preset_reaches_the_agent_the_envs_and_the_learner():
+    from rbfnav import TDLearner, load_map
+    from rbfnav.config import load_preset
+
+    online = load_preset("fast-online")
+    assert PRBFAgent("paper-fig3", preset="fast-online", seed=0).config == online
+    assert PRBFAgent("paper-fig3", preset="fast-online", eta=0.2).config == online.replace(eta=0.2)
+    env = gym.make("rbfnav/NavigationDiscrete-v0", map="paper-fig3", preset="fast-online")
+    assert env.unwrapped.config == online.replace(stuck_check=0)
+    assert TDLearner(load_map("paper-fig3"), preset="fast", seed=0).config == load_preset("fast")
+    with pytest.raises(ValueError, match="not both"):
+        TDLearner(load_map("paper-fig3"), online, preset="fast")
+    with pytest.raises(ConfigError, match="unknown preset"):
+        PRBFAgent("paper-fig3", preset="nope")

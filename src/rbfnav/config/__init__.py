@@ -318,11 +318,25 @@ def validate(config: Config, source: str = "config") -> Config:
 
 
 def from_mapping(data: Any, base: Config | None = None, source: str = "config") -> Config:
-    """Build a validated :class:`Config` from a mapping of field names to values."""
+    """Build a validated :class:`Config` from a mapping of field names to values.
+
+    A ``preset`` key names a shipped preset (:func:`load_preset`) that the other fields then
+    change: ``{"preset": "fast-online", "eta": 0.2}``, in a sweep or ablation spec, the agent's
+    and the environments' keyword arguments alike.
+    """
     if data is None:
         data = {}
     if not isinstance(data, dict):
         raise ConfigError("expected a mapping of parameter names to values", source=source)
+    if "preset" in data:
+        data = dict(data)
+        name = data.pop("preset")
+        if name is not None:
+            if not isinstance(name, str):
+                raise ConfigError(
+                    f"expected a preset's name, got {name!r}", source=source, field="preset"
+                )
+            base = load_preset(name, base)
     unknown = sorted(set(map(str, data)) - set(_FIELD_TYPES))
     if unknown:
         raise ConfigError(f"unknown parameter(s): {', '.join(unknown)}", source=source)

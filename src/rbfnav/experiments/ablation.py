@@ -3,6 +3,7 @@
     maps: [paper-fig3, paper-fig4, path/to/map.yaml]   # built-in names or paths (relative to the spec)
     seeds: 20                                           # a count (0..19) or a list
     base: fast                                          # optional: a preset the variants start from
+                                                        # (or preset: fast; a variant may name its own)
     criterion: {success_rate: 0.98, path_ratio_median: 1.12, max_episodes: 100}  # over v2
     variants:                                           # name -> parameters over the base
       fast: {}
@@ -42,7 +43,7 @@ from .protocol import (
 from .study import Study, run_study
 from .sweep import read_spec, spec_maps, spec_seeds
 
-_KEYS = {"maps", "seeds", "base", "criterion", "variants"}
+_KEYS = {"maps", "seeds", "base", "preset", "criterion", "variants"}
 COLUMNS = (
     "map",
     "variant",
@@ -82,7 +83,10 @@ def load_ablation(path: str | Path, seeds: int | None = None) -> AblationSpec:
     if not isinstance(data["variants"], dict) or not data["variants"]:
         raise ConfigError("expected a mapping of name -> parameters", source=src, field="variants")
     seed_list = spec_seeds(seeds if seeds is not None else data.get("seeds", 20), src)
-    base = load_preset(str(data["base"])) if data.get("base") else Config()
+    if data.get("base") and data.get("preset"):
+        raise ConfigError("give the variants' preset as 'preset' or 'base', not both", source=src)
+    named = data.get("preset") or data.get("base")
+    base = load_preset(str(named)) if named else Config()
     crit = data.get("criterion") or {}
     if not isinstance(crit, dict):
         raise ConfigError("'criterion' must be a mapping", source=src)

@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
-from ..config import Config, validate
+from ..config import Config, load_preset, validate
 from ..maps.starts import FreeSpace, Novelty, sampler
 from ..maps.world import World
 from ..progress import bar as progress
@@ -70,7 +70,13 @@ class TDLearner:
         config: Config | None = None,
         seed: int | None = None,
         prbf: PRBF | None = None,
+        *,
+        preset: str | None = None,
     ):
+        if preset is not None:
+            if config is not None:
+                raise ValueError("give a config or a preset, not both (config.replace after)")
+            config = load_preset(preset)
         self.world = world
         self.config = validate(config or Config())
         check_seed(seed)
