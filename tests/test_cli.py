@@ -1,5 +1,7 @@
 """End-to-end runs of the command line, and its handling of bad input."""
 
+import csv
+import io
 import json
 import os
 import subprocess
@@ -556,3 +558,63 @@ def test_a_negative_seed_is_refused_in_one_line(tmp_path, capsys, command):
     code, err = in_process([*args, "--seed", "-1"], capsys)
     assert code == 2 and err.strip() == "rbfnav: error: command line: --seed: must be >= 0, got -1"
     assert not out.exists() and not (tmp_path / "f.png").exists()
+
+
+def _untimed(rows):
+    """Rows (dicts, or a CSV's text) without their timing figures, which differ run to run."""
+    if isinstance(rows, str):
+        rows = list(csv.DictReader(io.StringIO(rows)))
+    return [{k: v for k, v in r.items() if "seconds" not in k} for r in rows]
+
+
+def _drop_last_job(folder):
+    journal = folder / "jobs.jsonl"
+    lines = journal.read_text().splitlines()
+    journal.write_text("\n".join(lines[:-1]) + "\n")
+    return len(lines) - 1
+
+
+def test_a_resume_reads_the_studys_options_and_refuses_a_contradicting_one(tmp_path, capsys):
+    out = tmp_path / "rep"
+    args = ["reproduce", "fig3", "--seeds", "2", "--max-episodes", "10", "--eval-starts", "5"]
+    code, err = in_process([*args, "--out", out, "--jobs", "1"], capsys)
+    assert code == 0, err
+    first = json.loads((out / "summary.json").read_text())
+    jobs = _drop_last_job(out)
+    # no option but --resume: the journal's header keeps them
+    code, err = in_process(["reproduce", "--resume", out, "--jobs", "1"], capsys)
+    assert code == 0, err
+    assert len((out / "jobs.jsonl").read_text().splitlines()) == jobs + 1
+    again = json.loads((out / "summary.json").read_text())
+    assert again["seeds"] == 2 and again["criterion"] == first["criterion"]
+    assert _untimed(again["experiments"]) == _untimed(first["experiments"])
+    # the same option again is fine; another is refused by name, and nothing is touched
+    code, err = in_process(["reproduce", "fig3", "--seeds", "2", "--resume", out], capsys)
+    assert code == 0, err
+    before = (out / "jobs.jsonl").read_text()
+    code, err = in_process(["reproduce", "--resume", out, "--seeds", "3"], capsys)
+    assert code == 2 and "--seeds: 3 contradicts the study" in err and "--seeds 2" in err
+    code, err = in_process(["reproduce", "all", "--resume", out], capsys)
+    assert code == 2 and "figure: all contradicts" in err
+    assert (out / "jobs.jsonl").read_text() == before
+
+
+@pytest.mark.parametrize("command", ["sweep", "ablate"])
+def test_a_sweep_or_ablation_resumes_with_no_spec(tmp_path, capsys, command):
+    from tests.experiments import test_ablation, test_sweep
+
+    here = tmp_path / "spec"
+    here.mkdir()
+    module = test_sweep if command == "sweep" else test_ablation
+    spec = module.write_spec(here)
+    out = tmp_path / "out"
+    code, err = in_process([command, spec, "--out", out, "--jobs", "1"], capsys)
+    assert code == 0, err
+    rows = (out / "results.csv").read_text()
+    _drop_last_job(out)
+    code, err = in_process([command, "--resume", out, "--jobs", "1"], capsys)
+    assert code == 0, err
+    assert _untimed((out / "results.csv").read_text()) == _untimed(rows)
+    other = module.write_spec(tmp_path)  # the same text, another file
+    code, err = in_process([command, other, "--resume", out], capsys)
+    assert code == 2 and "contradicts the study" in err

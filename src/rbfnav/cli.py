@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import shlex
 import sys
 import tempfile
@@ -269,10 +270,12 @@ def _add_reproduce_parser(sub: argparse._SubParsersAction) -> None:
         "--out", type=Path, help="output folder (summary.json, summary.md, figures, jobs.jsonl)"
     )
     _add_resume_flag(r)
-    r.add_argument("--seeds", type=int, default=20, help="seeds per variant, 0..N-1 (default: 20)")
+    r.add_argument(
+        "--seeds", type=int, default=None, help="seeds per variant, 0..N-1 (default: 20)"
+    )
     r.add_argument(
         "--reading",
-        default="paper",
+        default=None,
         metavar="NAME|all",
         help="the reading of the paper to run (a shipped file of Config fields; see "
         "--list-readings), or all of them (default: paper)",
@@ -286,7 +289,7 @@ def _add_reproduce_parser(sub: argparse._SubParsersAction) -> None:
     crit.add_argument(
         "--criterion",
         choices=["v1", "v2"],
-        default="v2",
+        default=None,
         help="v2: blocked starts, the body's optimum, failures as inf, median <= 1.2 and p90 <= "
         "1.5, an evaluation before training; v1 (before v2): uniform starts, median over "
         "successes <= 1.25 (default: v2)",
@@ -294,14 +297,14 @@ def _add_reproduce_parser(sub: argparse._SubParsersAction) -> None:
     crit.add_argument(
         "--max-episodes",
         type=int,
-        default=1000,
+        default=None,
         help="episodes before a run counts as not reached (default: 1000)",
     )
     crit.add_argument(
-        "--eval-every", type=int, default=10, help="episodes between evaluations (default: 10)"
+        "--eval-every", type=int, default=None, help="episodes between evaluations (default: 10)"
     )
     crit.add_argument(
-        "--eval-starts", type=int, default=100, help="starts of each evaluation (default: 100)"
+        "--eval-starts", type=int, default=None, help="starts of each evaluation (default: 100)"
     )
 
 
@@ -309,7 +312,11 @@ def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:
     """The ``sweep`` subcommand: a grid of jobs from a spec."""
     sw = sub.add_parser("sweep", help="run a grid of (map, configuration, seed) jobs in parallel")
     sw.add_argument(
-        "spec", type=Path, metavar="SPEC.yaml", help="the sweep (see docs/experiments.md)"
+        "spec",
+        type=Path,
+        nargs="?",
+        metavar="SPEC.yaml",
+        help="the sweep (see docs/experiments.md; with --resume, the one it was started with)",
     )
     sw.add_argument("--out", type=Path, help="output folder (results.csv, summary.md, jobs.jsonl)")
     _add_resume_flag(sw)
@@ -323,7 +330,11 @@ def _add_ablate_parser(sub: argparse._SubParsersAction) -> None:
         "ablate", help="run named variants to a criterion on maps x seeds (docs/beyond.md)"
     )
     ab.add_argument(
-        "spec", type=Path, metavar="SPEC.yaml", help="the ablation (see docs/beyond.md)"
+        "spec",
+        type=Path,
+        nargs="?",
+        metavar="SPEC.yaml",
+        help="the ablation (see docs/beyond.md; with --resume, the one it was started with)",
     )
     ab.add_argument(
         "--out", type=Path, help="output folder (results.csv, summary.md, summary.json, jobs.jsonl)"
@@ -435,16 +446,73 @@ def _add_resume_flag(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _study_folder(args) -> tuple[Path, bool]:
-    """The output folder of a study (reproduce, sweep, ablate), and whether it resumes one."""
+def _study_folder(args, *, check: bool = True) -> tuple[Path, bool]:
+    """The output folder of a study (reproduce, sweep, ablate), and whether it resumes one
+    (``check``: refuse now a fresh run's folder that holds a run, unless ``--force``)."""
     if args.resume is not None:
         if args.out is not None and args.out.resolve() != args.resume.resolve():
             raise ConfigError("give --resume DIR or --out DIR, not both", source="command line")
         return args.resume, True
     if args.out is None:
         raise ConfigError("give --out DIR (or --resume DIR)", source="command line")
-    _fresh_folder(args.out, args.force)
+    if check:
+        _fresh_folder(args.out, args.force)
     return args.out, False
+
+
+#: The options of each resumable study and their defaults: a fresh run keeps them in its
+#: journal's header, and ``--resume DIR`` takes them from there (None: no default).
+STUDY_OPTIONS: dict[str, dict[str, Any]] = {
+    "reproduce": {
+        "figure": None,
+        "seeds": 20,
+        "reading": "paper",
+        "criterion": "v2",
+        "max_episodes": 1000,
+        "eval_every": 10,
+        "eval_starts": 100,
+    },
+    "sweep": {"spec": None},
+    "ablate": {"spec": None, "seeds": None},
+}
+
+
+def _flag(name: str) -> str:
+    return name if name in ("figure", "spec") else "--" + name.replace("_", "-")
+
+
+def _study_options(args: argparse.Namespace, command: str, out: Path, resume: bool) -> dict:
+    """The study's options, set on ``args``: those given, and for a resume those its journal
+    kept (an option given that contradicts them is refused by name), else the defaults. A spec
+    is kept as a path relative to the study's folder, so that no journal names this machine's
+    folders."""
+    from .experiments.journal import stored_options
+
+    stored = stored_options(out) if resume else None
+    chosen: dict[str, Any] = {}
+    for name, default in STUDY_OPTIONS[command].items():
+        given = getattr(args, name)
+        if name == "spec" and given is not None:
+            given = Path(os.path.relpath(Path(given).resolve(), Path(out).resolve()))
+        value = given
+        if stored is not None and name in stored:
+            kept = stored[name]
+            kept_value = Path(kept) if name == "spec" and kept is not None else kept
+            if given is not None and given != kept_value:
+                raise ConfigError(
+                    f"{given} contradicts the study in {out}, started with {_flag(name)} "
+                    f"{kept} (leave it out to resume)",
+                    source="command line",
+                    field=_flag(name),
+                )
+            value = kept_value
+        if value is None:
+            value = default
+        chosen[name] = str(value) if isinstance(value, Path) else value
+        if name == "spec" and value is not None:
+            value = (Path(out) / value).resolve() if not Path(value).is_absolute() else value
+        setattr(args, name, value)
+    return chosen
 
 
 def _running(args: argparse.Namespace, resume: bool) -> dict[str, Any]:
@@ -746,15 +814,20 @@ def cmd_reproduce(args) -> int:
             base = f" (changes {r.choice} of {r.based_on})" if r.based_on else ""
             print(f"{name:<18}{r.summary}{base}")
         return 0
-    if args.figure is None:
+    if args.figure is None and args.resume is None:
         raise ConfigError("name a figure or all (or pass --list-readings)", field="figure")
+    if args.jobs is not None:
+        _positive(args.jobs, "--jobs")
+    out, resume = _study_folder(args, check=False)
+    options = _study_options(args, "reproduce", out, resume)
+    if args.figure is None:
+        raise ConfigError(f"{out} keeps no figure to resume: name it", field="figure")
     if args.reading != "all":
         load_reading(args.reading)  # an unknown reading fails before any folder is made
     for name in ("seeds", "max_episodes", "eval_every", "eval_starts"):
         _positive(getattr(args, name), "--" + name.replace("_", "-"))
-    if args.jobs is not None:
-        _positive(args.jobs, "--jobs")
-    out, resume = _study_folder(args)
+    if not resume:
+        _fresh_folder(out, args.force)
     crit = replace(
         CRITERIA[args.criterion],
         max_episodes=args.max_episodes,
@@ -770,13 +843,11 @@ def cmd_reproduce(args) -> int:
             reading=args.reading,
             criterion=crit,
             command=command,
+            options=options,
             **_running(args, resume),
         )
-    except KeyboardInterrupt:
-        same = ["reproduce", args.figure, "--seeds", args.seeds, "--reading", args.reading]
-        same += ["--criterion", args.criterion, "--max-episodes", args.max_episodes]
-        same += ["--eval-every", args.eval_every, "--eval-starts", args.eval_starts]
-        return _interrupted_study(out, same, args)
+    except KeyboardInterrupt:  # the journal keeps the options: --resume needs none
+        return _interrupted_study(out, ["reproduce"], args)
     for e in summary["experiments"]:
         med = (
             "not reached" if e["median_episodes"] is None else f"{e['median_episodes']:g} episodes"
@@ -796,15 +867,20 @@ def cmd_sweep(args) -> int:
 
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
-    out, resume = _study_folder(args)
+    out, resume = _study_folder(args, check=False)
+    options = _study_options(args, "sweep", out, resume)
+    if args.spec is None:
+        raise ConfigError("give the sweep's SPEC.yaml", source="command line", field="spec")
+    if not resume:
+        _fresh_folder(out, args.force)
     from .experiments.journal import finished
 
     before = finished(out) if resume else 0
     command = _command_line("sweep")
     try:
-        rows = sweep(args.spec, out, command=command, **_running(args, resume))
+        rows = sweep(args.spec, out, command=command, options=options, **_running(args, resume))
     except KeyboardInterrupt:
-        return _interrupted_study(out, ["sweep", args.spec], args)
+        return _interrupted_study(out, ["sweep"], args)
     ran = len(rows) - before
     kept = f" ({before} more from the journal)" if before else ""
     print(f"ran {ran} jobs{kept}; wrote {out / 'results.csv'} and {out / 'summary.md'}")
@@ -818,14 +894,18 @@ def cmd_ablate(args) -> int:
         _positive(args.jobs, "--jobs")
     if args.seeds is not None:
         _positive(args.seeds, "--seeds")
-    out, resume = _study_folder(args)
+    out, resume = _study_folder(args, check=False)
+    options = _study_options(args, "ablate", out, resume)
+    if args.spec is None:
+        raise ConfigError("give the ablation's SPEC.yaml", source="command line", field="spec")
+    if not resume:
+        _fresh_folder(out, args.force)
     spec = load_ablation(args.spec, args.seeds)
     command = _command_line("ablate")
     try:
-        cells = ablate(spec, out, command, **_running(args, resume))
+        cells = ablate(spec, out, command, options=options, **_running(args, resume))
     except KeyboardInterrupt:
-        seeds = [] if args.seeds is None else ["--seeds", args.seeds]
-        return _interrupted_study(out, ["ablate", args.spec, *seeds], args)
+        return _interrupted_study(out, ["ablate"], args)
     print(
         f"ran {len(cells)} cells; wrote {out / 'results.csv'}, {out / 'summary.json'} "
         f"and {out / 'summary.md'}"

@@ -109,7 +109,7 @@ def test_repeated_ctrl_c_ends_a_sweep(tmp_path, signals, gap):
     proc = _start(["sweep", "spec.yaml", "--out", "out", "--jobs", "2"], tmp_path)
     _wait_for_workers(proc)
     err = _interrupt(proc, signals, gap)
-    assert "resume with rbfnav sweep spec.yaml --resume out" in err
+    assert "resume with rbfnav sweep --resume out" in err
     _journal_is_intact(tmp_path / "out")
     assert not (tmp_path / "out" / "results.csv").exists()
 

@@ -75,7 +75,7 @@ def test_an_interrupted_sweep_resumes_to_the_uninterrupted_tables(tmp_path, how)
     assert 2 <= done < JOBS and not (out / "results.csv").exists()
     if how == signal.SIGINT:
         assert proc.returncode == 130
-        assert f"resume with rbfnav sweep {spec} --resume {out}" in err
+        assert f"resume with rbfnav sweep --resume {out}" in err
         assert "Traceback" not in err and "leaked" not in err and "Warning" not in err
     assert main(["sweep", str(spec), "--resume", str(out), "--jobs", "2"]) == 0
     assert results_table(out) == results_table(whole)
@@ -158,9 +158,9 @@ def test_reproduce_resumes_after_kill_9_to_the_same_summary_and_pictures(tmp_pat
     _kill_9_after_two_jobs(["reproduce", "fig3", *tiny, "--out", str(out), "--jobs", "2"], out)
     done = _lines(out / NAME) - 1
     assert 2 <= done < 13 and not (out / "summary.json").exists()
-    # another study's options are refused, naming the journal
+    # an option that contradicts the study's is refused by name
     assert main(["reproduce", "fig3", *tiny[:-1], "5", "--resume", str(out)]) == 2
-    assert "jobs.jsonl: was written for another study" in capsys.readouterr().err
+    assert "--eval-starts: 5 contradicts the study" in capsys.readouterr().err
     assert main(["reproduce", "fig3", *tiny, "--resume", str(out), "--jobs", "2"]) == 0
     assert _lines(out / NAME) - 1 == 13  # one illustration and twelve runs
     a, b = (json.loads((d / "summary.json").read_text()) for d in (whole, out))

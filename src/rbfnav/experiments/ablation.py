@@ -260,14 +260,16 @@ def ablate(
     address: str | None = None,
     progress_bar: bool = True,
     resume: bool = False,
+    options: dict | None = None,
 ) -> list[dict]:
-    """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``.
+    """Run every job of ``spec``; write results.csv, summary.json and summary.md into ``out``
+    (``options``: the command's, kept in the journal for a resume).
 
     Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
     jobs it lacks (:mod:`rbfnav.experiments.journal`).
     """
     rows = run_study(
-        Study("ablation", jobs_of(spec), _run_job, desc="ablation"),
+        Study("ablation", jobs_of(spec), _run_job, desc="ablation", options=options),
         out,
         resume=resume,
         backend=backend,

@@ -67,15 +67,43 @@ def finished(folder: Path) -> int:
     return done
 
 
+def _study_of(header: dict) -> dict:
+    """What identifies a study in its journal's header: all but the options it was given."""
+    return {k: v for k, v in header.items() if k != "options"}
+
+
+def stored_options(folder: Path) -> dict[str, Any] | None:
+    """The options the command that started the study in ``folder`` was given, from its
+    journal's header (None: no journal, or one written before options were kept)."""
+    path = Path(folder) / NAME
+    try:
+        with open(path) as f:
+            header = json.loads(f.readline())
+    except (OSError, json.JSONDecodeError):
+        return None
+    options = header.get("options") if isinstance(header, dict) else None
+    return options if isinstance(options, dict) else None
+
+
 class Journal:
     """The finished jobs of one study in ``folder``; ``resume`` keeps what an earlier run wrote."""
 
-    def __init__(self, folder: Path, study: str, jobs: list[Any], *, resume: bool):
+    def __init__(
+        self,
+        folder: Path,
+        study: str,
+        jobs: list[Any],
+        *,
+        resume: bool,
+        options: dict[str, Any] | None = None,
+    ):
         self.path = Path(folder) / NAME
         self.jobs = jobs
         self._keys = [_key(j) for j in jobs]
         digest = hashlib.sha256("\n".join(self._keys).encode()).hexdigest()
-        self.header = {"study": study, "jobs": len(jobs), "digest": digest}
+        self.header: dict[str, Any] = {"study": study, "jobs": len(jobs), "digest": digest}
+        if options is not None:  # the command's options, which a resume takes from here
+            self.header["options"] = options
         self.done: dict[int, Any] = {}
         if resume:
             self._read()
@@ -90,7 +118,7 @@ class Journal:
             header = json.loads(lines[0])
         except json.JSONDecodeError:
             raise ConfigError("is not a study journal", source=str(self.path)) from None
-        if header != self.header:
+        if _study_of(header) != _study_of(self.header):
             raise ConfigError(
                 f"was written for another study ({header.get('study')}, {header.get('jobs')} "
                 f"jobs): resume with the same spec and options",

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -780,6 +780,7 @@ def reproduce(
     progress_bar: bool = True,
     command: str = "rbfnav reproduce",
     resume: bool = False,
+    options: dict | None = None,
 ) -> dict:
     """Run the figures' experiments under one reading (or ``all``) and write the summaries,
     the claims' verdicts and the pictures into ``out``.
@@ -790,6 +791,7 @@ def reproduce(
     criterion = criterion or CRITERIA["v2"]
     readings = reading_list(reading)
     study = reproduction_study(figure_names(which), readings, seeds, criterion)
+    study = replace(study, options=options)
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ConfigError("exists and is not a folder", source=str(out))

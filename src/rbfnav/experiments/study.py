@@ -39,6 +39,9 @@ class Study:
     cost: Callable[[dict[str, Any]], float] | None = None
     """A rough guess of a job's length: the longest start first, so that the workers are not left
     waiting for one at the end (None: in the jobs' order)."""
+    options: dict[str, Any] | None = None
+    """The options of the command that runs it, kept in the journal's header so that a resume
+    needs none (:func:`rbfnav.experiments.journal.stored_options`)."""
 
 
 def run_study(
@@ -59,7 +62,7 @@ def run_study(
     out = Path(out)
     if not resume:  # a resumed study's folder must hold its journal: none is made for it
         out.mkdir(parents=True, exist_ok=True)
-    journal = Journal(out, study.name, study.jobs, resume=resume)
+    journal = Journal(out, study.name, study.jobs, resume=resume, options=study.options)
     todo = journal.pending()
     if study.cost is not None:
         todo.sort(key=lambda k: study.cost(study.jobs[k]), reverse=True)  # stable: ties in order

@@ -295,8 +295,10 @@ def sweep(
     progress_bar: bool = True,
     command: str = "rbfnav sweep",
     resume: bool = False,
+    options: dict | None = None,
 ) -> list[dict]:
-    """Run a sweep and write ``results.csv`` and ``summary.md`` into ``out``.
+    """Run a sweep and write ``results.csv`` and ``summary.md`` into ``out`` (``options``: the
+    command's, kept in the journal for a resume).
 
     Each finished job is written to ``out/jobs.jsonl`` as it lands; ``resume`` runs only the
     jobs it lacks (:mod:`rbfnav.experiments.journal`).
@@ -307,7 +309,7 @@ def sweep(
         raise ConfigError("exists and is not a folder", source=str(out))
     jobs = jobs_of(spec)
     rows = run_study(
-        Study("sweep", jobs, _run_job, desc="sweeping"),
+        Study("sweep", jobs, _run_job, desc="sweeping", options=options),
         out,
         resume=resume,
         backend=backend,
