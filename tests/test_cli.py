@@ -618,3 +618,28 @@ def test_a_sweep_or_ablation_resumes_with_no_spec(tmp_path, capsys, command):
     other = module.write_spec(tmp_path)  # the same text, another file
     code, err = in_process([command, other, "--resume", out], capsys)
     assert code == 2 and "contradicts the study" in err
+
+
+def test_peers_resumes_with_the_options_it_was_started_with(tmp_path, capsys):
+    from tests.experiments.test_sweep import SMALL
+
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    (maps / "small.yaml").write_text(SMALL)
+    out = tmp_path / "bench"
+    first = ["peers", "--maps", maps / "small.yaml", "--seeds", "2", "--out", out]
+    code, err = in_process([*first, "--only", "untrained", "--no-progress"], capsys)
+    assert code == 0, err
+    kept = json.loads((out / "options.json").read_text())
+    assert kept["maps"] == ["../maps/small.yaml"] and kept["seeds"] == 2  # no folder of ours
+    code, err = in_process(
+        ["peers", "--resume", out, "--only", "geodesic", "--no-progress"], capsys
+    )
+    assert code == 0, err
+    summary = json.loads((out / "summary.json").read_text())
+    names = {r["contender"] for r in summary["runs"]}
+    assert names == {"untrained", "geodesic"} and {r["seed"] for r in summary["runs"]} == {0, 1}
+    code, err = in_process(["peers", "--resume", out, "--seeds", "3"], capsys)
+    assert code == 2 and "--seeds: 3 contradicts the benchmark" in err
+    code, err = in_process(["peers", "--resume", tmp_path / "nowhere"], capsys)
+    assert code == 2 and "holds no benchmark to resume" in err

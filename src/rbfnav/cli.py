@@ -403,13 +403,20 @@ def _add_peers_parser(sub) -> None:
         "--maps",
         nargs="+",
         metavar="MAP",
-        default=["paper-fig3", "paper-fig5"],
+        default=None,
         help="built-in map names or map files (default: paper-fig3 paper-fig5)",
     )
     pe.add_argument(
-        "--seeds", type=int, default=3, metavar="N", help="training seeds 0..N-1 (default: 3)"
+        "--seeds", type=int, default=None, metavar="N", help="training seeds 0..N-1 (default: 3)"
     )
-    pe.add_argument("--out", required=True, type=Path, metavar="DIR", help="output folder")
+    pe.add_argument("--out", type=Path, metavar="DIR", help="output folder")
+    pe.add_argument(
+        "--resume",
+        type=Path,
+        metavar="DIR",
+        help="go on with the benchmark in DIR with the options it was started with (kept in "
+        "DIR/options.json)",
+    )
     pe.add_argument(
         "--only",
         nargs="+",
@@ -420,7 +427,7 @@ def _add_peers_parser(sub) -> None:
         "--ours",
         nargs="+",
         action="extend",
-        default=[],
+        default=None,
         metavar="NAME=CONFIG.yaml",
         help="more contenders of our learner: a YAML file of rbfnav.Config fields",
     )
@@ -474,6 +481,7 @@ STUDY_OPTIONS: dict[str, dict[str, Any]] = {
     },
     "sweep": {"spec": None},
     "ablate": {"spec": None, "seeds": None},
+    "peers": {"maps": ["paper-fig3", "paper-fig5"], "seeds": 3, "ours": []},
 }
 
 
@@ -985,9 +993,8 @@ def cmd_peers(args) -> int:
     from .experiments import peers
     from .viz.peers_plot import plot_checkpoints, plot_success
 
-    out = args.out
-    if out.exists() and not out.is_dir():
-        raise ConfigError("exists and is not a folder", source=str(out))
+    out = _peers_folder(args)
+    options = _peers_options(args, out)
 
     def pictures(summary: dict, runs: list[dict]) -> None:
         plot_success(summary, runs, out / "success.png")
@@ -1005,6 +1012,7 @@ def cmd_peers(args) -> int:
             settings=peers.PeerSettings(progress_bar=not args.no_progress),
             force=args.force,
             on_update=pictures,
+            options=options,
         )
     except KeyboardInterrupt:
         again = "the same command without --force" if args.force else "the same command"
@@ -1019,6 +1027,74 @@ def cmd_peers(args) -> int:
         f"{time.perf_counter() - t0:.0f} s; table in {out / 'summary.md'}"
     )
     return 0
+
+
+def _peers_folder(args) -> Path:
+    """The benchmark's folder: ``--out`` or ``--resume`` (the same folder if both)."""
+    if args.resume is not None:
+        if args.out is not None and args.out.resolve() != args.resume.resolve():
+            raise ConfigError("give --resume DIR or --out DIR, not both", source="command line")
+        if not args.resume.is_dir():
+            raise ConfigError("holds no benchmark to resume", source=str(args.resume))
+        return args.resume
+    if args.out is None:
+        raise ConfigError("give --out DIR (or --resume DIR)", source="command line")
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError("exists and is not a folder", source=str(args.out))
+    return args.out
+
+
+def _relative_to(out: Path, item: str) -> str:
+    """A map or an ``--ours`` file as the options keep it: a file's path relative to ``out``
+    (so that no folder of this machine is written down), a built-in name as it is."""
+    name, sep, path = item.rpartition("=") if "=" in item else ("", "", item)
+    if Path(path).exists():
+        path = os.path.relpath(Path(path).resolve(), out.resolve())
+    return f"{name}{sep}{path}"
+
+
+def _resolved(out: Path, item: str) -> str:
+    """:func:`_relative_to` read back: a kept relative file path from ``out``."""
+    name, sep, path = item.rpartition("=") if "=" in item else ("", "", item)
+    candidate = out / path
+    return f"{name}{sep}{candidate}" if candidate.exists() else item
+
+
+def _peers_options(args, out: Path) -> dict:
+    """The benchmark's maps, seeds and our extra contenders: given, else those its folder kept
+    (an option given that contradicts them is refused by name), else the defaults."""
+    from .experiments.peers.runner import OPTIONS
+
+    stored = None
+    if args.resume is not None and (out / OPTIONS).is_file():
+        stored = json.loads((out / OPTIONS).read_text())
+    chosen = {}
+    for name, default in STUDY_OPTIONS["peers"].items():
+        given = getattr(args, name)
+        if given is not None and name in ("maps", "ours"):
+            given = [_relative_to(out, str(v)) for v in given]
+        elif given is None and (stored is None or name not in stored):
+            setattr(args, name, default)  # a default: run with it as it is
+        value = given
+        if stored is not None and name in stored:
+            if given is not None and given != stored[name]:
+                shown = " ".join(map(str, given)) if isinstance(given, list) else given
+                kept = stored[name]
+                kept = " ".join(map(str, kept)) if isinstance(kept, list) else kept
+                raise ConfigError(
+                    f"{shown} contradicts the benchmark in {out}, started with {_flag(name)} "
+                    f"{kept} (leave it out to resume)",
+                    source="command line",
+                    field=_flag(name),
+                )
+            value = stored[name]
+        chosen[name] = default if value is None else value
+        if given is None and stored is not None and name in stored:  # taken from the folder
+            kept = stored[name]
+            setattr(
+                args, name, [_resolved(out, v) for v in kept] if isinstance(kept, list) else kept
+            )
+    return chosen
 
 
 COMMANDS = {

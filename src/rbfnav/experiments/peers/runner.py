@@ -177,6 +177,10 @@ def _outcome(job: _Job, run: PeerRun) -> str:
     )
 
 
+#: The file of a benchmark's folder that keeps the options it was started with.
+OPTIONS = "options.json"
+
+
 def run_peers(
     maps: Sequence[str],
     seeds: int,
@@ -187,6 +191,7 @@ def run_peers(
     settings: PeerSettings | None = None,
     force: bool = False,
     on_update: Callable[[dict, list[dict]], None] | None = None,
+    options: dict | None = None,
 ) -> dict:
     """Run the benchmark into ``out`` and return the summary (also written as summary.json and .md).
 
@@ -195,13 +200,16 @@ def run_peers(
     ``force``); the others are taken from ``out`` when there and left out
     otherwise. The summary is rewritten, and ``on_update(summary, runs)`` called
     (``runs``: every result as plain data, with its curve),
-    after every finished run, so an interrupted benchmark keeps what it did.
+    after every finished run, so an interrupted benchmark keeps what it did. ``options`` (the
+    command's) are kept in ``out/options.json``, from which ``rbfnav peers --resume`` reads them.
     """
     settings = settings or PeerSettings()
     contenders = list(contenders if contenders is not None else default_contenders())
     selected, entries = _checked(contenders, maps, seeds, only)
     out = Path(out)
     (out / "runs").mkdir(parents=True, exist_ok=True)
+    if options is not None:
+        _write_json(out / OPTIONS, options)
     jobs = _jobs(contenders, entries, seeds, out, settings, selected if force else set())
     # by job number: the runs are listed in the jobs' order however many were cached, so that a
     # resumed benchmark writes the summary of an uninterrupted one
