@@ -2,12 +2,13 @@
 
     python benchmarks/reproduction_tables.py [docs/reproduction/summary.json]
 
-Prints seven markdown tables, readings as columns: the claims' verdicts under criterion v2,
+Prints nine markdown tables, readings as columns: the claims' verdicts under criterion v2,
 under the lenient criterion and by the paper's own quantities, those quantities with their 95%
 bootstrap intervals, each claim's effect sizes with their 95% bootstrap intervals beside
 the paper's figure, the median episodes to criterion (and the reached fraction) of every
 experiment, and the full greedy evaluation where every run stopped (success / median /
-90th-percentile path ratio, failures as inf; medians over seeds).
+90th-percentile path ratio, failures as inf; medians over seeds); then, under the first reading,
+the untrained policy and the map-knowing planners from the same starts.
 """
 
 from __future__ import annotations
@@ -96,6 +97,32 @@ def main() -> None:
                 f"{_f(fi['path_ratio_p90'])}"
             )
         print(f"| {fig} | {var} | " + " | ".join(cells) + " |")
+    _first_reading_tables(d, readings[0], exps, by)
+
+
+def _first_reading_tables(d: dict, reading: str, exps: list, by: dict) -> None:
+    """Under the first reading (``paper``): the untrained policy, and the map planners."""
+    print(f"\n| figure | variant | success | median path ratio | p90 path ratio | met before "
+          f"learning (`{reading}`) |")  # fmt: skip
+    print("|---|---|---|---|---|---|")
+    for fig, var in exps:
+        e = by[(reading, fig, var)]
+        u = e.get("untrained") or {}
+        if not u:
+            continue
+        print(
+            f"| {fig} | {var} | {u['success_rate']:.2f} | {_f(u['path_ratio_median'])} | "
+            f"{_f(u['path_ratio_p90'])} | {e['met_before_learning']} of {e['seeds']} |"
+        )
+    print("\n| map | planner | success | median path ratio | p90 path ratio | contacts per "
+          "rollout | median least clearance, centre to obstacle (m) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
+    for p in d.get("planners", []):
+        print(
+            f"| {p['map']} | {p['planner']} | {p['success_rate']:.2f} | "
+            f"{_f(p['path_ratio_median'])} | {_f(p['path_ratio_p90'])} | "
+            f"{p['contacts_per_rollout']:.2f} | {p['clearance_median']:.3f} |"
+        )
 
 
 if __name__ == "__main__":
