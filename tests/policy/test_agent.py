@@ -221,3 +221,32 @@ def test_a_preset_reaches_the_agent_the_envs_and_the_learner():
         TDLearner(load_map("paper-fig3"), online, preset="fast")
     with pytest.raises(ConfigError, match="unknown preset"):
         PRBFAgent("paper-fig3", preset="nope")
+
+
+def test_sb3s_logger_gets_what_sb3s_agents_record(tmp_path):
+    import csv
+
+    from stable_baselines3.common.logger import configure
+
+    agent = PRBFAgent("paper-fig3", seed=0)
+    agent.set_logger(configure(str(tmp_path), ["csv"]))
+    agent.learn(400)
+    rows = list(csv.DictReader((tmp_path / "progress.csv").open()))
+    assert len(rows) == agent.learner.episodes_done >= 2  # one row per episode (log_interval 1)
+    last = rows[-1]
+    for key in ("rollout/ep_rew_mean", "rollout/ep_len_mean", "time/fps", "time/total_timesteps"):
+        assert last[key] != ""
+    assert int(last["time/total_timesteps"]) == agent.num_timesteps
+    wins = [r.success for r in agent.learner.history]
+    assert float(last["rollout/ep_rew_mean"]) == pytest.approx(10.0 * np.mean(wins))
+    lengths = [r.learning_steps for r in agent.learner.history]
+    assert float(last["rollout/ep_len_mean"]) == pytest.approx(np.mean(lengths))
+    assert "train/reflexes" in last and "rollout/success_rate" in last
+
+
+def test_tensorboard_log_writes_event_files_per_learn_call(tmp_path):
+    agent = PRBFAgent("paper-fig3", seed=0, tensorboard_log=tmp_path)
+    agent.learn(200)
+    agent.learn(200, tb_log_name="again")
+    events = sorted(p.parent.name for p in tmp_path.rglob("events.out.tfevents.*"))
+    assert events == ["PRBFAgent_1", "again_1"]

@@ -11,6 +11,8 @@ environment, so a loop written for an SB3 model runs unchanged with it.
 from __future__ import annotations
 
 import math
+import time
+from collections import deque
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -43,10 +45,22 @@ class PRBFAgent:
     action space its predictions are for.
     """
 
-    def __init__(self, env: Any, seed: int | None = None, **config: Any):
+    def __init__(
+        self,
+        env: Any,
+        seed: int | None = None,
+        tensorboard_log: str | Path | None = None,
+        verbose: int = 0,
+        **config: Any,
+    ):
         world, base, env_obj = _task(env)
         learner = TDLearner(world, from_mapping(config, base, source="agent"), seed=seed)
         self._setup(learner, env_obj)
+        #: SB3's: a folder for TensorBoard event files (a run ``TB_LOG_NAME_N`` in it per
+        #: :meth:`learn`, as SB3 names them); None: none.
+        self.tensorboard_log = None if tensorboard_log is None else str(tensorboard_log)
+        #: SB3's: 1 prints the logged figures to the terminal after each episode logged.
+        self.verbose = int(verbose)
 
     def _setup(self, learner: TDLearner, env: Any) -> None:
         self.learner = learner
@@ -57,6 +71,12 @@ class PRBFAgent:
         self.num_timesteps = sum(r.learning_steps for r in learner.history)
         self.env = None
         self._logger: Any = None
+        self._custom_logger = False
+        self.tensorboard_log: str | None = None
+        self.verbose = 0
+        #: The last 100 episodes' (return, length in environment steps, success), as SB3's
+        #: ``ep_info_buffer`` keeps them for ``rollout/ep_rew_mean``.
+        self.ep_info_buffer: deque[tuple[float, int, bool]] = deque(maxlen=100)
         self.discrete, self.n_headings = False, 8
         if env is not None:
             self.set_env(env)
@@ -106,7 +126,13 @@ class PRBFAgent:
         ``get_env()`` they see as SB3's ``VecEnv``; an agent made from a map
         gets an environment of its map (``NavigationEnv``) for them. False
         from a callback stops training.
-        ``log_interval`` and ``tb_log_name`` are SB3's and unused here.
+        As SB3's agents do, ``learn`` records ``rollout/ep_rew_mean``, ``rollout/ep_len_mean``
+        (over the last 100 episodes), ``rollout/success_rate``, ``time/fps`` and
+        ``time/total_timesteps``, with the learner's own ``train/reflexes``, ``train/bypasses``,
+        ``train/escapes`` and ``train/path_length`` of the last episode, to the logger of
+        :meth:`set_logger`, or to one of its own (TensorBoard event files in
+        ``tensorboard_log/TB_LOG_NAME_N`` when the agent was made with ``tensorboard_log``),
+        and writes them every ``log_interval`` episodes.
         """
         if self.read_only is not None:
             raise ConfigError(
@@ -120,7 +146,14 @@ class PRBFAgent:
             self.num_timesteps = 0
         else:
             total_timesteps += self.num_timesteps
+        if not self._custom_logger:  # as SB3: a logger of the run's own, unless one was set
+            from stable_baselines3.common.utils import configure_logger
+
+            self._logger = configure_logger(
+                self.verbose, self.tensorboard_log, tb_log_name, reset_num_timesteps
+            )
         hooks = _Hooks(self, callback)
+        clock = _Clock(self.num_timesteps)
         bar = progress_bar_of(
             total=total_timesteps,
             initial=min(self.num_timesteps, total_timesteps),
@@ -134,6 +167,7 @@ class PRBFAgent:
                 hooks.rollout_start()
                 record, path = self.learner.episode()
                 go_on = hooks.episode(record, path)
+                self._log_episode(record, clock, log_interval)
                 bar.update(min(self.num_timesteps, total_timesteps) - bar.n)
                 if not go_on:
                     break
@@ -142,6 +176,30 @@ class PRBFAgent:
         finally:
             bar.close()
         return self
+
+    def _log_episode(self, record: Episode, clock: _Clock, log_interval: int) -> None:
+        """Record what SB3's off-policy agents record after an episode, and the learner's own
+        figures, and write them out every ``log_interval`` episodes."""
+        reward = self.config.reward if record.success else 0.0
+        reward -= self.config.negative_reward * (record.reflexes + record.bypasses)
+        self.ep_info_buffer.append((reward, record.learning_steps, record.success))
+        clock.episodes += 1
+        log = self.logger
+        rewards, lengths, wins = zip(*self.ep_info_buffer, strict=True)
+        log.record("rollout/ep_rew_mean", float(np.mean(rewards)))
+        log.record("rollout/ep_len_mean", float(np.mean(lengths)))
+        log.record("rollout/success_rate", float(np.mean(wins)))
+        log.record("train/reflexes", record.reflexes)
+        log.record("train/bypasses", record.bypasses)
+        log.record("train/escapes", record.escapes)
+        log.record("train/path_length", record.path_length)
+        elapsed = max(time.perf_counter() - clock.t0, 1e-9)
+        log.record("time/episodes", self.learner.episodes_done, exclude="tensorboard")
+        log.record("time/fps", int((self.num_timesteps - clock.steps0) / elapsed))
+        log.record("time/time_elapsed", int(elapsed), exclude="tensorboard")
+        log.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
+        if log_interval > 0 and clock.episodes % log_interval == 0:
+            log.dump(step=self.num_timesteps)
 
     @property
     def logger(self) -> Any:
@@ -153,8 +211,10 @@ class PRBFAgent:
         return self._logger
 
     def set_logger(self, logger: Any) -> None:
-        """Use SB3's ``logger`` (``stable_baselines3.common.logger.configure(...)``)."""
+        """Use SB3's ``logger`` (``stable_baselines3.common.logger.configure(...)``): ``learn``
+        records to it, as SB3's agents do, instead of making one of its own."""
         self._logger = logger
+        self._custom_logger = True
 
     def get_vec_normalize_env(self) -> None:
         """SB3's: the agent observes no normalised environment (CheckpointCallback asks)."""
@@ -254,6 +314,15 @@ class PRBFAgent:
             return round(heading / (2 * math.pi) * self.n_headings) % self.n_headings
         a = math.remainder(heading, 2 * math.pi) / math.pi
         return np.array([min(1.0, max(-1.0, a))], dtype=np.float32)
+
+
+class _Clock:
+    """Where a :meth:`PRBFAgent.learn` call started: its time and step count, for ``time/fps``."""
+
+    def __init__(self, steps: int):
+        self.t0 = time.perf_counter()
+        self.steps0 = steps
+        self.episodes = 0
 
 
 def _npz_name(path: str | Path) -> Path:
