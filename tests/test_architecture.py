@@ -22,7 +22,7 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("base", ("errors", "files", "progress", "interrupts")),
     ("config", ("config",)),
     ("core", ("core",)),
-    ("seam", ("sim", "robot")),
+    ("seam", ("sim", "kernels", "robot")),
     ("maps", ("maps",)),
     ("learning", ("learning",)),
     ("viz", ("viz",)),
@@ -31,8 +31,10 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("experiments", ("experiments",)),
     ("interface", ("cli", "bench", "reference", "__main__", "__init__")),
 ]
-#: The one module outside the core that may import it.
-SEAM = "rbfnav.sim"
+#: The modules outside the core that may import it: the Simulation, and the numeric helpers the
+#: value function and the map take from the core (which import neither, so that no circle runs
+#: through the Simulation).
+SEAM = ("rbfnav.sim", "rbfnav.kernels")
 
 
 def _modules() -> list[Path]:
@@ -62,16 +64,17 @@ def _type_checking(node: ast.AST) -> bool:
     )
 
 
-def _imports(path: Path, module: str | None = None) -> set[str]:
-    """Every module (or name in one) that ``path`` imports at run time, as absolute names;
-    ``module``: the name it is read as (default: its own)."""
+def _imports(path: Path, module: str | None = None, *, types: bool = False) -> set[str]:
+    """Every module (or name in one) that ``path`` imports at run time (``types``: and under
+    ``if TYPE_CHECKING:``), as absolute names; ``module``: the name it is read as (default:
+    its own)."""
     module = module or _name(path)
     package = module.split(".") if path.name == "__init__.py" else module.split(".")[:-1]
     names: set[str] = set()
 
     def visit(node: ast.AST) -> None:
         for child in ast.iter_child_nodes(node):
-            if _type_checking(child):
+            if _type_checking(child) and not types:
                 for other in child.orelse:  # the else branch does run
                     visit(ast.Module(body=[other], type_ignores=[]))
                 continue
@@ -88,12 +91,12 @@ def _imports(path: Path, module: str | None = None) -> set[str]:
     return names
 
 
-def _targets(path: Path, module: str | None = None) -> set[str]:
+def _targets(path: Path, module: str | None = None, *, types: bool = False) -> set[str]:
     """The ``rbfnav`` modules ``path`` imports (a name imported from a module counts as that
     module; a public name taken from the package root counts as the module that defines it; the
     root itself, every module's parent, is always loaded first and does not count)."""
     out = set()
-    for n in _imports(path, module):
+    for n in _imports(path, module, types=types):
         if not n.startswith("rbfnav."):
             continue
         parts = n.split(".")
@@ -139,7 +142,7 @@ def test_every_module_is_in_a_layer_and_imports_no_higher_one(path):
 @pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_no_module_outside_the_seam_imports_numba_or_the_core(path):
     name = _name(path)
-    if name == SEAM:
+    if name in SEAM:
         assert any(_forbidden(n) for n in _imports(path))  # the seam does reach the core
         return
     if name.startswith("rbfnav.core"):
@@ -200,3 +203,66 @@ def test_every_public_name_imports():
     assert set(rbfnav.__all__) <= set(dir(rbfnav))
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         rbfnav.nothing  # noqa: B018
+
+
+def _circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The import circles of ``graph`` (module -> the modules it imports): its strongly
+    connected components of more than one module, or of one that imports itself (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            part = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                part.append(w)
+                if w == v:
+                    break
+            if len(part) > 1 or v in graph.get(v, ()):
+                out.append(sorted(part))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def _package_graph() -> dict[str, set[str]]:
+    """Every module of the package and the package modules it imports, at run time or for types
+    (the package root, which imports every layer's public names, left out)."""
+    graph = {}
+    for path in _modules():
+        name = _name(path)
+        if name == "rbfnav":
+            continue
+        graph[name] = {t for t in _targets(path, types=True) if t != "rbfnav" and t != name}
+    return graph
+
+
+def test_no_module_imports_one_that_imports_it_back():
+    assert _circles(_package_graph()) == []
+
+
+def test_the_circle_check_finds_a_circle_of_types_only(tmp_path):
+    assert _circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _circles({"a": {"b"}, "b": set()}) == []
+    fake = tmp_path / "mutant.py"
+    fake.write_text(
+        "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .world import World\n"
+    )
+    assert "rbfnav.maps.world" in _targets(fake, "rbfnav.maps.mutant", types=True)
+    assert "rbfnav.maps.world" not in _targets(fake, "rbfnav.maps.mutant")

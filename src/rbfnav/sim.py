@@ -43,8 +43,13 @@ from .core.loop import (
 )
 from .core.policy import SCORE_REWARD, SCORE_VALUE
 from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
-from .core.structs import paged_zeros as paged_zeros  # the lazy network's arrays, for learning/
 from .errors import ConfigError, MapError
+from .kernels import clearance as clearance
+from .kernels import nearest_neuron as nearest_neuron
+from .kernels import network
+from .kernels import paged_zeros as paged_zeros
+from .kernels import value_full as value_full
+from .kernels import values as values
 from .robot import step_cap
 
 if TYPE_CHECKING:
@@ -484,32 +489,6 @@ def _params(world: World, config: Config) -> Params:
     )
 
 
-def network(prbf: PRBF) -> Net:
-    """The PRBF network's fixed part, as the kernels take it."""
-    x0, y0, hx, hy, nx, ny = prbf.grid
-    inv = prbf.rate
-    j = np.arange(-prbf.window, prbf.window + 1, dtype=np.float64)
-    xs, ys = prbf.axes
-    tx, ty = prbf.target
-    return Net(
-        np.concatenate([xs, ys]),
-        float(tx),
-        float(ty),
-        inv,
-        float(x0),
-        float(y0),
-        float(hx),
-        float(hy),
-        int(nx),
-        int(ny),
-        int(prbf.window),
-        np.exp(-((j * hx) ** 2) * inv),
-        np.exp(-((j * hy) ** 2) * inv),
-        int(prbf.target_ties),
-        prbf.tile,
-    )
-
-
 def _placeholder_network(world: World) -> Net:
     """A 2 x 2 network for a simulation without a value function: typed, never read."""
     xmin, ymin, xmax, ymax = world.bounds
@@ -517,21 +496,6 @@ def _placeholder_network(world: World) -> Net:
     q = np.ones(3)
     axes = np.array([xmin, xmax, ymin, ymax])
     return Net(axes, tx, ty, 1.0, xmin, ymin, xmax - xmin, ymax - ymin, 2, 2, 1, q, q, 0, 1)
-
-
-def values(prbf: PRBF, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """V at the points (xs[i], ys[i]) (1-D float arrays), summed over the window around each."""
-    return value.values(xs, ys, prbf.weights, network(prbf))
-
-
-def value_full(prbf: PRBF, x: float, y: float) -> float:
-    """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
-    return float(value.value_full(x, y, prbf.weights, prbf.centers, prbf.rate))
-
-
-def nearest_neuron(prbf: PRBF, x: float, y: float) -> int:
-    """Index of the neuron closest to (x, y): the one equation (6) updates."""
-    return int(value.nearest_neuron(x, y, network(prbf)))
 
 
 #: The obstacle memories made by :func:`obstacle_grid`, by id: (a weak reference, their cells).
@@ -578,13 +542,6 @@ def cast(world: World, x: float, y: float, ux: float, uy: float, radius: float) 
     """How far a disc of ``radius`` at (x, y) can move along unit (ux, uy) before touching an
     obstacle or a wall (exact; inf when nothing is in the way)."""
     return float(sensors.cast_disc(x, y, ux, uy, radius, world.segments, world.circles))
-
-
-def clearance(
-    segments: np.ndarray, circles: np.ndarray, xs: np.ndarray, ys: np.ndarray
-) -> np.ndarray:
-    """Distance from each point to the nearest segment or circle surface."""
-    return sensors.clearance_many(xs, ys, segments, circles)
 
 
 def _geometry(world: World, reach: float) -> Geometry:

@@ -19,12 +19,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ..errors import ConfigError
 
-if TYPE_CHECKING:
-    from . import Config
+#: A configuration (:class:`rbfnav.Config`), typed loosely here: :mod:`rbfnav.config` imports
+#: this module to check every configuration, so this one does not import it back, not even for
+#: types (no import circle; tests/test_architecture.py).
+Config = Any
 
 #: The values of each option that selects parts (the command line's choices).
 OPTIONS: dict[str, tuple[str, ...]] = {

@@ -156,7 +156,7 @@ class PRBF:
                 self.window,
                 self.target_ties,
             )
-        from ..sim import paged_zeros
+        from ..kernels import paged_zeros
 
         other = PRBF(
             None,
@@ -240,7 +240,7 @@ class PRBF:
             centers = grid_centres(xs, ys, world.target)
             weights = initial_weights(centers, world, config, rng)
             return cls(centers, weights, config.sigma, grid, target_ties=ties)
-        from ..sim import paged_zeros
+        from ..kernels import paged_zeros
 
         weights = paged_zeros(nx * ny + 1)  # pages the OS commits when a tile is first set
         weights[-1] = initial_weights(np.array([world.target]), world, config, rng)[-1]
@@ -303,7 +303,7 @@ class PRBF:
         shape = np.broadcast(x, y).shape
         xs = np.ascontiguousarray(np.broadcast_to(x, shape).ravel())
         ys = np.ascontiguousarray(np.broadcast_to(y, shape).ravel())
-        from .. import sim
+        from .. import kernels
 
         net = self
         if (
@@ -313,19 +313,19 @@ class PRBF:
             reach = (self.window + 2) * max(self.grid[2], self.grid[3])
             for px, py in zip(xs.tolist(), ys.tolist(), strict=True):
                 net.materialise(px, py, reach)
-        return sim.values(net, xs, ys).reshape(shape)
+        return kernels.values(net, xs, ys).reshape(shape)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the neuron closest to (x, y): the one equation (6) updates."""
-        from .. import sim
+        from .. import kernels
 
-        return sim.nearest_neuron(self, x, y)
+        return kernels.nearest_neuron(self, x, y)
 
     def value_full(self, x: float, y: float) -> float:
         """V at (x, y) summed over every neuron: the O(P) formula the window approximates."""
-        from .. import sim
+        from .. import kernels
 
-        return sim.value_full(self, x, y)
+        return kernels.value_full(self, x, y)
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -368,11 +368,11 @@ class World:
         """Distance from each point to the nearest obstacle surface or wall (0 inside obstacles)."""
         x = np.atleast_1d(np.asarray(x, dtype=np.float64))
         y = np.atleast_1d(np.asarray(y, dtype=np.float64))
-        from .. import sim
+        from .. import kernels
 
         segs, circles = self.segments, self.circles
         if len(segs) + len(circles) <= NEAR_FILTER:
-            d = sim.clearance(segs, circles, x, y)
+            d = kernels.clearance(segs, circles, x, y)
         else:
             d = np.concatenate(
                 [
@@ -388,7 +388,7 @@ class World:
         within g of their box, g growing 4-fold for the points that found none that near: an
         obstacle beyond g of the box is beyond g of every point, so a distance found within g
         is the least over all obstacles, the same bits."""
-        from .. import sim
+        from .. import kernels
 
         segs, circles = self.segments, self.circles
         s_lo = np.minimum(segs[:, :2], segs[:, 2:])
@@ -400,12 +400,12 @@ class World:
         while todo.any():
             px, py = x[todo], y[todo]
             if g >= 2.0 * span:  # the whole world: every obstacle
-                d[todo] = sim.clearance(segs, circles, px, py)
+                d[todo] = kernels.clearance(segs, circles, px, py)
                 break
             near_s = _near(s_lo[:, 0], s_lo[:, 1], s_hi[:, 0], s_hi[:, 1], g, px, py)
             near_c = _near(circles[:, 0], circles[:, 1], circles[:, 0], circles[:, 1],
                            circles[:, 2] + g, px, py)  # fmt: skip
-            found = sim.clearance(
+            found = kernels.clearance(
                 np.ascontiguousarray(segs[near_s]), np.ascontiguousarray(circles[near_c]), px, py
             )
             ok = found <= g

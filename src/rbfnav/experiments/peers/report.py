@@ -17,11 +17,10 @@ from ..report import (
     table,
     whole,
 )
-from .results import FIRST_TRIP, PeerRun, PeerSettings
+from .results import FIRST_TRIP, MapEntry, PeerRun, PeerSettings
 
 if TYPE_CHECKING:
     from .contenders import Contender
-    from .runner import MapEntry
 
 
 def _map_info(m: MapEntry | str) -> dict[str, str]:

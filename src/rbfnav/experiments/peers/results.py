@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from tqdm.auto import tqdm
 
@@ -13,6 +13,10 @@ from ...policy.evaluation import (
     Evaluation,
     Geodesic,
 )
+
+if TYPE_CHECKING:
+    from ...maps.world import World
+
 from ..protocol import (
     Check,
     Criterion,
@@ -214,3 +218,16 @@ def checkpoint(episodes: int, steps: int, ev: Evaluation, criterion: Criterion) 
         c.path_ratio_p90,
         finite_or_none(ev.path_ratio_median),
     ]
+
+
+@dataclass(frozen=True)
+class MapEntry:
+    """A map of the benchmark."""
+
+    label: str
+    """Its name in the results and file names (a built-in name, or a file's stem)."""
+    spec: str
+    """As given: a built-in name or a path."""
+    sha256: str
+    """Of the map file's bytes (part of the cache key)."""
+    world: World

@@ -7,7 +7,6 @@ import importlib.util
 import json
 import re
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -15,26 +14,12 @@ from ...config import Config
 from ...errors import ConfigError
 from ...files import atomic_write
 from ...maps import builtin_names, builtin_path, load_map
-from ...maps.world import World
 from .contenders import Contender, default_contenders
 from .report import summarise_peers, summary_markdown
-from .results import PeerRun, PeerSettings
+from .results import MapEntry, PeerRun, PeerSettings
 
 FORMAT = 2
 """Version of the result files' layout; a file of another version is recomputed."""
-
-
-@dataclass(frozen=True)
-class MapEntry:
-    """A map of the benchmark."""
-
-    label: str
-    """Its name in the results and file names (a built-in name, or a file's stem)."""
-    spec: str
-    """As given: a built-in name or a path."""
-    sha256: str
-    """Of the map file's bytes (part of the cache key)."""
-    world: World
 
 
 def resolve_maps(specs: Sequence[str]) -> list[MapEntry]:
