@@ -242,3 +242,14 @@ def test_fig6_is_judged_by_far_starts_after_about_500_episodes():
     assert not _claim(judge_claims(runs([0, 0], [0, 10]), {}, ["paper"]), "fig6")["readings"][
         "paper"
     ]["quantity"]["holds"]
+
+
+def test_summary_markdown_counts_the_traps_over_seeds():
+    from rbfnav.experiments.reproduce import _traps_table
+
+    counts = {"rollouts": 100, "failures": 40, "circling": 30, "traps": 20}
+    exps = [_exp("fig4", "negative", [_fig4(20, 40), _fig4(10, 20)], reading="small-init")]
+    exps[0]["quantities"][1]["traps"] = {**counts, "failures": 20, "circling": 15, "traps": 10}
+    exps[0]["quantities"][0]["traps"] = counts
+    (row,) = [line for line in _traps_table(exps) if line.startswith("| small-init")]
+    assert row == "| small-init | fig4 | negative | end | 200 | 60 | 45 | 30 |"

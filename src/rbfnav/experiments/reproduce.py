@@ -538,6 +538,7 @@ def summary_markdown(summary: dict, command: str) -> str:
     lines += _untrained_table(summary["experiments"])
     lines += _final_table(summary["experiments"])
     lines += _planners_table(summary.get("planners", []))
+    lines += _traps_table(summary["experiments"])
     lines += [
         "",
         "*last success* and *last path ratio*: medians over seeds of each run's last evaluation "
@@ -650,6 +651,33 @@ def _final_table(exps: list[dict]) -> list[str]:
         "or after the last episode, medians over seeds; path ratios with failures as inf):",
         "",
         *report.table(["reading", "figure", "variant", *_EVALUATION_HEAD], rows),
+    ]
+
+
+def _traps_table(exps: list[dict]) -> list[str]:
+    """The trap counts of Figs. 4 and 5 (protocol.traps), summed over seeds: the failed frozen
+    rollouts, those whose tail circles one point, and the traps among them."""
+    rows = []
+    for e in exps:
+        for when, get in (("end", lambda q: q.get("traps")),
+                          ("episode 40", lambda q: (q.get("frozen") or {}).get("traps"))):  # fmt: skip
+            counts = [get(q) for q in e.get("quantities") or [] if q]
+            counts = [c for c in counts if c]
+            if not counts:
+                continue
+            total = {k: sum(c[k] for c in counts) for k in ("rollouts", "failures", "circling")}
+            traps = sum(c["traps"] for c in counts)
+            rows.append([*_who(e), when, str(total["rollouts"]), str(total["failures"]),
+                         str(total["circling"]), str(traps)])  # fmt: skip
+    if not rows:
+        return []
+    head = ["reading", "figure", "variant", "evaluated at", "rollouts", "failures", "circling"]
+    return [
+        "",
+        "Traps (failed frozen rollouts whose last 2,000 steps circle a local maximum of V with at "
+        "most 1 contact; protocol.traps), summed over seeds:",
+        "",
+        *report.table([*head, "traps"], rows),
     ]
 
 
