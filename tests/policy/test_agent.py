@@ -250,3 +250,21 @@ def test_tensorboard_log_writes_event_files_per_learn_call(tmp_path):
     agent.learn(200, tb_log_name="again")
     events = sorted(p.parent.name for p in tmp_path.rglob("events.out.tfevents.*"))
     assert events == ["PRBFAgent_1", "again_1"]
+
+
+def test_learn_needs_no_stable_baselines3_unless_tensorboard_is_asked(monkeypatch):
+    import builtins
+
+    real = builtins.__import__
+
+    def no_sb3(name, *args, **kwargs):
+        if name.startswith("stable_baselines3"):
+            raise ImportError(name)
+        return real(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_sb3)
+    agent = PRBFAgent("paper-fig3", seed=0)
+    agent.learn(50)  # trains, records nothing
+    assert agent.num_timesteps >= 50 and len(agent.ep_info_buffer) >= 1
+    with pytest.raises(ConfigError, match="tensorboard_log needs Stable-Baselines3"):
+        PRBFAgent("paper-fig3", seed=0, tensorboard_log="tb").learn(10)

@@ -147,11 +147,7 @@ class PRBFAgent:
         else:
             total_timesteps += self.num_timesteps
         if not self._custom_logger:  # as SB3: a logger of the run's own, unless one was set
-            from stable_baselines3.common.utils import configure_logger
-
-            self._logger = configure_logger(
-                self.verbose, self.tensorboard_log, tb_log_name, reset_num_timesteps
-            )
+            self._logger = _own_logger(self, tb_log_name, reset_num_timesteps)
         hooks = _Hooks(self, callback)
         clock = _Clock(self.num_timesteps)
         bar = progress_bar_of(
@@ -184,7 +180,9 @@ class PRBFAgent:
         reward -= self.config.negative_reward * (record.reflexes + record.bypasses)
         self.ep_info_buffer.append((reward, record.learning_steps, record.success))
         clock.episodes += 1
-        log = self.logger
+        log = self._logger
+        if log is None:  # no SB3 installed, and no logger set: nothing to record to
+            return
         rewards, lengths, wins = zip(*self.ep_info_buffer, strict=True)
         log.record("rollout/ep_rew_mean", float(np.mean(rewards)))
         log.record("rollout/ep_len_mean", float(np.mean(lengths)))
@@ -314,6 +312,23 @@ class PRBFAgent:
             return round(heading / (2 * math.pi) * self.n_headings) % self.n_headings
         a = math.remainder(heading, 2 * math.pi) / math.pi
         return np.array([min(1.0, max(-1.0, a))], dtype=np.float32)
+
+
+def _own_logger(agent: PRBFAgent, tb_log_name: str, reset_num_timesteps: bool) -> Any:
+    """The logger SB3's agents make for a ``learn`` call (SB3's ``configure_logger``), or None
+    when Stable-Baselines3 is not installed (it is an extra: ``pip install 'rbfnav[peers]'``);
+    ``tensorboard_log`` needs it."""
+    try:
+        from stable_baselines3.common.utils import configure_logger
+    except ImportError:
+        if agent.tensorboard_log is not None:
+            raise ConfigError(
+                "tensorboard_log needs Stable-Baselines3 and TensorBoard: pip install "
+                "'rbfnav[peers]'",
+                field="tensorboard_log",
+            ) from None
+        return None
+    return configure_logger(agent.verbose, agent.tensorboard_log, tb_log_name, reset_num_timesteps)
 
 
 class _Clock:
