@@ -253,3 +253,19 @@ def test_summary_markdown_counts_the_traps_over_seeds():
     exps[0]["quantities"][0]["traps"] = counts
     (row,) = [line for line in _traps_table(exps) if line.startswith("| small-init")]
     assert row == "| small-init | fig4 | negative | end | 200 | 60 | 45 | 30 |"
+
+
+def test_a_local_maximum_is_judged_by_what_the_robot_can_reach_not_beyond_a_wall():
+    from rbfnav import Rectangle, World
+    from rbfnav.experiments.protocol import local_maximum
+
+    wall = [Rectangle((3.0, 0.5), (3.1, 5.5))]
+    walled = World((0.0, 0.0, 6.0, 6.0), (5.5, 3.0), 0.3, wall)
+    open_ = World((0.0, 0.0, 6.0, 6.0), (5.5, 3.0), 0.3, [])
+    config = Config(init="constant", init_scale=0.0, sigma=0.25)
+    for world, expected in ((walled, True), (open_, False)):
+        prbf = PRBF.for_world(world, config, np.random.default_rng(0))
+        prbf.weights[prbf.nearest(2.5, 3.0)] = 1.0  # where the robot circles
+        prbf.weights[prbf.nearest(3.5, 3.0)] = 2.0  # higher, 1 m on: beyond the wall in one
+        points = _circle((2.5, 3.0), 0.1, 200)
+        assert local_maximum(prbf, world, 0.1, points) is expected

@@ -29,6 +29,7 @@ from ..learning.learner import TDLearner
 from ..learning.prbf import PRBF
 from ..maps.world import World
 from ..policy.evaluation import Evaluation, eval_starts, evaluate, replay_rollout
+from ..sim import cast
 
 
 @dataclass(frozen=True)
@@ -505,7 +506,8 @@ class TrapTest:
     """Most contacts (reflexes and bypasses) in the tail."""
     ring: float = 1.0
     """Metres around the circling points' highest V at which V must be lower (at every point of
-    a ring of ``ring_points`` where the body fits): a local maximum."""
+    a ring of ``ring_points`` that the body can reach straight from there): a local maximum.
+    A point beyond a wall does not count: V there, however high, does not draw the robot."""
     ring_points: int = 16
 
 
@@ -532,18 +534,20 @@ def local_maximum(
     prbf: PRBF, world: World, robot_radius: float, points: np.ndarray, test: TrapTest = TRAP
 ) -> bool:
     """True when the highest V at ``points`` is higher than V at every point of the ring around
-    it where the robot's body fits (inside the world)."""
+    it that the robot's body can reach straight from there (a point beyond a wall is left out:
+    it does not draw the robot, however high V is there)."""
     v = prbf(points[:, 0], points[:, 1])
-    px, py = points[int(np.argmax(v))]
+    px, py = (float(c) for c in points[int(np.argmax(v))])
     a = 2.0 * np.pi * np.arange(test.ring_points) / test.ring_points
-    rx, ry = px + test.ring * np.cos(a), py + test.ring * np.sin(a)
-    xmin, ymin, xmax, ymax = world.bounds
-    inside = (rx > xmin) & (rx < xmax) & (ry > ymin) & (ry < ymax)
-    rx, ry = rx[inside], ry[inside]
-    free = world.clearance(rx, ry) >= robot_radius
-    if not free.any():
+    seen = [
+        (px + test.ring * math.cos(t), py + test.ring * math.sin(t))
+        for t in a
+        if cast(world, px, py, math.cos(t), math.sin(t), robot_radius) >= test.ring
+    ]
+    if not seen:
         return True
-    return bool(float(v.max()) > float(prbf(rx[free], ry[free]).max()))
+    rx, ry = np.array(seen).T
+    return bool(float(v.max()) > float(prbf(rx, ry).max()))
 
 
 def tail_contacts(
