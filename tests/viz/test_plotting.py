@@ -156,3 +156,23 @@ def test_a_quantity_across_readings_is_drawn_with_its_intervals(tmp_path):
     assert len(triangles) == 1 and triangles[0].get_xdata()[0] > 0.5
     save_figure(fig, tmp_path / "q.png")
     assert (tmp_path / "q.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    "size, share", [((3.0, 9.0), 0.40), ((2.0, 8.0), 0.33), ((12.0, 3.5), 0.35)]
+)
+def test_an_elongated_map_gets_most_of_the_figure_for_its_trajectories(size, share):
+    from rbfnav import Rectangle, World
+
+    w, h = size
+    world = World(
+        (0.0, 0.0, w, h), (w - 0.5, h - 0.5), 0.3, [Rectangle((0.5, h / 2), (w / 2, h / 2 + 0.2))]
+    )
+    learner = TDLearner(world, Config(), seed=0)
+    model = Model(world, learner.config, learner.prbf, {"episodes": 0})
+    ev = evaluate(world, model.prbf, model.config, 3, seed=0)
+    fig = model_figure(model, ev.paths, [r.success for r in ev.rollouts], "a 3:1 map")
+    fig.canvas.draw()
+    box = fig.axes[0].get_position(original=False)  # as drawn: the map's aspect kept
+    assert box.width * box.height >= share, (box.width, box.height)
+    assert _texts_outside(fig) == []

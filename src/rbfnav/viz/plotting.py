@@ -99,6 +99,10 @@ def draw_paths(ax, paths, successes=None, *, color=None, linewidth: float = 0.9)
         ax.plot(path[0, 0], path[0, 1], "o", color=c, markersize=3, zorder=7)
 
 
+#: Points from a trajectory panel's bottom edge to the top of its legend (under the x label).
+LEGEND_DROP = 30.0
+
+
 def path_legend(ax, successes) -> None:
     """A legend for :func:`draw_paths`' two line styles, under the axes."""
     from matplotlib.lines import Line2D
@@ -110,10 +114,16 @@ def path_legend(ax, successes) -> None:
             [], [], color="tab:orange", linestyle="--", label=f"failed ({len(successes) - n_ok})"
         ),
     ]
+    from matplotlib.transforms import offset_copy
+
+    # under the x axis's label, a fixed distance below the axes whatever their height (a
+    # fraction of a tall panel's height would leave a gap of inches)
+    below = offset_copy(ax.transAxes, fig=ax.figure, y=-LEGEND_DROP, units="points")
     ax.legend(
         handles=handles,
         loc="upper center",
-        bbox_to_anchor=(0.5, -0.16),
+        bbox_to_anchor=(0.5, 0.0),
+        bbox_transform=below,
         ncol=2,
         fontsize=8,
         frameon=False,
@@ -177,18 +187,19 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     """The map with trajectories, V(x) as a heat map (log scale), and V(x) as a 3-D surface (the
     paper's Fig. 4b). Every panel shows :meth:`~rbfnav.World.view_bounds`: on a ROS map, its
     free space and a margin, not the unknown space around it; and there the surface is of
-    log10 V, since V over tens of metres is a plane with one spike on a linear scale."""
-    fig = plt.figure(figsize=(16, 5.6))
-    ax1 = fig.add_subplot(1, 3, 1)
+    log10 V, since V over tens of metres is a plane with one spike on a linear scale.
+
+    The panels are laid out from the map's aspect ratio (:func:`model_layout`): a row of three
+    for a map about as tall as it is wide; for a tall map the trajectories fill the left, the
+    two value panels stacked on the right; for a wide one the trajectories fill the top."""
+    x0, y0, x1, y1 = model.world.view_bounds()
+    fig, (ax1, ax2, ax3), grid = model_layout((y1 - y0) / max(x1 - x0, 1e-9))
     draw_world(ax1, model.world)
     draw_paths(ax1, paths, successes)
     path_legend(ax1, successes)
     ax1.set_title(f"greedy trajectories from {len(paths)} seeded starts")
-    ax2 = fig.add_subplot(1, 3, 2)
     im = draw_value(ax2, model)
-    fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")
     ax2.set_title("learned V(x)")
-    ax3 = fig.add_subplot(1, 3, 3, projection="3d")
     X, Y = _mesh(model.world, 120)
     Z, zlabel = model.prbf(X, Y), "V(x)"
     if model.world.grid is not None and np.nanmax(Z) > 0:
@@ -210,8 +221,83 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     ax3.set_zlabel(zlabel)
     ax3.view_init(elev=40, azim=-120)
     ax3.set_title(f"{zlabel} surface")
-    _title(fig, title)
+    if not grid:  # placed again for the limits the trajectories were drawn with
+        (lx0, lx1), (ly0, ly1) = ax1.get_xlim(), ax1.get_ylim()
+        place_elongated(fig, (ax1, ax2, ax3), (ly1 - ly0) / max(lx1 - lx0, 1e-9))
+    fig.colorbar(im, ax=ax2, shrink=0.8, label="V(x)")  # after the placing: it takes ax2's room
+    if grid:
+        _title(fig, title)
+    elif title:
+        suptitle(fig, title)
     return fig
+
+
+#: A map this many times taller than wide (or wider than tall) gets its own layout.
+ELONGATED = 1.6
+#: Inches beside a tall map's trajectories (or under a wide one's) for the two value panels.
+SIDE = 2.4
+
+
+def model_layout(aspect: float) -> tuple[Figure, tuple, bool]:
+    """The figure of :func:`model_figure` for a map ``aspect`` = height / width: the axes of the
+    trajectories, of V's heat map, and of V's surface (3-D), and whether the layout is a grid
+    of subplots (for ``tight_layout``) rather than placed by hand.
+
+    An elongated map's trajectories get most of the figure (at least 40 % of its area on a
+    3:1 map, tested): they are placed at full height (or width), and the value panels, which
+    show the same map again, beside them in a column ``SIDE`` inches wide (or a row that tall).
+    """
+    if aspect >= ELONGATED or aspect <= 1 / ELONGATED:
+        return (*_elongated_layout(aspect), False)
+    fig = plt.figure(figsize=(16, 5.6))
+    axes = (
+        fig.add_subplot(1, 3, 1),
+        fig.add_subplot(1, 3, 2),
+        fig.add_subplot(1, 3, 3, projection="3d"),
+    )
+    return fig, axes, True
+
+
+def _elongated_layout(aspect: float) -> tuple[Figure, tuple]:
+    """:func:`model_layout` of a tall or wide map: the three axes, placed for ``aspect`` by
+    :func:`place_elongated` (again once the trajectories' limits are known)."""
+    fig = plt.figure()
+    axes = (fig.add_axes((0, 0, 1, 1)), fig.add_axes((0, 0, 1, 1)))
+    axes = (*axes, fig.add_axes((0, 0, 1, 1), projection="3d"))
+    place_elongated(fig, axes, aspect)
+    return fig, axes
+
+
+def place_elongated(fig: Figure, axes: tuple, aspect: float) -> None:
+    """Size ``fig`` and place its three axes, in inches, for a map of ``aspect`` (height /
+    width of the trajectories' limits): the trajectories at full height (tall) or width (wide)
+    with room for their labels, title and legend, the two value panels beside or under them."""
+    left, right, top, bottom, gap = 0.8, 0.3, 1.0, 1.0, 0.9
+    if aspect >= 1:  # tall: the value panels on the right
+        height = 14.0
+        tall = height - top - bottom
+        wide = tall / aspect
+        width = left + wide + gap + SIDE + right
+        half = (tall - gap) / 2
+        boxes = [
+            (left, bottom, wide, tall),
+            (left + wide + gap, bottom + half + gap, SIDE * 0.75, half),
+            (left + wide + gap, bottom, SIDE, half),
+        ]
+    else:  # wide: the value panels under the trajectories
+        width = 14.0
+        wide = width - left - right
+        tall = wide * aspect
+        height = bottom + SIDE + gap + tall + top
+        half = (wide - gap) / 2
+        boxes = [
+            (left, bottom + SIDE + gap, wide, tall),
+            (left, bottom, half * 0.8, SIDE),
+            (left + half + gap, bottom, half, SIDE),
+        ]
+    fig.set_size_inches(width, height)
+    for ax, (x, y, w, h) in zip(axes, boxes, strict=True):
+        ax.set_position((x / width, y / height, w / width, h / height))
 
 
 def _title(fig: Figure, title: str) -> None:
