@@ -643,3 +643,46 @@ def test_peers_resumes_with_the_options_it_was_started_with(tmp_path, capsys):
     assert code == 2 and "--seeds: 3 contradicts the benchmark" in err
     code, err = in_process(["peers", "--resume", tmp_path / "nowhere"], capsys)
     assert code == 2 and "holds no benchmark to resume" in err
+
+
+@pytest.fixture(scope="module")
+def fig3_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run") / "fig3"
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "2", "--quiet"]) == 0
+    return out
+
+
+def test_evaluate_writes_trajectories_as_csv_in_map_coordinates(fig3_run, tmp_path, capsys):
+    csv_path, json_path = tmp_path / "paths.csv", tmp_path / "paths.json"
+    for path in (csv_path, json_path):
+        code, err = in_process(
+            ["evaluate", fig3_run, "--starts", "3", "--trajectories", path], capsys
+        )
+        assert code == 0, err
+    rows = list(csv.DictReader(csv_path.open()))
+    assert list(rows[0]) == ["rollout", "step", "x", "y", "success", "contacts"]
+    runs = json.loads(json_path.read_text())
+    assert len(rows) == sum(len(r["path"]) for r in runs)
+    first = [r for r in rows if r["rollout"] == "1"]
+    assert [float(first[0]["x"]), float(first[0]["y"])] == runs[1]["path"][0] == runs[1]["start"]
+    assert float(first[-1]["x"]) == runs[1]["path"][-1][0]
+    assert {r["success"] for r in first} == {str(int(runs[1]["success"]))}
+    code, err = in_process(["evaluate", fig3_run, "--trajectories", tmp_path / "p.txt"], capsys)
+    assert code == 2 and "FILE.json or FILE.csv" in err and not (tmp_path / "p.txt").exists()
+
+
+def test_evaluate_and_plot_start_where_the_robot_is(fig3_run, tmp_path, capsys):
+    paths = tmp_path / "one.json"
+    args = ["evaluate", fig3_run, "--start", "1.5,5,90", "--trajectories", paths, "--json"]
+    code, err = in_process(args, capsys)
+    assert code == 0, err
+    (run,) = json.loads(paths.read_text())
+    assert run["start"] == [1.5, 5.0]
+    code, err = in_process(
+        ["plot", fig3_run, "--start", "1.5,5", "--out", tmp_path / "f.png"], capsys
+    )
+    assert code == 0 and (tmp_path / "f.png").exists()
+    code, err = in_process(["evaluate", fig3_run, "--start", "5,5"], capsys)  # inside the block
+    assert code == 2 and "--start: 5,5 is not in the robot's free space" in err
+    code, err = in_process(["evaluate", fig3_run, "--start", "1,2,3,4"], capsys)
+    assert code == 2 and "X,Y or X,Y,HEADING" in err

@@ -41,6 +41,31 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
+def _pose(text: str) -> tuple[float, ...]:
+    """An argparse type for a start pose ``X,Y`` or ``X,Y,HEADING`` (heading in degrees)."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) not in (2, 3):
+        raise argparse.ArgumentTypeError(
+            f"expected X,Y or X,Y,HEADING (degrees), got {text!r}"
+        ) from None
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+    return values
+
+
+def _start_flag(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--start",
+        type=_pose,
+        metavar="X,Y[,HEADING]",
+        help="one rollout from this pose in map coordinates (heading in degrees, anticlockwise "
+        "from +x; default: drawn from the seed) instead of the seeded starts",
+    )
+
+
 def _pair_of(names: str):
     """An argparse type for two numbers written ``A,B``; ``names`` (``X,Y``) goes into errors."""
 
@@ -235,8 +260,13 @@ def _add_evaluate_parser(sub: argparse._SubParsersAction) -> None:
         "by its radius) (default: point)",
     )
     e.add_argument(
-        "--trajectories", type=Path, metavar="FILE.json", help="write every rollout's path"
+        "--trajectories",
+        type=Path,
+        metavar="FILE.json|FILE.csv",
+        help="write every rollout's path in map coordinates: JSON, or CSV with the columns "
+        "rollout,step,x,y,success,contacts (docs/cli.md)",
     )
+    _start_flag(e)
     _add_force_flag(e, "FILE.json")
 
 
@@ -255,6 +285,7 @@ def _add_plot_parser(sub: argparse._SubParsersAction) -> None:
     )
     pl.add_argument("--starts", type=int, default=8, help="trajectories to draw (default: 8)")
     pl.add_argument("--seed", type=int, default=0, help="seed of the drawn starts (default: 0)")
+    _start_flag(pl)
     _add_force_flag(pl, "FIG.png")
 
 
@@ -722,6 +753,10 @@ def cmd_evaluate(args) -> int:
     _positive(args.starts, "--starts")
     if args.trajectories is not None:
         _fresh_file(args.trajectories, "--trajectories", args.force)
+        if args.trajectories.suffix.lower() not in (".json", ".csv"):
+            raise ConfigError(
+                "write the trajectories as FILE.json or FILE.csv", source=str(args.trajectories)
+            )
     model = load_model(_model_file(args.model))
     ev = evaluate(
         model.world,
@@ -733,9 +768,13 @@ def cmd_evaluate(args) -> int:
         start_set=args.start_set,
         optimum=args.optimum,
         memory=model.memory,
+        **_start_pose(args, model),
     )
     if args.trajectories is not None:
-        text = json.dumps(ev.trajectories())
+        if args.trajectories.suffix.lower() == ".csv":
+            text = ev.trajectories_csv()
+        else:
+            text = json.dumps(ev.trajectories())
         atomic_write(args.trajectories, lambda f: f.write(text.encode()))
     s = ev.summary()
     if args.json:
@@ -745,10 +784,10 @@ def cmd_evaluate(args) -> int:
         def fmt(v):
             return "n/a" if v is None else f"{v:.3f}"
 
-        print(
-            f"map {model.world.name}, {s['n_starts']} {args.start_set} starts (seed {args.seed}), "
-            f"path ratio against the {args.optimum}'s geodesic"
-        )
+        starts = f"{s['n_starts']} {args.start_set} starts (seed {args.seed})"
+        if args.start is not None:
+            starts = "one start at " + ",".join(f"{v:g}" for v in args.start)
+        print(f"map {model.world.name}, {starts}, path ratio against the {args.optimum}'s geodesic")
         if model.config.greedy_planning == "dyna":
             print(
                 f"  the rollouts plan as they go (greedy_planning: dyna, every "
@@ -781,7 +820,13 @@ def cmd_plot(args) -> int:
     figure_format(args.out)
     model = load_model(_model_file(args.model))
     ev = evaluate(
-        model.world, model.prbf, model.config, args.starts, args.seed, memory=model.memory
+        model.world,
+        model.prbf,
+        model.config,
+        args.starts,
+        args.seed,
+        memory=model.memory,
+        **_start_pose(args, model),
     )
     wins = sum(r.success for r in ev.rollouts)
     title = (
@@ -796,6 +841,26 @@ def cmd_plot(args) -> int:
         "reaching the target, V(x) as a heat map and a surface"
     )
     return 0
+
+
+def _start_pose(args, model) -> dict:
+    """``evaluate``'s starts and headings for ``--start X,Y[,HEADING]`` (none: the seeded
+    starts); a start where the robot's body does not fit is refused by name."""
+    if args.start is None:
+        return {}
+    x, y = args.start[:2]
+    world, radius = model.world, model.config.robot_radius
+    xmin, ymin, xmax, ymax = world.bounds
+    inside = xmin < x < xmax and ymin < y < ymax
+    if not inside or bool(world.occupied(x, y)) or float(world.clearance(x, y)[0]) < radius:
+        raise ConfigError(
+            f"{x:g},{y:g} is not in the robot's free space on {world.name or 'this map'} (its body "
+            f"of radius {radius:g} m must fit there)",
+            source="command line",
+            field="--start",
+        )
+    heading = math.radians(args.start[2]) if len(args.start) == 3 else None
+    return {"starts": [(x, y)], "headings": None if heading is None else [heading]}
 
 
 def cmd_draw(args) -> int:
@@ -1113,7 +1178,7 @@ COMMANDS = {
 
 
 #: Flags whose value is a pair ``A,B`` of numbers, which may be negative.
-_PAIR_FLAGS = ("--target", "--gradual")
+_PAIR_FLAGS = ("--target", "--gradual", "--start")
 
 
 def _attach_negative_pairs(argv: list[str]) -> list[str]:

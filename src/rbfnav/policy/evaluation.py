@@ -10,6 +10,8 @@ the world's raster (2 cm or finer on every built-in map; a large map's is coarse
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 import weakref
 from collections.abc import Callable
@@ -171,6 +173,21 @@ class Evaluation:
             }
             for r, p in zip(self.rollouts, self.paths, strict=True)
         ]
+
+    def trajectories_csv(self) -> str:
+        """Every rollout's path as CSV, one row per simulation step, in the columns
+        ``rollout,step,x,y,success,contacts``: the rollout's index from 0, the step from 0 (the
+        start), the position in map coordinates (metres), and the rollout's outcome (1 reached
+        the target, 0 not) and contacts on each of its rows, for ROS tools and spreadsheets."""
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(("rollout", "step", "x", "y", "success", "contacts"))
+        for k, (r, p) in enumerate(zip(self.rollouts, self.paths, strict=True)):
+            ok = int(r.success)
+            w.writerows(
+                (k, i, repr(float(x)), repr(float(y)), ok, r.contacts) for i, (x, y) in enumerate(p)
+            )
+        return buf.getvalue()
 
     def records(self) -> list[dict]:
         return [asdict(r) for r in self.rollouts]
@@ -378,8 +395,12 @@ def evaluate(
     cut_ratio: float | None = None,
     memory: np.ndarray | None = None,
     learning: bool = False,
+    headings: list[float] | None = None,
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
+
+    ``headings``: each rollout's initial heading (radians), one per start; by default drawn from
+    the rollout's seeded generator.
 
     With ``learning`` the rollouts are the learning robot's instead: each is a training episode
     (equation 6 on, with every behaviour of the configuration) from the weights as given, on a
@@ -430,7 +451,9 @@ def evaluate(
     def run(k: int, max_length: float):
         reset()
         rng = np.random.default_rng([seed, k])
-        heading = 2.0 * math.pi * rng.random()
+        heading = 2.0 * math.pi * rng.random()  # drawn in any case: the same rollout after it
+        if headings is not None:
+            heading = float(headings[k])
         return sim.episode(starts[k], heading, rng, learn=learning, max_length=max_length)
 
     return _judged(
