@@ -686,3 +686,15 @@ def test_evaluate_and_plot_start_where_the_robot_is(fig3_run, tmp_path, capsys):
     assert code == 2 and "--start: 5,5 is not in the robot's free space" in err
     code, err = in_process(["evaluate", fig3_run, "--start", "1,2,3,4"], capsys)
     assert code == 2 and "X,Y or X,Y,HEADING" in err
+
+
+def test_peers_help_lists_every_contender(capsys):
+    from rbfnav.cli import PEER_CONTENDERS
+    from rbfnav.experiments import peers
+
+    listed = [n for _, names in PEER_CONTENDERS for n in names.split()]
+    assert listed == [c.name for c in peers.default_contenders()]
+    with pytest.raises(SystemExit):
+        main(["peers", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert all(name in out for name in listed) and "sac-ring-zoo" in out

@@ -418,6 +418,17 @@ def _add_draw_parser(sub: argparse._SubParsersAction) -> None:
     _add_force_flag(d, "FIG.png")
 
 
+#: The peers benchmark's contenders, as ``rbfnav peers --help`` lists them (the names of
+#: ``experiments.peers.default_contenders()``, which a test holds equal; written here so that the
+#: parser does not import the benchmark, and numba, for every command).
+PEER_CONTENDERS = (
+    ("map-knowing planners", "geodesic potential"),
+    ("map-free planners", "replanner tangentbug"),
+    ("our learner", "untrained basic negative+stuck bypass-random gradual fast fast-online"),
+    ("Stable-Baselines3 (pip install 'rbfnav[peers]')", "dqn ppo sac sac-ring sac-ring-zoo"),
+)
+
+
 def _add_peers_parser(sub) -> None:
     """``rbfnav peers``: the peers benchmark (docs/peers.md)."""
     pe = sub.add_parser(
@@ -429,6 +440,9 @@ def _add_peers_parser(sub) -> None:
         "One result file per run in OUT/runs/, reused when its settings match, so that the same "
         "command resumes an interrupted benchmark; then OUT/summary.json, summary.md, success.png "
         "and checkpoints.png. The SB3 contenders need pip install 'rbfnav[peers]'.",
+        epilog="contenders (--only NAME ...): "
+        + "; ".join(f"{kind}: {names}" for kind, names in PEER_CONTENDERS)
+        + "; and any NAME=CONFIG.yaml of --ours",
     )
     pe.add_argument(
         "--maps",
