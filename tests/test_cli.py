@@ -30,8 +30,17 @@ def run(*args, check=True):
     return proc
 
 
-def test_maps_lists_the_builtins(capsys):
+def test_maps_lists_the_builtins_with_size_source_and_untrained_verdict(capsys):
+    from rbfnav.maps import SOURCES, builtin_names
+
     assert main(["maps"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split()[:3] == ["name", "size", "(m)"]
+    rows = {ln.split()[0]: ln for ln in lines[1 : 1 + len(builtin_names())]}
+    assert set(rows) == set(builtin_names()) == set(SOURCES)
+    assert "30.2 x 15.35" in rows["depot"] and "Apache-2.0" in rows["depot"]
+    assert " no " in rows["paper-fig3"] and "Fig. 3" in rows["paper-fig3"]
+    assert main(["maps", "--names"]) == 0
     assert capsys.readouterr().out.split() == [
         "depot",
         "paper-fig3",

@@ -164,7 +164,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_maps_parser(sub: argparse._SubParsersAction) -> None:
     """The ``maps`` subcommand: list the built-in maps."""
-    sub.add_parser("maps", help="list the built-in maps, one per line")
+    m = sub.add_parser(
+        "maps",
+        help="the built-in maps: size, whether the untrained learner meets criterion v2, source",
+    )
+    m.add_argument("--names", action="store_true", help="only the names, one per line")
 
 
 def _add_train_parser(sub: argparse._SubParsersAction) -> None:
@@ -667,10 +671,23 @@ def _positive(n: int, name: str) -> None:
 
 
 def cmd_maps(args) -> int:
-    from .maps import builtin_names
+    from .maps import builtin_info, builtin_names
 
-    for name in builtin_names():
-        print(name)
+    if args.names:
+        for name in builtin_names():
+            print(name)
+        return 0
+    rows = [builtin_info(name) for name in builtin_names()]
+    print(f"{'name':<17} {'size (m)':<13} {'untrained meets v2':<19} source")
+    for r in rows:
+        met = "yes" if r["untrained_v2"] else "no"
+        if r["untrained_v2"] is None:
+            met = "?"
+        print(f"{r['name']:<17} {r['size']:<13} {met:<19} {r['source']}")
+    print(
+        "(untrained: the paper's learner, Config(), seed 0, before any episode, against "
+        "criterion v2's 100 blocked starts: python benchmarks/untrained_criteria.py --write)"
+    )
     return 0
 
 

@@ -27,3 +27,17 @@ def test_the_real_maps_ship_with_their_attribution():
         assert "image:" in builtin_path(name).read_text(), name
         row = next(line for line in sources.splitlines() if line.startswith(f"| `{name}` |"))
         assert "Apache-2.0" in row and "(" in row, name
+
+
+@pytest.mark.slow
+def test_the_shipped_untrained_verdicts_are_what_an_evaluation_gives():
+    import json
+
+    from rbfnav.maps import _BUILTIN
+    from tests.helpers import benchmark_script
+
+    script = benchmark_script("untrained_criteria")
+    stored = json.loads((_BUILTIN / "untrained.json").read_text())
+    assert set(stored) == set(builtin_names())
+    for name in ("paper-fig3", "tb3-world"):
+        assert script.untrained_v2(name) == stored[name]

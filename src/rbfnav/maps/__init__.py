@@ -38,6 +38,38 @@ def builtin_path(name: str) -> Path:
     return Path(str(_BUILTIN / f"{name}.yaml"))
 
 
+#: Where each built-in map comes from, in a line (the licences of the two drawn by other projects:
+#: SOURCES.md; each drawn here is described in its file and in docs/maps.md).
+SOURCES = {
+    "depot": "ros-navigation/navigation2's depot (ROS map_server, Apache-2.0; SOURCES.md)",
+    "paper-fig3": "drawn for the paper's Fig. 3: one block between the starts and the target",
+    "paper-fig4": "drawn for the paper's Fig. 4: bounded rooms whose doors face away",
+    "paper-fig5": "drawn for the paper's Fig. 5: a block, a disc and a polygon to bypass",
+    "paper-fig6": "drawn for the paper's Fig. 6: a serpentine of four bands with clutter",
+    "paper-fig6-thick": "paper-fig6 with walls 0.5 m thick (twice the paper reading's sigma)",
+    "paper-fig6-traps": "drawn for the paper's Fig. 6: eight cups opening away from the target",
+    "tb3-world": "ROBOTIS-GIT/turtlebot3's TurtleBot3 world (ROS map_server, Apache-2.0; SOURCES.md)",
+}
+
+
+def builtin_info(name: str) -> dict:
+    """A built-in map's name, size (metres), source (:data:`SOURCES`) and whether the untrained learner meets criterion v2 on it (from
+    ``builtin/untrained.json``, which ``benchmarks/untrained_criteria.py --write`` makes; None
+    when the file lacks it)."""
+    import json
+
+    world = load_map(name)
+    xmin, ymin, xmax, ymax = world.bounds
+    source = SOURCES.get(name, "drawn for this project (see its file)")
+    verdicts = json.loads((_BUILTIN / "untrained.json").read_text())
+    return {
+        "name": name,
+        "size": f"{xmax - xmin:g} x {ymax - ymin:g}",
+        "source": source,
+        "untrained_v2": (verdicts.get(name) or {}).get("met"),
+    }
+
+
 def load_map(spec: str | Path, target: tuple[float, float] | None = None) -> World:
     """Load a built-in map by name, or a map file of either format by path.
 
