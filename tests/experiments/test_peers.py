@@ -542,3 +542,27 @@ def test_a_benchmark_killed_with_sigkill_resumes_to_the_uninterrupted_summary(tm
     summary, expected = (json.loads((d / "summary.json").read_text()) for d in (out, whole))
     assert len(summary["runs"]) == 6
     assert _timeless(summary) == _timeless(expected)
+
+
+def test_a_map_where_every_run_met_the_criterion_untrained_is_called_uninformative(tmp_path):
+    runs = [hand_made(n, k, s, 0, 300_000) for n, k in (("basic", "ours"), ("ppo", "sb3"))
+            for s in range(2)]  # fmt: skip
+    runs += [hand_made("basic", "ours", 0, 4000, 300_000, map_="n")]
+    s = peers.summarise_peers(runs, CONTENDERS, ["m", "n"], 2)
+    md = peers.summary_markdown(s)
+    assert "**m tells the contenders apart by nothing:**" in md
+    assert "**n tells" not in md
+    plot_success(s, [r.to_dict() for r in runs], tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+
+
+def test_an_ablation_map_where_every_variant_met_the_criterion_untrained_says_so():
+    from rbfnav.experiments.ablation import uninformative_maps
+
+    cells = [
+        {"map": "tb3-world", "variant": v, "seeds": 3, "met_before_learning": 3} for v in "ab"
+    ] + [{"map": "paper-fig3", "variant": "a", "seeds": 3, "met_before_learning": 1}]
+    text = " ".join(uninformative_maps(cells))
+    assert "**tb3-world tells the variants apart by nothing:**" in text
+    assert "paper-fig3" not in text
+    assert uninformative_maps(cells[2:]) == []

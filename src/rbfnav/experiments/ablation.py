@@ -247,7 +247,33 @@ def summary_markdown(cells: list[dict], criterion: Criterion, command: str) -> s
         *report.table(HEAD, [])[:2],
     ]
     lines += [_row(c) for c in cells]
+    lines += uninformative_maps(cells)
     return "\n".join(lines) + "\n"
+
+
+def uninformative_maps(cells: list[dict]) -> list[str]:
+    """A paragraph per map on which every variant met the criterion before learning on every
+    seed: there the table tells the variants apart by nothing but time."""
+    maps = dict.fromkeys(c["map"] for c in cells)
+    blind = [
+        m
+        for m in maps
+        if all(c["met_before_learning"] == c["seeds"] for c in cells if c["map"] == m)
+    ]
+    return (
+        [
+            "",
+            *(
+                f"**{m} tells the variants apart by nothing:** every variant met the criterion before "
+                "learning, on every seed, so its episodes to criterion are all 0 and its figures are "
+                "the untrained policy's. Judge the variants on a map whose untrained policy fails the "
+                "criterion (`rbfnav maps` says which do)."
+                for m in blind
+            ),
+        ]
+        if blind
+        else []
+    )
 
 
 def ablate(

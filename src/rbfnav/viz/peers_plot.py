@@ -146,6 +146,19 @@ def plot_success(summary: dict, runs: Sequence[dict], path: str | Path) -> None:
         top, bottom = axes[0][col], axes[1][col]
         here = [r for r in runs if r["map"] == label]
         _success_column(top, bottom, here, specs, colours, styles)
+        if here and all(r.get("steps_to_criterion") == 0 for r in here):
+            # nothing was learned: the curves are one point each at step 0, off the log axis
+            top.text(
+                0.5,
+                0.5,
+                "every run of every contender met the criterion\nat its first evaluation, "
+                "before learning:\nthis map tells them apart by nothing",
+                transform=top.transAxes,
+                ha="center",
+                va="center",
+                fontsize=11,
+                bbox={"facecolor": "white", "edgecolor": "0.5"},
+            )
         top.axhline(crit["success_rate"], color="0.3", ls=":", lw=1)
         bottom.axhline(crit["path_ratio_median"], color="0.3", ls=":", lw=1)
         _finish_panels(top, bottom, label, "environment steps (learning steps for our learner)")

@@ -302,7 +302,21 @@ def _map_section(summary: dict, label: str, rows: Sequence[dict]) -> list[str]:
         if best
         else "*ours*: none of our learner's contenders reached the criterion",
     ]
+    if uninformative(summary, label):
+        lines += [
+            "",
+            f"**{label} tells the contenders apart by nothing:** every run of every contender met "
+            "the criterion at its first evaluation, before any learning, so every count above is "
+            "0 and every figure the untrained policy's. Compare the contenders on a map whose "
+            "untrained policy fails the criterion (`rbfnav maps` says which do).",
+        ]
     return lines
+
+
+def uninformative(summary: dict, label: str) -> bool:
+    """Whether every run on map ``label`` met the criterion at step 0 (before any learning)."""
+    runs = [r for r in summary.get("runs", []) if r["map"] == label]
+    return bool(runs) and all(r["steps_to_criterion"] == 0 for r in runs)
 
 
 def summary_markdown(summary: dict) -> str:
