@@ -470,19 +470,32 @@ def test_resuming_a_finished_run_says_so_and_touches_nothing(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_a_long_run_animates_with_a_frame_cap_and_a_notice(tmp_path, capsys, monkeypatch):
-    from rbfnav import cli
+def test_animate_draws_a_short_run_moving_and_caps_a_long_one(tmp_path, capsys, monkeypatch):
+    import numpy as np
+    from PIL import Image
+
+    from rbfnav.viz import plotting
 
     out = tmp_path / "run"
-    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "5", "--quiet"]) == 0
-    monkeypatch.setattr(cli, "MAX_FRAMES", 2)
+    assert main(["train", "paper-fig3", "--out", str(out), "--episodes", "3", "--quiet"]) == 0
     capsys.readouterr()
+    # 3 episodes at 6 fps: 6 frames each, the robot moving along its path, 3 s in all
     assert main(["animate", str(out), "--out", str(tmp_path / "a.gif")]) == 0
+    said = capsys.readouterr().out
+    assert "3 episodes in 18 frames (6 each), 3.0 s at 6 fps" in said
+    gif = Image.open(tmp_path / "a.gif")
+    assert gif.n_frames == 18
+    gif.seek(0)
+    a = np.asarray(gif.convert("RGB"))
+    gif.seek(1)
+    b = np.asarray(gif.convert("RGB"))
+    assert (a != b).any()  # the robot moved between two frames of one episode
+    # a long run: one episode in N, so that the GIF stays within 20 s (here, at 1 fps, 2 s)
+    monkeypatch.setattr(plotting, "MAX_SECONDS", 2)
+    assert main(["animate", str(out), "--out", str(tmp_path / "b.gif"), "--fps", "1"]) == 0
     captured = capsys.readouterr()
-    assert "a frame every 3 episodes" in captured.err
-    assert "3 frames" in captured.out  # episodes 1, 4 and the last
-    assert main(["animate", str(out), "--out", str(tmp_path / "b.gif"), "--every", "1"]) == 0
-    assert "5 frames" in capsys.readouterr().out
+    assert "one in 2 drawn" in captured.err
+    assert "2 episodes in 4 frames (2 each)" in captured.out  # episodes 1 and 3, the last
 
 
 @pytest.mark.slow

@@ -30,8 +30,6 @@ REPRODUCE_FIGURES = ("fig3", "fig4", "fig5", "fig6", "fig6-thick", "fig6-traps")
 
 #: Fields set through a dedicated flag rather than the generated ``--field-name`` ones.
 _SPECIAL = {"gradual_r0", "gradual_dr"}
-#: Most frames ``animate`` draws unless --every says otherwise.
-MAX_FRAMES = 200
 
 
 class _Parser(argparse.ArgumentParser):
@@ -391,7 +389,8 @@ def _add_animate_parser(sub: argparse._SubParsersAction) -> None:
         "--every",
         type=int,
         default=None,
-        help=f"a frame every N episodes (default: 1, or as many as keep at most {MAX_FRAMES} frames)",
+        help="draw one episode in N (default: every episode, or as many as keep the GIF within "
+        "20 s; a short run gets several frames per episode, so that it lasts at least 3 s)",
     )
     an.add_argument("--fps", type=int, default=6, help="frames per second (default: 6)")
     _add_force_flag(an, "learn.gif")
@@ -1021,7 +1020,7 @@ def cmd_animate(args) -> int:
     from .experiments.rerun import rerun_training
     from .files import atomic_write
     from .learning.model import load_model
-    from .viz.plotting import learning_animation
+    from .viz.plotting import MAX_SECONDS, animation_plan, learning_animation
 
     if args.every is not None:
         _positive(args.every, "--every")
@@ -1032,21 +1031,25 @@ def cmd_animate(args) -> int:
             "an animation is written as a GIF: give a .gif file", source=str(args.out)
         )
     model = load_model(_model_file(args.run))
-    every = args.every
     episodes = model.meta.get("episodes")
-    if every is None:
-        every = max(1, math.ceil(episodes / MAX_FRAMES)) if isinstance(episodes, int) else 1
-        if every > 1:
-            print(
-                f"rbfnav: {episodes} episodes: a frame every {every} episodes (at most "
-                f"{MAX_FRAMES} frames; --every N to choose)",
-                file=sys.stderr,
-            )
+    every, steps = animation_plan(
+        episodes if isinstance(episodes, int) else 1, args.fps, args.every
+    )
+    if args.every is None and every > 1:
+        print(
+            f"rbfnav: {episodes} episodes: one in {every} drawn, so that the GIF lasts at most "
+            f"{MAX_SECONDS} s at {args.fps} fps (--every N to choose)",
+            file=sys.stderr,
+        )
     bar = True  # live on a terminal, a line every few seconds elsewhere (rbfnav.progress)
     frames, X, Y = rerun_training(model, every=every, progress_bar=bar)
-    gif = learning_animation(frames, X, Y, model.world, fps=args.fps, progress_bar=bar)
+    gif = learning_animation(frames, X, Y, model.world, fps=args.fps, progress_bar=bar, steps=steps)
     atomic_write(args.out, lambda f: f.write(gif))
-    print(f"wrote {args.out}: {len(frames)} frames")
+    n = len(frames) * steps
+    print(
+        f"wrote {args.out}: {len(frames)} episodes in {n} frames ({steps} each), "
+        f"{n / args.fps:.1f} s at {args.fps} fps"
+    )
     return 0
 
 

@@ -8,6 +8,7 @@ provide. :func:`save_figure` writes a figure atomically.
 from __future__ import annotations
 
 import io
+import math
 from pathlib import Path
 
 import matplotlib
@@ -473,12 +474,15 @@ def learning_curves(curves: dict, criterion) -> Figure:
 
 
 def learning_animation(
-    frames, X, Y, world: World, fps: int = 6, progress_bar: bool = False
+    frames, X, Y, world: World, fps: int = 6, progress_bar: bool = False, steps: int = 1
 ) -> bytes:
-    """An animated GIF of the robot learning: each frame an episode's path and V(x) after it.
+    """An animated GIF of the robot learning: each kept episode's path and V(x) after it.
 
-    Every frame has the same layout (axes placed once, not laid out per frame, so that nothing
-    moves), one colour bar for V on a scale fixed over the whole replay, and the map's name.
+    ``steps`` GIF frames per episode show the robot moving along its path (the last one with V
+    after the episode, the others with V before it), so that a short run is not a few stills.
+    Every frame has the same layout (axes placed once; the map drawn once, and only the path,
+    V's image and the titles updated per frame, which keeps a long replay fast), one colour bar
+    for V on a scale fixed over the whole replay, and the map's name.
     """
     from PIL import Image
 
@@ -495,35 +499,63 @@ def learning_animation(
     cbar_ax = fig.add_axes((0.92, 0.15, 0.015, 0.68))
     fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis"), cax=cbar_ax, label="V(x)")
     fig.suptitle(world.name or "map", fontsize=11)
+    draw_world(left, world)
+    image = right.imshow(
+        frames[0].value, origin="lower", extent=extent, cmap="viridis", norm=norm, zorder=1
+    )
+    draw_world(right, world)
+    right.set_title("V(x) after the episode", fontsize=10)
+    (line,) = left.plot([], [], linewidth=0.7, zorder=6)
+    (start,) = left.plot([], [], "o", markersize=3, zorder=7)
+    (robot,) = left.plot([], [], "o", color="black", markersize=4, zorder=8)
     images = []
+    before = frames[0].value
     for f in bar(frames, desc="drawing", unit="frame", disable=not progress_bar):
-        for ax in (left, right):
-            ax.clear()
-        draw_world(left, world)
-        draw_paths(left, [f.path], [f.record.success], linewidth=0.7)
-        status = "reached the target" if f.record.success else "step cap"
-        left.set_title(
-            f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}", fontsize=10
-        )
-        right.imshow(
-            f.value,
-            origin="lower",
-            extent=extent,
-            cmap="viridis",
-            norm=norm,
-            zorder=1,
-        )
-        draw_world(right, world)
-        right.set_title("V(x) after the episode", fontsize=10)
-        fig.canvas.draw()
-        rgba = np.asarray(fig.canvas.buffer_rgba())
-        images.append(Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE))
+        ok = bool(f.record.success)
+        colour = "tab:blue" if ok else "tab:orange"
+        line.set(color=colour, linestyle="-" if ok else "--")
+        start.set(color=colour, data=(f.path[:1, 0], f.path[:1, 1]))
+        status = "reached the target" if ok else "step cap"
+        for j in range(1, steps + 1):
+            upto = max(1, round(len(f.path) * j / steps))
+            line.set_data(f.path[:upto, 0], f.path[:upto, 1])
+            robot.set_data(f.path[upto - 1 : upto, 0], f.path[upto - 1 : upto, 1])
+            last = j == steps
+            image.set_data(f.value if last else before)
+            left.set_title(
+                f"episode {f.record.episode + 1}: {f.record.steps} steps, {status}"
+                if last
+                else f"episode {f.record.episode + 1}: learning",
+                fontsize=10,
+            )
+            fig.canvas.draw()
+            rgba = np.asarray(fig.canvas.buffer_rgba())
+            images.append(
+                Image.fromarray(rgba[..., :3]).convert("P", palette=Image.Palette.ADAPTIVE)
+            )
+        before = f.value
     plt.close(fig)
     buf = io.BytesIO()
     images[0].save(
         buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0
     )
     return buf.getvalue()
+
+
+def animation_plan(episodes: int, fps: int, every: int | None = None) -> tuple[int, int]:
+    """(every, steps): keep an episode in ``every`` and draw ``steps`` frames of each, so that
+    the GIF lasts between ``MIN_SECONDS`` and ``MAX_SECONDS`` at ``fps`` (``every`` given: kept,
+    and only ``steps`` chosen)."""
+    most = max(1, MAX_SECONDS * fps)
+    if every is None:
+        every = max(1, math.ceil(episodes / most))
+    kept = math.ceil(episodes / every) + (1 if (episodes - 1) % every else 0)
+    steps = max(1, math.ceil(MIN_SECONDS * fps / max(kept, 1)))
+    return every, steps
+
+
+#: The learning animation's shortest and longest length, in seconds (:func:`animation_plan`).
+MIN_SECONDS, MAX_SECONDS = 3, 20
 
 
 # --- the Gymnasium environment's frames -------------------------------------------------
