@@ -965,17 +965,25 @@ def cmd_reproduce(args) -> int:
     return 0
 
 
-def cmd_sweep(args) -> int:
-    from .experiments.sweep import sweep
-
+def _spec_study(args, command: str, what: str) -> tuple[Path, bool, dict]:
+    """The folder of a study made from a spec (sweep, ablate), whether it resumes, and its
+    options (:func:`_study_options`); the spec is needed, given or kept by the journal, and a
+    fresh run's folder must hold no run (unless ``--force``), checked after both."""
     if args.jobs is not None:
         _positive(args.jobs, "--jobs")
     out, resume = _study_folder(args, check=False)
-    options = _study_options(args, "sweep", out, resume)
+    options = _study_options(args, command, out, resume)
     if args.spec is None:
-        raise ConfigError("give the sweep's SPEC.yaml", source="command line", field="spec")
+        raise ConfigError(f"give the {what}'s SPEC.yaml", source="command line", field="spec")
     if not resume:
         _fresh_folder(out, args.force)
+    return out, resume, options
+
+
+def cmd_sweep(args) -> int:
+    from .experiments.sweep import sweep
+
+    out, resume, options = _spec_study(args, "sweep", "sweep")
     from .experiments.journal import finished
 
     before = finished(out) if resume else 0
@@ -993,16 +1001,9 @@ def cmd_sweep(args) -> int:
 def cmd_ablate(args) -> int:
     from .experiments.ablation import ablate, load_ablation
 
-    if args.jobs is not None:
-        _positive(args.jobs, "--jobs")
     if args.seeds is not None:
         _positive(args.seeds, "--seeds")
-    out, resume = _study_folder(args, check=False)
-    options = _study_options(args, "ablate", out, resume)
-    if args.spec is None:
-        raise ConfigError("give the ablation's SPEC.yaml", source="command line", field="spec")
-    if not resume:
-        _fresh_folder(out, args.force)
+    out, resume, options = _spec_study(args, "ablate", "ablation")
     spec = load_ablation(args.spec, args.seeds)
     command = _command_line("ablate")
     try:

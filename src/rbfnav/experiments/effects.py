@@ -335,28 +335,25 @@ def _trap_effects(b: dict, n: dict, s: dict) -> list[dict[str, Any]]:
 def _at40_effects(variant: str, e: dict) -> list[dict[str, Any]]:
     """Fig. 5: a bypass variant after 40 episodes, learning and frozen, and its traps."""
     out = []
+    figures = (
+        ("success", "success_rate", "the success rate from the 100 blocked starts",
+         "reaches the target (Fig. 5b)", math.nan),
+        ("median path ratio", "path_ratio_median", "the median path ratio (failures as inf)",
+         "very close to optimal (Fig. 5b)", math.inf),
+    )  # fmt: skip
     for which, who in (("learning", "the learning robot"), ("frozen", "frozen")):
         paper = which == "learning"
-        out.append(
-            _effect(
-                f"{variant} at episode 40, {who}: success",
-                "median over seeds of the success rate from the 100 blocked starts",
-                1.0 if paper else None,
-                "reaches the target (Fig. 5b)" if paper else "",
-                _median,
-                [per_seed(e, at40(which, "success_rate"), math.nan)],
+        for label, key, what, text, missing in figures:
+            out.append(
+                _effect(
+                    f"{variant} at episode 40, {who}: {label}",
+                    f"median over seeds of {what}",
+                    1.0 if paper else None,
+                    text if paper else "",
+                    _median,
+                    [per_seed(e, at40(which, key), missing)],
+                )
             )
-        )
-        out.append(
-            _effect(
-                f"{variant} at episode 40, {who}: median path ratio",
-                "median over seeds of the median path ratio (failures as inf)",
-                1.0 if paper else None,
-                "very close to optimal (Fig. 5b)" if paper else "",
-                _median,
-                [per_seed(e, at40(which, "path_ratio_median"), math.inf)],
-            )
-        )
     out.append(
         _effect(
             f"{variant} at episode 40: share of frozen failures that are traps",
