@@ -1173,28 +1173,33 @@ def _peers_options(args, out: Path) -> dict:
         given = getattr(args, name)
         if given is not None and name in ("maps", "ours"):
             given = [_relative_to(out, str(v)) for v in given]
-        elif given is None and (stored is None or name not in stored):
-            setattr(args, name, default)  # a default: run with it as it is
-        value = given
-        if stored is not None and name in stored:
-            if given is not None and given != stored[name]:
-                shown = " ".join(map(str, given)) if isinstance(given, list) else given
-                kept = stored[name]
-                kept = " ".join(map(str, kept)) if isinstance(kept, list) else kept
-                raise ConfigError(
-                    f"{shown} contradicts the benchmark in {out}, started with {_flag(name)} "
-                    f"{kept} (leave it out to resume)",
-                    source="command line",
-                    field=_flag(name),
-                )
-            value = stored[name]
-        chosen[name] = default if value is None else value
-        if given is None and stored is not None and name in stored:  # taken from the folder
-            kept = stored[name]
-            setattr(
-                args, name, [_resolved(out, v) for v in kept] if isinstance(kept, list) else kept
-            )
+        kept = (stored or {}).get(name)
+        if kept is None:  # nothing kept: what was given, else the default, runs as it is
+            if given is None:
+                setattr(args, name, default)
+            chosen[name] = default if given is None else given
+            continue
+        if given is not None and given != kept:
+            _contradicts(out, name, given, kept)
+        chosen[name] = kept
+        if given is None:  # taken from the folder: its files from there
+            resolved = [_resolved(out, v) for v in kept] if isinstance(kept, list) else kept
+            setattr(args, name, resolved)
     return chosen
+
+
+def _contradicts(out: Path, name: str, given, kept) -> None:
+    """Refuse an option given with ``--resume`` that is not the one the benchmark keeps."""
+
+    def shown(v) -> str:
+        return " ".join(map(str, v)) if isinstance(v, list) else str(v)
+
+    raise ConfigError(
+        f"{shown(given)} contradicts the benchmark in {out}, started with {_flag(name)} "
+        f"{shown(kept)} (leave it out to resume)",
+        source="command line",
+        field=_flag(name),
+    )
 
 
 COMMANDS = {

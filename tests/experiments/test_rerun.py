@@ -31,7 +31,8 @@ def test_animate_replays_training_into_a_gif(tmp_path):
     assert frames[0].value.shape == X.shape == Y.shape
     assert main(["animate", str(out), "--out", str(tmp_path / "learn.gif"), "--every", "2"]) == 0
     with Image.open(tmp_path / "learn.gif") as im:
-        assert im.n_frames == 3
+        # 3 episodes drawn, each in 6 frames so that the GIF lasts 3 s at 6 fps
+        assert im.n_frames == 18
 
 
 def test_rerun_refuses_a_model_it_cannot_reproduce(tmp_path):

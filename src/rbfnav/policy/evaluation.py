@@ -399,9 +399,7 @@ def evaluate(
 ) -> Evaluation:
     """Greedy rollouts with learning off from ``n_starts`` seeded starts, with the same obstacle behaviour as training.
 
-    ``headings``: each rollout's initial heading (radians), one per start; by default drawn from
-    the rollout's seeded generator.
-
+    ``headings``: each rollout's initial heading (radians; default: from its seeded generator).
     With ``learning`` the rollouts are the learning robot's instead: each is a training episode
     (equation 6 on, with every behaviour of the configuration) from the weights as given, on a
     copy of them that is set back before the next rollout, so that ``prbf`` is not changed and
@@ -429,17 +427,7 @@ def evaluate(
     from ``memory`` (the robot's obstacle memory, ``Simulation.memory.evidence``) and the
     weights as given; neither is changed.
     """
-    if optimum not in GEODESICS:
-        raise ConfigError(
-            f"must be one of {', '.join(GEODESICS)}, got {optimum!r}", field="optimum"
-        )
-    misfit = prbf.misfit(world)
-    if misfit is not None:
-        raise ConfigError(
-            f"the value function is not one of {world.name or 'this map'}: {misfit} (evaluate "
-            "a network on the map it was trained on)",
-            field="prbf",
-        )
+    _check_inputs(world, prbf, optimum)
     if starts is None:
         starts = eval_starts(world, config, n_starts, seed, start_set)
     geo = geodesic(world, config.robot_radius if optimum == "body" else 0.0)
@@ -482,6 +470,22 @@ def replay_rollout(
     rng = np.random.default_rng([seed, k])
     heading = 2.0 * math.pi * rng.random()
     return sim.episode(start, heading, rng, learn=False, max_length=max_length)
+
+
+def _check_inputs(world: World, prbf: PRBF, optimum: str) -> None:
+    """Refuse an unknown optimum, and a value function of another map (its grid or target not
+    the map's: the rollouts would read a V that means nothing there)."""
+    if optimum not in GEODESICS:
+        raise ConfigError(
+            f"must be one of {', '.join(GEODESICS)}, got {optimum!r}", field="optimum"
+        )
+    misfit = prbf.misfit(world)
+    if misfit is not None:
+        raise ConfigError(
+            f"the value function is not one of {world.name or 'this map'}: {misfit} (evaluate "
+            "a network on the map it was trained on)",
+            field="prbf",
+        )
 
 
 def _learning_simulation(
