@@ -198,7 +198,7 @@ HEAD = (
     "path ratio",
     "p90 path ratio",
     "contacts per rollout",
-    "clearance (path / away from start)",
+    "clearance, body to obstacle (path / away from start)",
     "seconds",
 )
 

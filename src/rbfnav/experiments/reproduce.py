@@ -637,7 +637,7 @@ def _evaluation_cells(f: dict) -> list[str]:
 
 
 _EVALUATION_HEAD = ["success", "median path ratio", "p90 path ratio", "contacts per rollout"]
-_EVALUATION_HEAD += ["median least clearance (m)"]
+_EVALUATION_HEAD += ["median least clearance, centre to obstacle (m)"]
 
 
 def _final_table(exps: list[dict]) -> list[str]:

@@ -157,7 +157,7 @@ class Evaluation:
             ("path ratio median", fmt(s["path_ratio_median"]) + " (successful rollouts)"),
             ("path ratio p90", p90 + " (failures count as inf)"),
             ("contacts per rollout", fmt(s["contacts_per_rollout"], 2)),
-            ("min clearance", fmt(s["min_clearance"]) + " m"),
+            ("min clearance", fmt(s["min_clearance"]) + " m, centre to obstacle"),
         ]
         return "\n".join(f"{name:<22}{value}" for name, value in rows)
 
