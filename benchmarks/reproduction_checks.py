@@ -1,5 +1,5 @@
 """The three measurements that issue 31 made outside the repository, from a reproduction's
-summary.json (docs/reproduction.md, "The three measurements, with 20 seeds").
+summary.json (for docs/reproduction.md, which confirms or refutes each with 20 seeds).
 
     python benchmarks/reproduction_checks.py [docs/reproduction/summary.json]
 

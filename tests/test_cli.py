@@ -634,7 +634,8 @@ def test_a_sweep_or_ablation_resumes_with_no_spec(tmp_path, capsys, command):
     assert code == 0, err
     rows = (out / "results.csv").read_text()
     _drop_last_job(out)
-    code, err = in_process([command, "--resume", out, "--jobs", "1"], capsys)
+    again = ["--seeds", "2"] if command == "ablate" else []  # the spec's count, given again
+    code, err = in_process([command, "--resume", out, "--jobs", "1", *again], capsys)
     assert code == 0, err
     assert _untimed((out / "results.csv").read_text()) == _untimed(rows)
     other = module.write_spec(tmp_path)  # the same text, another file
@@ -665,6 +666,20 @@ def test_peers_resumes_with_the_options_it_was_started_with(tmp_path, capsys):
     assert code == 2 and "--seeds: 3 contradicts the benchmark" in err
     code, err = in_process(["peers", "--resume", tmp_path / "nowhere"], capsys)
     assert code == 2 and "holds no benchmark to resume" in err
+    # a built-in map's name stays a name, even beside a folder of that name
+    from rbfnav.cli import _relative_to, _resolved
+
+    (tmp_path / "paper-fig3").mkdir()
+    monkey_cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        assert _relative_to(out, "paper-fig3") == "paper-fig3"
+        assert _resolved(out, "paper-fig3") == "paper-fig3"
+    finally:
+        os.chdir(monkey_cwd)
+    (out / "options.json").write_text("[not a mapping")
+    code, err = in_process(["peers", "--resume", out], capsys)
+    assert code == 2 and "is not a benchmark's options" in err and "Traceback" not in err
 
 
 @pytest.fixture(scope="module")

@@ -14,6 +14,7 @@ CASES = {
     "negative+stuck": ("paper-fig4", {"negative_reward": 1e-3, "stuck_check": 30}),
     "bypass-random": ("paper-fig5", {"bypass": "random"}),
     "bypass-fixed": ("paper-fig6", {"bypass": "fixed", "bypass_steps": 120}),
+    "bypass-stops-learning": ("paper-fig5", {"bypass": "random", "bypass_learning": "stop"}),
     "random-init": ("paper-fig5", {"init": "random"}),
 }
 

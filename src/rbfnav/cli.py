@@ -551,7 +551,7 @@ def _study_options(args: argparse.Namespace, command: str, out: Path, resume: bo
         if name == "spec" and given is not None:
             given = Path(os.path.relpath(Path(given).resolve(), Path(out).resolve()))
         value = given
-        if stored is not None and name in stored:
+        if stored is not None and stored.get(name) is not None:  # None kept: nothing was given
             kept = stored[name]
             kept_value = Path(kept) if name == "spec" and kept is not None else kept
             if given is not None and given != kept_value:
@@ -684,8 +684,9 @@ def cmd_maps(args) -> int:
             met = "?"
         print(f"{r['name']:<17} {r['size']:<13} {met:<19} {r['source']}")
     print(
-        "(untrained: the paper's learner, Config(), seed 0, before any episode, against "
-        "criterion v2's 100 blocked starts: python benchmarks/untrained_criteria.py --write)"
+        "(untrained: the library's default learner, Config() (the 'defaults' reading, not the "
+        "reproduction's 'paper'), seed 0, before any episode, against criterion v2's 100 blocked "
+        "starts: python benchmarks/untrained_criteria.py --write)"
     )
     return 0
 
@@ -1148,17 +1149,23 @@ def _peers_folder(args) -> Path:
 def _relative_to(out: Path, item: str) -> str:
     """A map or an ``--ours`` file as the options keep it: a file's path relative to ``out``
     (so that no folder of this machine is written down), a built-in name as it is."""
+    from .maps import builtin_names
+
     name, sep, path = item.rpartition("=") if "=" in item else ("", "", item)
-    if Path(path).exists():
+    if (sep or path not in builtin_names()) and Path(path).is_file():
         path = os.path.relpath(Path(path).resolve(), out.resolve())
     return f"{name}{sep}{path}"
 
 
 def _resolved(out: Path, item: str) -> str:
     """:func:`_relative_to` read back: a kept relative file path from ``out``."""
+    from .maps import builtin_names
+
     name, sep, path = item.rpartition("=") if "=" in item else ("", "", item)
+    if not sep and path in builtin_names():
+        return item
     candidate = out / path
-    return f"{name}{sep}{candidate}" if candidate.exists() else item
+    return f"{name}{sep}{candidate}" if candidate.is_file() else item
 
 
 def _peers_options(args, out: Path) -> dict:
@@ -1168,7 +1175,15 @@ def _peers_options(args, out: Path) -> dict:
 
     stored = None
     if args.resume is not None and (out / OPTIONS).is_file():
-        stored = json.loads((out / OPTIONS).read_text())
+        try:
+            stored = json.loads((out / OPTIONS).read_text())
+        except (OSError, ValueError):
+            stored = None
+        if not isinstance(stored, dict):
+            raise ConfigError(
+                "is not a benchmark's options (give the options again, or start over)",
+                source=str(out / OPTIONS),
+            )
     chosen = {}
     for name, default in STUDY_OPTIONS["peers"].items():
         given = getattr(args, name)

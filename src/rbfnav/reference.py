@@ -184,6 +184,8 @@ def run_episode(
                 else:
                     remaining = int(rng.integers(c.bypass_min_steps, c.bypass_max_steps + 1))
                 counters[2] += 1
+                if c.bypass_learning == "stop":
+                    prev_k = None  # learning stops during the bypass: nothing bridges it
             else:
                 psi += 0.75 * math.pi if rng.random() < 0.5 else -0.75 * math.pi
                 if mode != ESCAPE:

@@ -130,9 +130,12 @@ def test_the_learning_robots_rollouts_learn_from_the_same_weights_and_change_non
     frozen = evaluate(world, learner.prbf, config, starts=starts, seed=3)
     assert np.array_equal(learner.prbf.weights, before)
     assert [r.steps for r in a.rollouts] == [r.steps for r in b.rollouts]
-    # the same start and seed from the same weights: the first two rollouts are one rollout
-    assert a.rollouts[0].steps == evaluate(world, learner.prbf, config, starts=starts[:1],
-                                           seed=3, learning=True).rollouts[0].steps  # fmt: skip
+    # each rollout starts from the given weights, whatever the one before it learnt: rollout 1
+    # (the same start as rollout 0) is the same after a different rollout 0
+    other = evaluate(world, learner.prbf, config, starts=[(2.0, 2.0), (1.5, 5.0)], seed=3,
+                     learning=True)  # fmt: skip
+    assert other.rollouts[1].steps == a.rollouts[1].steps
+    assert np.array_equal(other.paths[1], a.paths[1])
     assert [r.steps for r in a.rollouts] != [r.steps for r in frozen.rollouts]
 
 
@@ -172,6 +175,12 @@ def test_fig3_is_judged_by_when_the_robot_knows_the_obstacle():
     zero = [_exp("fig3", v, [{"knows_obstacle": 0}] * 4) for v in ("basic", "negative")]
     judged = _claim(judge_claims(zero, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]
     assert judged["holds"] is False and judged["effects"][0]["value"] == 0.0
+    # half the seeds of negative never know it: its median is inf, which is no speed-up even
+    # over a basic that never knows it either
+    half = [_exp("fig3", "basic", [{"knows_obstacle": None}] * 4),
+            _exp("fig3", "negative", [{"knows_obstacle": 3}] * 2 + [{"knows_obstacle": None}] * 2)]  # fmt: skip
+    judged = _claim(judge_claims(half, {}, ["paper"]), "fig3")["readings"]["paper"]["quantity"]
+    assert judged["holds"] is False
     never = [fast[0], _exp("fig3", "negative", [{"knows_obstacle": None}] * 4)]
     assert "verdict_quantity" in _claim(judge_claims(never, {}, ["paper"]), "fig3")
     assert (

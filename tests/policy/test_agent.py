@@ -203,6 +203,9 @@ def test_a_model_file_loads_for_predict_and_refuses_learn_in_one_line(tmp_path):
     assert np.array_equal(model.predict(obs)[0], trained.predict(obs)[0])
     with pytest.raises(ConfigError, match="a model without training state"):
         model.learn(10)
+    with pytest.raises(ConfigError, match="a training history it never had"):
+        model.save(tmp_path / "again")
+    assert not (tmp_path / "again.npz").exists()
     # a run folder reads its checkpoint
     assert PRBFAgent.load(out).read_only is None
 
@@ -267,4 +270,15 @@ def test_learn_needs_no_stable_baselines3_unless_tensorboard_is_asked(monkeypatc
     agent.learn(50)  # trains, records nothing
     assert agent.num_timesteps >= 50 and len(agent.ep_info_buffer) >= 1
     with pytest.raises(ConfigError, match="tensorboard_log needs Stable-Baselines3"):
+        PRBFAgent("paper-fig3", seed=0, tensorboard_log="tb").learn(10)
+
+
+def test_tensorboard_log_without_tensorboard_says_what_to_install(monkeypatch):
+    from stable_baselines3.common import utils
+
+    def no_tensorboard(*args, **kwargs):
+        raise ImportError("Trying to log data to tensorboard but tensorboard is not installed.")
+
+    monkeypatch.setattr(utils, "configure_logger", no_tensorboard)
+    with pytest.raises(ConfigError, match="tensorboard_log needs TensorBoard"):
         PRBFAgent("paper-fig3", seed=0, tensorboard_log="tb").learn(10)

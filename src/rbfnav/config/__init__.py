@@ -92,7 +92,7 @@ class Config:
     bypass_max_steps: int = 400
     """Longest boundary following for bypass='random' (simulation steps)."""
     bypass_learning: str = "bridge"
-    """Learning across a bypass: 'bridge' (as before: the first learning step after the bypass updates the neuron of the step before it from V where the bypass ended, with one gamma) or 'stop' (the paper's 'stopping the learning': the step before the bypass is forgotten, so that no update spans it, and the target reached during a bypass updates nothing)."""
+    """Learning across a bypass: 'bridge' (as before: the first learning step after the bypass updates the neuron of the step before it from V where the bypass ended, with one gamma) or 'stop' (the paper's 'stopping the learning': the step before the bypass is forgotten, so that no update spans it, and the target reached during a bypass updates nothing; with negative_reward, the penalty of the obstacle that started the bypass then goes to no neuron either)."""
 
     # --- 4.3 gradual learning ----------------------------------------------
     gradual_r0: float | None = None

@@ -267,7 +267,7 @@ def uninformative_maps(cells: list[dict]) -> list[str]:
                 f"**{m} tells the variants apart by nothing:** every variant met the criterion before "
                 "learning, on every seed, so its episodes to criterion are all 0 and its figures are "
                 "the untrained policy's. Judge the variants on a map whose untrained policy fails the "
-                "criterion (`rbfnav maps` says which do)."
+                "criterion (`rbfnav maps` says it for the library's default learner)."
                 for m in blind
             ),
         ]

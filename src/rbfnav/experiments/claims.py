@@ -166,7 +166,8 @@ def _fig3_quantity(exps: Experiments) -> Judgement:
     b, n = (float(np.median(k)) for k in knows)
     share = float(np.isfinite(knows[1]).mean())
     # counted from one episode: a robot that never meets the obstacle knows it at 0 as well
-    holds = share >= 0.5 and b >= 5.0 * max(n, 1.0)
+    # a finite median: half the seeds never knowing it is no speed-up, even over basic's inf
+    holds = share >= 0.5 and math.isfinite(n) and b >= 5.0 * max(n, 1.0)
     ratio = b / max(n, 1.0) if math.isfinite(n) else math.nan
     return Judgement(
         holds,

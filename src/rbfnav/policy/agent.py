@@ -201,7 +201,8 @@ class PRBFAgent:
 
     @property
     def logger(self) -> Any:
-        """SB3's logger the callbacks record to (one with no output until :meth:`set_logger`)."""
+        """SB3's logger that ``learn`` and the callbacks record to: :meth:`set_logger`'s, or the
+        one ``learn`` made (one with no output before the first ``learn``)."""
         if self._logger is None:
             from stable_baselines3.common.logger import Logger
 
@@ -264,6 +265,12 @@ class PRBFAgent:
     def save(self, path: str | Path) -> None:
         """Write the agent (weights, configuration, map and training state) to ``path``, an .npz
         file (``.npz`` is added to a name without a suffix, as SB3 adds ``.zip``)."""
+        if self.read_only is not None:  # its training state is not known: no checkpoint of it
+            raise ConfigError(
+                f"this agent was loaded from {self.read_only}, a model without training state: "
+                "saving it would make a checkpoint with a training history it never had",
+                field="save",
+            )
         meta = {
             "agent": {
                 "discrete": self.discrete,
@@ -328,7 +335,15 @@ def _own_logger(agent: PRBFAgent, tb_log_name: str, reset_num_timesteps: bool) -
                 field="tensorboard_log",
             ) from None
         return None
-    return configure_logger(agent.verbose, agent.tensorboard_log, tb_log_name, reset_num_timesteps)
+    try:
+        return configure_logger(
+            agent.verbose, agent.tensorboard_log, tb_log_name, reset_num_timesteps
+        )
+    except ImportError as exc:  # SB3 is there, TensorBoard not
+        raise ConfigError(
+            f"tensorboard_log needs TensorBoard ({exc}): pip install 'rbfnav[peers]'",
+            field="tensorboard_log",
+        ) from None
 
 
 class _Clock:
@@ -434,11 +449,13 @@ class _Hooks:
 def _refuse_vec_env(env: Any) -> None:
     """A VecEnv (SB3's, or Gymnasium's vector env) is refused by name: the agent runs its own
     whole episodes in one world, so it takes one environment."""
-    if hasattr(env, "num_envs") and (hasattr(env, "env_method") or hasattr(env, "envs")):
+    import gymnasium
+
+    vector = isinstance(env, gymnasium.vector.VectorEnv)
+    if vector or (hasattr(env, "num_envs") and hasattr(env, "env_method")):
         raise ConfigError(
             f"pass one gymnasium env, not a VecEnv ({type(env).__name__} of {env.num_envs}): "
-            "the agent runs its own episodes in one world (make_vec_env(..., n_envs=1) "
-            "or gym.make(...))",
+            "the agent runs its own episodes in one world (gym.make(...), or the map's name)",
             field="env",
         )
 

@@ -198,7 +198,11 @@ def model_figure(model: Model, paths, successes, title: str = "") -> Figure:
     draw_world(ax1, model.world)
     draw_paths(ax1, paths, successes)
     path_legend(ax1, successes)
-    ax1.set_title(f"greedy trajectories from {len(paths)} seeded starts")
+    ax1.set_title(
+        f"greedy trajectories from {len(paths)} seeded starts"
+        if len(paths) != 1
+        else "the greedy trajectory from its start"
+    )
     im = draw_value(ax2, model)
     ax2.set_title("learned V(x)")
     X, Y = _mesh(model.world, 120)
@@ -479,7 +483,8 @@ def learning_animation(
     """An animated GIF of the robot learning: each kept episode's path and V(x) after it.
 
     ``steps`` GIF frames per episode show the robot moving along its path (the last one with V
-    after the episode, the others with V before it), so that a short run is not a few stills.
+    after the episode, the others with V as the frame before left it: after the previous drawn
+    episode), so that a short run is not a few stills.
     Every frame has the same layout (axes placed once; the map drawn once, and only the path,
     V's image and the titles updated per frame, which keeps a long replay fast), one colour bar
     for V on a scale fixed over the whole replay, and the map's name.

@@ -308,7 +308,7 @@ def _map_section(summary: dict, label: str, rows: Sequence[dict]) -> list[str]:
             f"**{label} tells the contenders apart by nothing:** every run of every contender met "
             "the criterion at its first evaluation, before any learning, so every count above is "
             "0 and every figure the untrained policy's. Compare the contenders on a map whose "
-            "untrained policy fails the criterion (`rbfnav maps` says which do).",
+            "untrained policy fails the criterion (`rbfnav maps` says it for the library's default learner).",
         ]
     return lines
 
