@@ -555,7 +555,11 @@ def tail_contacts(
     contacts: int, test: TrapTest = TRAP,
 ) -> int:  # fmt: skip
     """Contacts of rollout ``k`` (``seed``, as :func:`evaluate` ran it) in its last
-    ``tail_steps``: its ``contacts`` less those of the same rollout run again up to the tail."""
+    ``tail_steps``: its ``contacts`` less those of the same rollout run again up to the tail.
+
+    The replay stops once its path is longer than the path before the tail (the rollout's own
+    length there, summed again from its positions): a contact at the very step of the cut, where
+    the robot stops without moving, may fall on either side of it."""
     head = path[: path.shape[0] - test.tail_steps]
     before = float(np.hypot(*np.diff(head, axis=0).T).sum()) if head.shape[0] > 1 else 0.0
     run = replay_rollout(world, prbf, config, start, seed, k, before)
@@ -616,7 +620,8 @@ def band_success(
     """Fig. 6's quantity: training episodes ``episodes[0]`` to ``episodes[1] - 1`` (or the
     run's last ``episodes[1] - episodes[0]`` when it stopped earlier, at the criterion) by the
     band of their start's path distance ``distance(x, y)`` from the target, as
-    ``{band: [successes, episodes]}``."""
+    ``{band: [successes, episodes]}``. A start that the body's fast march leaves unreached (NaN
+    or inf: a sliver the raster's rounding cuts off) counts in no band."""
     n = len(successes)
     width = episodes[1] - episodes[0]
     hi = min(episodes[1], n)
