@@ -40,4 +40,11 @@ def test_the_shipped_untrained_verdicts_are_what_an_evaluation_gives():
     stored = json.loads((_BUILTIN / "untrained.json").read_text())
     assert set(stored) == set(builtin_names())
     for name in ("paper-fig3", "tb3-world"):
-        assert script.untrained_v2(name) == stored[name]
+        # the verdict and the success count exactly; path ratios within rounding, since the last
+        # bits of a float differ between CPUs and library versions
+        fresh, kept = script.untrained_v2(name), stored[name]
+        assert fresh["met"] == kept["met"] and fresh["success_rate"] == kept["success_rate"]
+        for key in ("path_ratio_median", "path_ratio_p90"):
+            assert (fresh[key] is None) == (kept[key] is None)
+            if kept[key] is not None:
+                assert fresh[key] == pytest.approx(kept[key], abs=2e-3)

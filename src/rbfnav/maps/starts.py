@@ -154,8 +154,8 @@ class FreeSpace:
 
     @property
     def max_distance(self) -> float:
-        """Distance from the target to the farthest allowed cell."""
-        return float(self._distances.max())
+        """Straight distance from the target to the farthest allowed cell (``farthest()``)."""
+        return self.farthest()
 
     def farthest(self, metric: str = "euclid") -> float:
         """Distance from the target to the farthest allowed cell, by ``metric`` (a cell the
