@@ -115,7 +115,7 @@ def _first_reading_tables(d: dict, reading: str, exps: list, by: dict) -> None:
             f"{_f(u['path_ratio_p90'])} | {e['met_before_learning']} of {e['seeds']} |"
         )
     print("\n| map | planner | success | median path ratio | p90 path ratio | contacts per "
-          "rollout | median least clearance, centre to obstacle (m) |")  # fmt: skip
+          "rollout | median least clearance, body to obstacle (m) |")  # fmt: skip
     print("|---|---|---|---|---|---|---|")
     for p in d.get("planners", []):
         print(

@@ -836,8 +836,8 @@ def cmd_evaluate(args) -> int:
         print(f"  path ratio p90     {p90} (failures count as inf)")
         print(f"  contacts/rollout   {fmt(s['contacts_per_rollout'])} (reflexes and bypasses)")
         print(
-            f"  min clearance      {fmt(s['min_clearance'])} m, centre to obstacle (robot radius "
-            f"{model.config.robot_radius}: the body's gap is this less the radius)"
+            f"  min clearance      {fmt(s['min_clearance'])} m, body to obstacle (0 is contact; "
+            f"robot radius {model.config.robot_radius} m)"
         )
     return 0
 

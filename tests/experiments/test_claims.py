@@ -73,6 +73,20 @@ def test_safe_compares_contacts_and_clearance_with_the_potential_field():
     assert not by_name(judge_claims(runs, far, ["paper"]), "safe")["readings"]["paper"]["holds"]
 
 
+def test_the_safe_rule_on_the_bodys_clearance_is_the_rule_set_on_the_centres():
+    """c >= 0.75 c_PF - 0.025 on the body's clearance is c + r >= 0.75 (c_PF + r) on the centre's
+    (r = 0.1 m): free-candidates' 0.102 against 0.163 holds (0.202 against 0.263 by centre)."""
+    for c, pf, centre_rule in [(0.102, 0.163, True), (0.09, 0.163, False), (0.2, 0.3, True)]:
+        runs = [
+            exp("fig5", "bypass-random", final={"contacts_per_rollout": 0.0, "clearance_median": c})
+        ]
+        planners = {("paper-fig5", "PotentialField"): {"clearance_median": pf}}
+        holds = by_name(judge_claims(runs, planners, ["paper"]), "safe")["readings"]["paper"][
+            "holds"
+        ]
+        assert holds == centre_rule == (c + 0.1 >= 0.75 * (pf + 0.1))
+
+
 def test_every_claim_has_words_and_a_rule():
     assert len({c.name for c in CLAIMS}) == len(CLAIMS) >= 6
     assert all(c.text and c.rule for c in CLAIMS)

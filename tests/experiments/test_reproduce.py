@@ -142,3 +142,21 @@ def test_the_committed_summary_md_is_its_summary_json_as_tables():
     md = (docs / "summary.md").read_text()
     command = md.splitlines()[2].removeprefix("Made by `").removesuffix("`.")
     assert summary_markdown(json.loads((docs / "summary.json").read_text()), command) == md
+
+
+def test_a_journal_of_centre_clearances_is_read_as_the_bodys():
+    """body_clearance: a job result written before every clearance was the body's (no
+    "clearance" mark) holds the centre's distance; it reads as the body's, less 0.1 m, and a
+    marked one is left alone."""
+    from rbfnav.experiments.reproduce import body_clearance
+
+    old = {"figure": "fig5", "final": {"clearance_median": 0.25, "success_rate": 1.0}}
+    new = body_clearance(old)
+    assert new["final"] == {"clearance_median": pytest.approx(0.15), "success_rate": 1.0}
+    assert new["clearance"] == "body" and old["final"]["clearance_median"] == 0.25
+    assert body_clearance(new) is new
+    assert body_clearance({"final": None})["final"] is None
+    planners = body_clearance(
+        {"map": "m", "planners": {"PotentialField": {"clearance_median": 0.3}}}
+    )
+    assert planners["planners"]["PotentialField"]["clearance_median"] == pytest.approx(0.2)

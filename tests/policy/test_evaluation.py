@@ -52,7 +52,10 @@ def test_metrics_and_success_really_end_in_the_target(wall_world):
             assert r.path_length == pytest.approx(np.hypot(*np.diff(p, axis=0).T).sum())
         else:
             assert math.isnan(r.path_ratio) and r.steps == 3000
-        assert r.min_clearance >= c.robot_radius - 1e-7
+        # the body's clearance (0 is contact): the centre's distance less the radius
+        centre = wall_world.clearance(p[:, 0], p[:, 1]).min()
+        assert r.min_clearance == pytest.approx(centre - c.robot_radius, abs=1e-12)
+        assert r.min_clearance >= -1e-7
     s = ev.summary()
     assert set(s) >= {
         "success_rate",
@@ -156,6 +159,8 @@ def test_a_planner_drives_the_learners_robot_from_the_same_starts():
     straight = evaluate_planner(world, c, lambda x, y: math.atan2(ty - y, tx - x), starts)
     assert straight.contacts_per_rollout >= 1.0
     assert straight.clearance_median < good.clearance_median + 0.1
+    # the reflex stops the body within the sensor's 0.1 m of the obstacle: the body's clearance
+    assert 0.0 <= straight.min_clearance <= c.sensor_range + 0.02
     assert [r.start for r in straight.rollouts] == [tuple(s) for s in starts]
 
 

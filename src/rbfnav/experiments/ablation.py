@@ -108,7 +108,6 @@ def _run_job(job: dict) -> dict:
     r = run_to_criterion(world, config, job["seed"], criterion)
     full = learner_evaluation(r.learner, criterion, keep_paths=True)
     ev = full.summary()
-    clearance = ev["min_clearance"]
     # the body's least clearance once the robot is AWAY_FROM_START metres from its start (a start
     # may lie closer to an obstacle than any path would go)
     away = [
@@ -129,7 +128,7 @@ def _run_job(job: dict) -> dict:
         "path_ratio_median": ev["path_ratio_median"],
         "path_ratio_p90": ev["path_ratio_p90"],
         "contacts_per_rollout": ev["contacts_per_rollout"],
-        "min_clearance": None if clearance is None else clearance - config.robot_radius,
+        "min_clearance": ev["min_clearance"],  # the body's, as every clearance (evaluation.py)
         "path_clearance": min(away) - config.robot_radius if away else None,
         "train_seconds": r.seconds,
     }

@@ -226,6 +226,10 @@ def _gradual_quantity(figure: str) -> Callable[[Experiments], Judgement]:
 
 #: The learners whose trajectories the conclusion describes (Figs. 5 and 6).
 SAFE_RUNS = (("fig5", "bypass-random"), ("fig6", "gradual"), ("fig6-traps", "gradual"))
+#: The robot's radius in every reading (metres). The safety rule was set, before the runs of
+#: 2026-12, on the centre's distance, which is the body's clearance plus this radius:
+#: c + r >= 0.75 (c_PF + r), stated on the body's clearance as c >= 0.75 c_PF - 0.25 r.
+SAFE_RADIUS = 0.1
 
 
 def _safe(exps: Experiments, planners: Planners) -> Judgement:
@@ -239,7 +243,7 @@ def _safe(exps: Experiments, planners: Planners) -> Judgement:
             continue
         contacts = _final(e, "contacts_per_rollout")
         clear = _final(e, "clearance_median")
-        ok = contacts <= 0.5 and clear >= 0.75 * pf["clearance_median"]
+        ok = contacts <= 0.5 and clear >= 0.75 * pf["clearance_median"] - 0.25 * SAFE_RADIUS
         verdicts.append(ok)
         parts.append(
             f"{'/'.join(key)}: contacts {contacts:.2f} per rollout, median least clearance "
@@ -318,8 +322,10 @@ CLAIMS: tuple[Claim, ...] = (
         "learned trajectories are very safe and smooth, at a large distance from obstacles, with "
         "shapes similar to a potential field's",
         "for each of fig5/bypass-random, fig6/gradual and fig6-traps/gradual run: at most 0.5 "
-        "contacts (reflexes or bypasses) per greedy rollout, and a median least clearance at "
-        "least 0.75 of PotentialField's from the same starts",
+        "contacts (reflexes or bypasses) per greedy rollout, and a median least clearance (body "
+        "to obstacle) at least 0.75 of PotentialField's from the same starts less 0.025 m (the "
+        "rule as set on the centre's distance, 0.75 of PotentialField's, which is the body's "
+        "plus the 0.1 m radius)",
         _safe,
     ),
 )

@@ -29,7 +29,7 @@ from ..planners import mapped
 from ..policy.evaluation import evaluate, evaluate_planner, geodesic
 from ..sim import Simulation
 from . import report
-from .claims import SAFE_RUNS, judge_claims
+from .claims import SAFE_RADIUS, SAFE_RUNS, judge_claims
 from .effects import format_effect
 from .protocol import (
     CRITERIA,
@@ -239,6 +239,7 @@ def _run_job(job: dict) -> dict:
         "untrained": untrained,
         "met_before_learning": r.met_before_learning,
         "final": final,
+        "clearance": "body",
         "quantities": _quantities(job, world, config, crit, r, starts, last),
     }
 
@@ -333,7 +334,27 @@ def _planner_job(job: dict) -> dict:
         heading = getattr(mapped, name)(world).heading
         ev = evaluate_planner(world, config, heading, starts, crit.eval_seed, optimum=crit.optimum)
         out[name] = _final_of(ev)
-    return {"map": job["map"], "planners": out}
+    return {"map": job["map"], "planners": out, "clearance": "body"}
+
+
+def body_clearance(result: dict) -> dict:
+    """A run's or planners' job result with its clearances the body's. A journal written before
+    rbfnav measured every clearance from the body (a result without ``"clearance": "body"``)
+    holds the centre's distance, the body's plus the robot's radius (0.1 m in every reading):
+    it is read as the body's, so that one resumed or re-summarised reads as a new one."""
+    if result.get("clearance") == "body":
+        return result
+
+    def body(final: dict | None) -> dict | None:
+        c = (final or {}).get("clearance_median")
+        return final if c is None else {**final, "clearance_median": c - SAFE_RADIUS}  # type: ignore[dict-item]
+
+    out = {**result, "clearance": "body"}
+    if "planners" in result:
+        out["planners"] = {k: body(v) for k, v in result["planners"].items()}
+    else:
+        out["final"] = body(result.get("final"))
+    return out
 
 
 # --- the pictures' data ----------------------------------------------------------
@@ -536,8 +557,9 @@ def summary_markdown(summary: dict, command: str) -> str:
     lines += [f"- **{name}**: {r['summary']}" for name, r in summary.get("readings", {}).items()]
     lines += _runs_table(summary["experiments"])
     lines += _untrained_table(summary["experiments"])
-    lines += _final_table(summary["experiments"])
-    lines += _planners_table(summary.get("planners", []))
+    clearance = summary.get("clearance", "centre")
+    lines += _final_table(summary["experiments"], clearance)
+    lines += _planners_table(summary.get("planners", []), clearance)
     lines += _traps_table(summary["experiments"])
     lines += [
         "",
@@ -636,11 +658,14 @@ def _evaluation_cells(f: dict) -> list[str]:
     ]
 
 
-_EVALUATION_HEAD = ["success", "median path ratio", "p90 path ratio", "contacts per rollout"]
-_EVALUATION_HEAD += ["median least clearance, centre to obstacle (m)"]
+def _evaluation_head(clearance: str) -> list[str]:
+    """The final evaluation's column names; ``clearance``: what its clearance measures, "body"
+    (every summary since clearances were the body's) or "centre" (a summary.json from before)."""
+    last = f"median least clearance, {clearance} to obstacle (m)"
+    return ["success", "median path ratio", "p90 path ratio", "contacts per rollout", last]
 
 
-def _final_table(exps: list[dict]) -> list[str]:
+def _final_table(exps: list[dict], clearance: str) -> list[str]:
     final = [e for e in exps if e.get("final")]
     if not final:
         return []
@@ -650,7 +675,7 @@ def _final_table(exps: list[dict]) -> list[str]:
         "Where the runs stopped (a full greedy evaluation from every start at the criterion "
         "or after the last episode, medians over seeds; path ratios with failures as inf):",
         "",
-        *report.table(["reading", "figure", "variant", *_EVALUATION_HEAD], rows),
+        *report.table(["reading", "figure", "variant", *_evaluation_head(clearance)], rows),
     ]
 
 
@@ -681,7 +706,7 @@ def _traps_table(exps: list[dict]) -> list[str]:
     ]
 
 
-def _planners_table(planners: list[dict]) -> list[str]:
+def _planners_table(planners: list[dict], clearance: str) -> list[str]:
     if not planners:
         return []
     rows = [[p["map"], p["planner"], *_evaluation_cells(p)] for p in planners]
@@ -689,7 +714,7 @@ def _planners_table(planners: list[dict]) -> list[str]:
         "",
         "Planners that know the map, from the same starts with the same robot:",
         "",
-        *report.table(["map", "planner", *_EVALUATION_HEAD], rows),
+        *report.table(["map", "planner", *_evaluation_head(clearance)], rows),
     ]
 
 
@@ -835,8 +860,10 @@ def reproduce(
     )
     kinds = [job["kind"] for job in study.jobs]
     of = {kind: [r for k, r in zip(kinds, rows, strict=True) if k == kind] for kind in _KINDS}
-    runs = of["run"]
-    summary = summarise_runs(runs, criterion, seeds, readings, of["planners"])
+    runs = [body_clearance(r) for r in of["run"]]
+    planners = [body_clearance(r) for r in of["planners"]]
+    summary = summarise_runs(runs, criterion, seeds, readings, planners)
+    summary["clearance"] = "body"  # what every clearance in it measures (summary_markdown)
     summary["seconds"] = time.perf_counter() - t0
     keys = ("reading", "figure", "variant", "seed", "episodes", "steps", "seconds", "curve")
     summary["runs"] = [{k: r[k] for k in keys} for r in runs]

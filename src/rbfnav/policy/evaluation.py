@@ -2,7 +2,7 @@
 
 Per rollout: success, steps, path length, the path ratio (path length over
 the geodesic shortest path from the start to the target disc), and the
-minimum clearance. The geodesic is computed by fast marching (scikit-fmm) on
+minimum clearance (the body's: 0 is contact). The geodesic is computed by fast marching (scikit-fmm) on
 the world's raster (2 cm or finer on every built-in map; a large map's is coarser, see
 ``World.raster_resolution``) of the *point* robot's free space, or of the body's with
 ``optimum='body'`` (obstacles grown by the robot's radius).
@@ -42,7 +42,9 @@ class Rollout:
     path_ratio: float
     """path_length / geodesic for a successful rollout; NaN for a failed one."""
     min_clearance: float
-    """Smallest distance from the robot's centre to an obstacle surface along the path."""
+    """Clearance: the smallest distance from the robot's body (the disc of
+    ``Config.robot_radius`` about its centre) to an obstacle surface along the path; 0 is
+    contact. The one definition of clearance in every output (docs/algorithm.md)."""
     contacts: int = 0
     """Obstacles sensed on the way: reflexes plus bypasses started."""
     cut: bool = False
@@ -119,7 +121,7 @@ class Evaluation:
 
     @property
     def clearance_median(self) -> float:
-        """Median over the rollouts of each one's least clearance (metres, centre to obstacle)."""
+        """Median over the rollouts of each one's least clearance (metres, body to obstacle)."""
         return (
             float(np.median([r.min_clearance for r in self.rollouts]))
             if self.rollouts
@@ -157,7 +159,7 @@ class Evaluation:
             ("path ratio median", fmt(s["path_ratio_median"]) + " (successful rollouts)"),
             ("path ratio p90", p90 + " (failures count as inf)"),
             ("contacts per rollout", fmt(s["contacts_per_rollout"], 2)),
-            ("min clearance", fmt(s["min_clearance"]) + " m, centre to obstacle"),
+            ("min clearance", fmt(s["min_clearance"]) + " m, body to obstacle"),
         ]
         return "\n".join(f"{name:<22}{value}" for name, value in rows)
 
@@ -453,7 +455,7 @@ def evaluate(
         max_slow,
         cut_ratio,
         keep_paths,
-        clearance,
+        config.robot_radius if clearance else None,
         progress_bar,
     )
 
@@ -546,12 +548,13 @@ def _judged(
     max_slow: tuple[float, int] | None,
     cut_ratio: float | None,
     keep_paths: bool,
-    clearance: bool,
+    radius: float | None,
     progress_bar: bool = False,
 ) -> Evaluation:
     """The rollouts ``run(k, max_length)`` from ``starts``, in order, with :func:`evaluate`'s early
     stop and cut; ``run`` gives ``steps``, ``path_length``, ``success``, ``reflexes``,
-    ``bypasses``, ``decisions`` and ``path``."""
+    ``bypasses``, ``decisions`` and ``path``. ``radius``: the robot's, for the clearance (None:
+    no clearance)."""
     n = len(starts)
     slots: list[tuple[Rollout, np.ndarray | None] | None] = [None] * n
     cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
@@ -569,7 +572,7 @@ def _judged(
         """Rollout k; False when it was cut (its path passed ``max_length``)."""
         nonlocal failures, slow
         result = run(k, max_length)
-        rollout = _rollout(world, geo, starts[k], result, result.path, clearance)
+        rollout = _rollout(world, geo, starts[k], result, result.path, radius)
         if not result.success and result.path_length > max_length:
             cuts[k] = replace(rollout, cut=True)
             return False
@@ -603,13 +606,21 @@ def _judged(
 
 
 def _rollout(
-    world: World, geo: Geodesic | BandedGeodesic, start, run, path: np.ndarray, clearance: bool
+    world: World,
+    geo: Geodesic | BandedGeodesic,
+    start,
+    run,
+    path: np.ndarray,
+    radius: float | None,
 ) -> Rollout:
     """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes``,
-    ``bypasses`` and ``decisions``."""
+    ``bypasses`` and ``decisions``; its clearance is the body's, for a robot of ``radius`` (NaN
+    when None)."""
     g = geo(*start)
     ratio = run.path_length / g if run.success and g > 0 else math.nan
-    clear = float(world.clearance(path[:, 0], path[:, 1]).min()) if clearance else math.nan
+    clear = math.nan
+    if radius is not None:
+        clear = float(world.clearance(path[:, 0], path[:, 1]).min()) - radius
     return Rollout(
         (float(start[0]), float(start[1])),
         bool(run.success),
@@ -705,6 +716,5 @@ def evaluate_planner(
     def run(k: int, max_length: float) -> Driven:
         return drive_planner(sim, planner, starts[k], np.random.default_rng([seed, k]), max_length)
 
-    return _judged(
-        world, geo, starts, run, max_failures, max_slow, cut_ratio, keep_paths, clearance
-    )
+    radius = config.robot_radius if clearance else None
+    return _judged(world, geo, starts, run, max_failures, max_slow, cut_ratio, keep_paths, radius)
