@@ -41,8 +41,8 @@ from .core.loop import (
     new_state,
     run_episode,
 )
-from .core.policy import SCORE_REWARD, SCORE_VALUE
-from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory
+from .core.policy import SCORE_REWARD, SCORE_VALUE, ring_block
+from .core.structs import Geometry, Kit, Memory, Net, Params, Variant, new_memory, new_ring
 from .errors import ConfigError, MapError
 from .kernels import clearance as clearance
 from .kernels import nearest_neuron as nearest_neuron
@@ -173,6 +173,11 @@ class Simulation:
             sensors.gather_buffer(self.geo),
             np.ones(c.n_candidates, dtype=np.uint8),
             np.array([c.ring_margin]),
+            new_ring(
+                ring_block(net.window, net.ghx, net.ghy, c.speed * c.learning_interval),
+                c.n_candidates,
+                net.window,
+            ),
         )
         self.path = np.empty((self.prm.max_steps + 1, 2))
         self.counters = np.zeros(4, dtype=np.int64)

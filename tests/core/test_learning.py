@@ -71,7 +71,16 @@ def test_sensed_step_takes_the_best_free_candidate_by_its_backup(wall_world):
     k = round((heading % (2 * math.pi)) / (2 * math.pi) * sim.config.n_candidates)
     assert free[k % sim.config.n_candidates] == 1
     a, _, found = policy.best_candidate(
-        x, y, 0.0, sim.kit.weights, sim.kit.net, sim.prm, free, sim.kit.scratch, policy.SCORE_BACKUP
+        x,
+        y,
+        0.0,
+        sim.kit.weights,
+        sim.kit.net,
+        sim.prm,
+        free,
+        sim.kit.scratch,
+        policy.SCORE_BACKUP,
+        sim.kit.ring,
     )
     assert found and a == heading
 
@@ -82,7 +91,16 @@ def test_lookahead_backs_up_the_best_candidate_into_the_current_state(empty_worl
     x, y = 1.0, 2.0
     free = np.ones(sim.config.n_candidates, dtype=np.uint8)
     a, q, _ = policy.best_candidate(
-        x, y, 0.7, sim.kit.weights, sim.kit.net, sim.prm, free, sim.kit.scratch, policy.SCORE_BACKUP
+        x,
+        y,
+        0.7,
+        sim.kit.weights,
+        sim.kit.net,
+        sim.prm,
+        free,
+        sim.kit.scratch,
+        policy.SCORE_BACKUP,
+        sim.kit.ring,
     )
     heading, k = learning.learning_step(x, y, 0.7, True, 5, -0.25, sim.prm.gamma, sim.kit)
     assert k == -1  # nothing waits for the next step's update

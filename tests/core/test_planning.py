@@ -98,7 +98,7 @@ def test_the_stall_block_puts_the_wanted_move_into_the_obstacle_memory(empty_wor
     before = sim.prbf.weights.copy()
     x, y = 2.0, 2.0  # the target at (5, 2): V's ridge runs along +x
     a, _, found = best_candidate(
-        x, y, 0.0, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE
+        x, y, 0.0, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, SCORE_VALUE, kit.ring
     )
     assert found and abs(a) < 1e-9
     assert planning.block_wanted_move(x, y, 0.0, kit)

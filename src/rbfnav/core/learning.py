@@ -80,7 +80,16 @@ def paper_step(x, y, psi, learn, prev_k, reward, gamma_t, kit):
     if learn:
         td_previous(x, y, prev_k, reward, gamma_t, kit.weights, kit.net, kit.prm.eta, kit.scratch)
     a, _, _ = best_candidate(
-        x, y, psi, kit.weights, kit.net, kit.prm, kit.open_ring, kit.scratch, kit.prm.paper_score
+        x,
+        y,
+        psi,
+        kit.weights,
+        kit.net,
+        kit.prm,
+        kit.open_ring,
+        kit.scratch,
+        kit.prm.paper_score,
+        kit.ring,
     )
     return a, nearest_neuron(x, y, kit.net)
 
@@ -92,7 +101,9 @@ def sensed_choice(x, y, psi, learn, kit):
     obstacle memory while learning or, with ``greedy_planning``, while greedy too."""
     free = kit.memory.work
     sense(x, y, psi, kit, free, learn or kit.prm.greedy_planning > 0)
-    return best_candidate(x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP)
+    return best_candidate(
+        x, y, psi, kit.weights, kit.net, kit.prm, free, kit.scratch, SCORE_BACKUP, kit.ring
+    )
 
 
 @inline

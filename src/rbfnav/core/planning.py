@@ -672,7 +672,7 @@ def block_wanted_move(x, y, psi, kit):
         return False
     prm = kit.prm
     a, _, found = best_candidate(
-        x, y, psi, kit.weights, kit.net, prm, kit.open_ring, kit.scratch, SCORE_VALUE
+        x, y, psi, kit.weights, kit.net, prm, kit.open_ring, kit.scratch, SCORE_VALUE, kit.ring
     )
     if not found:
         return False
@@ -711,6 +711,7 @@ def replay(kit, sweeps):
                 memory.free[i],
                 kit.scratch,
                 SCORE_BACKUP,
+                kit.ring,
             )
             if found:
                 move_towards(x, y, best, kit)

@@ -243,6 +243,55 @@ class Geometry(NamedTuple):
     ny: int
 
 
+class Ring(NamedTuple):
+    """Work arrays of the batched greedy search (:func:`rbfnav.core.policy.best_candidate`).
+
+    The K candidates of one learning step lie within one step length of the robot, so their
+    windows of neurons share one block of the grid, at most ``B`` neurons a side. Each free
+    candidate's Gaussian factors are laid into the block, exact zeros outside its own window,
+    and the block is summed once, across candidates. Empty arrays (``ex.shape[0] == 0``): the
+    search goes one candidate at a time (a block too wide for its shared sum to pay).
+    """
+
+    ex: np.ndarray
+    """(B, K) the x factors of the block's columns, column v the v-th free candidate's."""
+    ey: np.ndarray
+    """(B, K) the y factors of the block's rows."""
+    col: np.ndarray
+    """(B, K) the block's column sums per candidate."""
+    own: np.ndarray
+    """(2, K, 2m + 1) each candidate's own x and y factors, before they go into the block."""
+    box: np.ndarray
+    """(K, 4) int64: each candidate's first column, columns, first row, rows."""
+    phi: np.ndarray
+    """(K,) each candidate's target-neuron factor."""
+    ks: np.ndarray
+    """(K,) int64: the candidate index of block column v."""
+    v: np.ndarray
+    """(K,) V at each candidate (indexed by candidate)."""
+    acc: np.ndarray
+    """(3, K) each candidate's numerator, sum of x factors and sum of y factors."""
+
+
+def new_ring(block: int, n_candidates: int, window: int) -> Ring:
+    """The work arrays of a batched search over blocks of ``block`` neurons a side (0: none,
+    the search goes one candidate at a time)."""
+    k = n_candidates if block > 0 else 0
+    b = block if block > 0 else 0
+    w = 2 * window + 1 if block > 0 else 0
+    return Ring(
+        np.zeros((b, k)),
+        np.zeros((b, k)),
+        np.zeros((b, k)),
+        np.zeros((2, k, w)),
+        np.zeros((k, 4), dtype=np.int64),
+        np.zeros(k),
+        np.zeros(k, dtype=np.int64),
+        np.zeros(n_candidates),
+        np.zeros((3, k)),
+    )
+
+
 class Kit(NamedTuple):
     """Everything a kernel of an episode reads or writes, but the episode state and the generator."""
 
@@ -262,6 +311,8 @@ class Kit(NamedTuple):
     ring_now: np.ndarray
     """(1,) the margin the ring sensors grow the body by at this learning step: ``ring_margin``,
     or 0 while the stall rule has dropped it (see :func:`rbfnav.core.loop.stall_rule`)."""
+    ring: Ring
+    """The batched greedy search's work arrays (empty: one candidate at a time)."""
 
 
 def new_memory(
