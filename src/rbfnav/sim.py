@@ -176,7 +176,6 @@ class Simulation:
             new_ring(
                 ring_block(net.window, net.ghx, net.ghy, c.speed * c.learning_interval),
                 c.n_candidates,
-                net.window,
             ),
         )
         self.path = np.empty((self.prm.max_steps + 1, 2))

@@ -53,7 +53,7 @@ def _same_search(sim, rng, n=300):
 
     kit = sim.kit
     assert kit.ring.ex.shape[0] > 0  # the batched path is the one under test
-    alone = new_ring(0, kit.prm.n_candidates, kit.net.window)
+    alone = new_ring(0, kit.prm.n_candidates)
     weights = kit.weights
     weights[:] = rng.normal(0.0, 1.0, weights.shape[0]) * 10.0 ** rng.uniform(-6, 0)
     radius = kit.prm.speed * kit.prm.learning_interval
@@ -110,16 +110,16 @@ def test_a_fine_grid_goes_one_candidate_at_a_time_and_a_forced_block_keeps_the_b
     sim = TDLearner(load_map("paper-fig3"), config, seed=0).sim
     assert sim.kit.ring.ex.shape[0] == 0  # 0.2 m is four cells: a block of 24 against 15
     m = sim.kit.net.window
-    forced = sim.kit._replace(ring=new_ring(2 * m + 1 + 9, config.n_candidates, m))
+    forced = sim.kit._replace(ring=new_ring(2 * m + 1 + 9, config.n_candidates))
     sim.kit = forced
     _same_search(sim, np.random.default_rng(3), n=100)
     # a block narrower than the candidates' spread: ring_values declines, the search still agrees
-    narrow = new_ring(2 * m + 1, config.n_candidates, m)
+    narrow = new_ring(2 * m + 1, config.n_candidates)
     kit = sim.kit
     free = np.ones(config.n_candidates, dtype=np.uint8)
     args = (2.0, 2.0, 0.3, kit.weights, kit.net, kit.prm, free, kit.scratch)
     assert not policy.ring_values(*args, narrow)
     for score in (policy.SCORE_VALUE, policy.SCORE_BACKUP):
         assert policy.best_candidate(*args, score, narrow) == policy.best_candidate(
-            *args, score, new_ring(0, config.n_candidates, m)
+            *args, score, new_ring(0, config.n_candidates)
         )

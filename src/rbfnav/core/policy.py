@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 from . import inline, jit
-from .value import _window, value_into
+from .value import TARGET_CUTOFF, value_into
 
 #: Candidates whose values differ by less than this fraction count as tied in the greedy search.
 TIE_TOLERANCE = 1e-12
@@ -65,46 +65,39 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     over the candidates' common block at once; False (nothing written) when the block would be
     wider than ``ring``'s.
 
-    Each candidate's factors are its own (:func:`rbfnav.core.value._window`), laid into the
-    block with exact zeros outside its window; the block's sums run in each candidate's own
-    order, rows then columns, and the zeros add exact zeros, so every V has the bits of
-    :func:`rbfnav.core.value.value_into` at that candidate. Only the innermost loop, across
-    candidates, is new: one weight read serves them all, and it vectorises.
+    Each candidate's factors are its own, computed as :func:`rbfnav.core.value._window` computes
+    them (the candidates side by side, each with its own operations) and laid into the block
+    with exact zeros outside its window; the block's sums run in each candidate's own order,
+    rows then columns, and the zeros add exact zeros, so every V has the bits of
+    :func:`rbfnav.core.value.value_into` at that candidate. Only the loops' nesting is new: the
+    candidates innermost, so that one weight read serves them all and the loops vectorise.
     """
     radius = prm.speed * prm.learning_interval
     side = ring.ex.shape[0]
+    m = net.window
+    # the block: every candidate lies within the step of (x, y), its nearest line between those
+    # of x - step and x + step (the rounding is monotone), its window within m lines of that
+    i_lo, i_hi = _lines(x - radius, x + radius, net.gx0, net.ghx, net.gnx, m)
+    j_lo, j_hi = _lines(y - radius, y + radius, net.gy0, net.ghy, net.gny, m)
+    bw = i_hi - i_lo + 1
+    bh = j_hi - j_lo + 1
+    if bw > side or bh > side:
+        return False
     nv = 0
-    i_lo = j_lo = 1 << 60
-    i_hi = j_hi = -1
     for k in range(prm.n_candidates):
         if free[k] == 0:
             continue
         _, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
-        if not inside:
-            continue
-        i0, nxw, j0, nyw, phi_t = _window(cx, cy, net, scratch)
-        for i in range(nxw):
-            ring.own[0, nv, i] = scratch[0, i]
-        for j in range(nyw):
-            ring.own[1, nv, j] = scratch[1, j]
-        ring.box[nv, 0] = i0
-        ring.box[nv, 1] = nxw
-        ring.box[nv, 2] = j0
-        ring.box[nv, 3] = nyw
-        ring.phi[nv] = phi_t
-        ring.ks[nv] = k
-        i_lo = min(i_lo, i0)
-        i_hi = max(i_hi, i0 + nxw)
-        j_lo = min(j_lo, j0)
-        j_hi = max(j_hi, j0 + nyw)
-        nv += 1
+        if inside:
+            ring.pos[0, nv] = cx
+            ring.pos[1, nv] = cy
+            ring.ks[nv] = k
+            nv += 1
     if nv == 0:
         return True
-    bw = i_hi - i_lo
-    bh = j_hi - j_lo
-    if bw > side or bh > side:
-        return False
-    _lay(ring, nv, bw, bh, i_lo, j_lo)
+    a = net.inv_two_sigma2
+    _axis_block(ring, 0, nv, bw, net.gx0, net.ghx, net.gnx, m, a, net.qx, i_lo, ring.ex)
+    _axis_block(ring, 1, nv, bh, net.gy0, net.ghy, net.gny, m, a, net.qy, j_lo, ring.ey)
     _block_sums(weights, net.gnx, ring, nv, bw, bh, i_lo, j_lo)
     # num_v = sum_i c_iv ex_iv, sum_x and sum_y: each in its candidate's order, candidates innermost
     num, sum_x, sum_y = ring.acc[0], ring.acc[1], ring.acc[2]
@@ -124,31 +117,68 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
             sum_y[v] += e[v]
     t = net.gnx * net.gny
     for v in range(nv):
+        dx = ring.pos[0, v] - net.tx
+        dy = ring.pos[1, v] - net.ty
+        z = (dx * dx + dy * dy - ring.sq[0, v] - ring.sq[1, v]) * a
         den = sum_x[v] * sum_y[v]
-        phi_t = ring.phi[v]
-        if phi_t == 0.0:
+        if z > TARGET_CUTOFF:  # the target neuron's share is below 1e-13
             ring.v[ring.ks[v]] = num[v] / den
         else:
+            phi_t = math.exp(-z)
             ring.v[ring.ks[v]] = (num[v] + weights[t] * phi_t) / (den + phi_t)
     return True
 
 
 @inline
-def _lay(ring, nv, bw, bh, i_lo, j_lo):
-    """Each candidate's own factors into the block's columns and rows, zeros elsewhere."""
-    for i in range(bw):
+def _nearest_line(u, u0, h, n):
+    """The grid line nearest u (as :func:`rbfnav.core.value._axis_weights` finds it)."""
+    return min(max(int(math.floor((u - u0) / h + 0.5)), 0), n - 1)
+
+
+@inline
+def _lines(lo, hi, u0, h, n, m):
+    """The first and last grid lines of the windows of every point between lo and hi."""
+    return max(_nearest_line(lo, u0, h, n) - m, 0), min(_nearest_line(hi, u0, h, n) + m, n - 1)
+
+
+@inline
+def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out):
+    """Each candidate's Gaussian factors along one axis into the block's rows of ``out`` (the
+    block's line ``first`` its row 0), zeros elsewhere: :func:`rbfnav.core.value._axis_weights`'s
+    operations, candidate by candidate, run side by side (the candidates innermost)."""
+    pos = ring.pos[axis]
+    near = ring.lim[axis, 0]
+    lo = ring.lim[axis, 1]
+    hi = ring.lim[axis, 2]
+    f = ring.fac[0]
+    g = ring.fac[1]
+    up = ring.fac[2]
+    down = ring.fac[3]
+    for r in range(rows):
         for v in range(nv):
-            ring.ex[i, v] = 0.0
-    for j in range(bh):
-        for v in range(nv):
-            ring.ey[j, v] = 0.0
+            out[r, v] = 0.0
+    reach = 0
     for v in range(nv):
-        di = ring.box[v, 0] - i_lo
-        for i in range(ring.box[v, 1]):
-            ring.ex[di + i, v] = ring.own[0, v, i]
-        dj = ring.box[v, 2] - j_lo
-        for j in range(ring.box[v, 3]):
-            ring.ey[dj + j, v] = ring.own[1, v, j]
+        nr = _nearest_line(pos[v], u0, h, n)
+        near[v] = nr
+        lo[v] = max(nr - m, 0)
+        hi[v] = min(nr + m, n - 1)
+        dn = pos[v] - (u0 + nr * h)
+        f[v] = math.exp(2.0 * dn * h * a)
+        g[v] = 1.0 / f[v]
+        up[v] = 1.0
+        down[v] = 1.0
+        ring.sq[axis, v] = dn * dn
+        out[nr - first, v] = q[m]
+        reach = max(reach, hi[v] - nr, nr - lo[v])
+    for j in range(1, reach + 1):
+        for v in range(nv):
+            up[v] *= f[v]
+            down[v] *= g[v]
+            if near[v] + j <= hi[v]:
+                out[near[v] - first + j, v] = up[v] * q[m + j]
+            if near[v] - j >= lo[v]:
+                out[near[v] - first - j, v] = down[v] * q[m - j]
 
 
 @inline

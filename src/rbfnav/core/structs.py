@@ -259,12 +259,15 @@ class Ring(NamedTuple):
     """(B, K) the y factors of the block's rows."""
     col: np.ndarray
     """(B, K) the block's column sums per candidate."""
-    own: np.ndarray
-    """(2, K, 2m + 1) each candidate's own x and y factors, before they go into the block."""
-    box: np.ndarray
-    """(K, 4) int64: each candidate's first column, columns, first row, rows."""
-    phi: np.ndarray
-    """(K,) each candidate's target-neuron factor."""
+    pos: np.ndarray
+    """(2, K) the x and y of block column v's candidate."""
+    lim: np.ndarray
+    """(2, 3, K) int64: per axis, each candidate's nearest grid line and its window's first and
+    last lines."""
+    fac: np.ndarray
+    """(4, K) the factor chains' work: each candidate's ratios up and down, and their powers."""
+    sq: np.ndarray
+    """(2, K) per axis, each candidate's squared distance to its nearest line."""
     ks: np.ndarray
     """(K,) int64: the candidate index of block column v."""
     v: np.ndarray
@@ -273,19 +276,19 @@ class Ring(NamedTuple):
     """(3, K) each candidate's numerator, sum of x factors and sum of y factors."""
 
 
-def new_ring(block: int, n_candidates: int, window: int) -> Ring:
+def new_ring(block: int, n_candidates: int) -> Ring:
     """The work arrays of a batched search over blocks of ``block`` neurons a side (0: none,
     the search goes one candidate at a time)."""
     k = n_candidates if block > 0 else 0
     b = block if block > 0 else 0
-    w = 2 * window + 1 if block > 0 else 0
     return Ring(
         np.zeros((b, k)),
         np.zeros((b, k)),
         np.zeros((b, k)),
-        np.zeros((2, k, w)),
-        np.zeros((k, 4), dtype=np.int64),
-        np.zeros(k),
+        np.zeros((2, k)),
+        np.zeros((2, 3, k), dtype=np.int64),
+        np.zeros((4, k)),
+        np.zeros((2, k)),
         np.zeros(k, dtype=np.int64),
         np.zeros(n_candidates),
         np.zeros((3, k)),
