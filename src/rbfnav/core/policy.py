@@ -247,7 +247,7 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score, ring):
     return best, best_q, found
 
 
-@inline
+@jit
 def _best_of_ring(x, y, psi, radius, prm, free, score, v):
     """:func:`best_candidate`'s choice from the candidates' values ``v`` (:func:`ring_values`)."""
     best_q = 0.0
