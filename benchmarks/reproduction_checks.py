@@ -2,6 +2,11 @@
 summary.json (for docs/reproduction.md, which confirms or refutes each with 20 seeds).
 
     python benchmarks/reproduction_checks.py [docs/reproduction/summary.json]
+    python benchmarks/reproduction_checks.py JOURNAL.jsonl[.gz]
+
+Given a reproduction's journal instead (a run still going on), it summarises the figures whose
+runs are all in it, under every reading and seed, as the finished run will (the same
+``summarise_runs``), and prints what it can of them.
 
 Prints, medians over seeds with the range of the seeds beside:
 
@@ -17,6 +22,7 @@ Prints, medians over seeds with the range of the seeds beside:
 
 from __future__ import annotations
 
+import gzip
 import json
 import sys
 
@@ -35,10 +41,6 @@ def _experiment(d: dict, reading: str, figure: str, variant: str) -> dict | None
         if (e["reading"], e["figure"], e["variant"]) == (reading, figure, variant):
             return e
     return None
-
-
-def _share(a: int, b: int) -> float | None:
-    return a / b if b else None
 
 
 def fig3(d: dict, reading: str) -> None:
@@ -66,7 +68,8 @@ def fig4(d: dict, reading: str) -> None:
         print(
             f"fig4 {reading:<14} {variant:<15} final success {_stats(e['final_success_rates'])}; "
             f"traps {_stats([x['traps'] / x['rollouts'] for x in t])} of rollouts, "
-            f"{_stats([_share(x['traps'], x['failures']) for x in t])} of failures "
+            f"{_stats([x['traps'] / x['failures'] for x in t if x['failures']])} of failures "
+            f"(over the {sum(1 for x in t if x['failures'])} seeds with failures) "
             f"({sum(x['traps'] for x in t)} of {sum(x['failures'] for x in t)} failures in all); "
             f"door below centre: room A {below['A']}, room B {below['B']} of {len(q)} seeds"
         )
@@ -94,10 +97,37 @@ def fig5(d: dict) -> None:
             )
 
 
+def from_journal(path: str) -> dict:
+    """The summary of the figures whose runs are all in the reproduction journal ``path``."""
+    from rbfnav.experiments.protocol import CRITERIA, criterion_from
+    from rbfnav.experiments.readings import reading_list
+    from rbfnav.experiments.reproduce import FIGURES, body_clearance, summarise_runs
+
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt") as fh:
+        header = json.loads(next(fh))
+        rows = [json.loads(line) for line in fh]
+    options = header["options"]
+    readings = reading_list(options["reading"])
+    seeds = options["seeds"]
+    runs = [body_clearance(r["result"]) for r in rows if r["job"]["kind"] == "run"]
+    have: dict[str, int] = {}
+    for r in runs:
+        have[r["figure"]] = have.get(r["figure"], 0) + 1
+    whole = [f for f, n in have.items() if n == len(readings) * len(FIGURES[f].variants) * seeds]
+    print(f"complete in the journal: {', '.join(sorted(whole)) or 'no figure'}")
+    crit = next(r["job"]["criterion"] for r in rows if r["job"]["kind"] == "run")
+    criterion = criterion_from(crit) if crit else CRITERIA[options["criterion"]]
+    return summarise_runs([r for r in runs if r["figure"] in whole], criterion, seeds, readings, [])
+
+
 def main() -> None:
     path = sys.argv[1] if len(sys.argv) > 1 else "docs/reproduction/summary.json"
-    with open(path) as fh:
-        d = json.load(fh)
+    if path.endswith((".jsonl", ".jsonl.gz")):
+        d = from_journal(path)
+    else:
+        with open(path) as fh:
+            d = json.load(fh)
     for reading in ("small-init", "paper"):
         fig3(d, reading)
     for reading in ("small-init", "paper"):

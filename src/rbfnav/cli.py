@@ -742,7 +742,9 @@ def cmd_train(args) -> int:
 
     if not args.quiet and not core_is_cached():
         print(
-            "rbfnav: building the compiled core: once per installation, about 20 s", file=sys.stderr
+            "rbfnav: building the compiled core: once per installation, about a minute "
+            "(50 s measured on an idle 2-core machine, twice that on a busy one)",
+            file=sys.stderr,
         )
     warm_up(learner.sim)
     outcome = trainer.run(progress_bar=not args.quiet)

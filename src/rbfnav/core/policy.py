@@ -221,6 +221,8 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score, ring):
     radius = prm.speed * prm.learning_interval
     if ring.ex.shape[0] > 0 and ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
         return _best_of_ring(x, y, psi, radius, prm, free, score, ring.v)
+    # one candidate at a time: _best_of_ring's loop with V summed as it goes (not first into
+    # ring.v, which would cost a fine grid a second pass over the candidates' headings)
     best_q = 0.0
     found = False
     best = psi
