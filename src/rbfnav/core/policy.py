@@ -87,12 +87,14 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     for k in range(prm.n_candidates):
         if free[k] == 0:
             continue
-        _, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
+        a, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
         if inside:
             ring.pos[0, nv] = cx
             ring.pos[1, nv] = cy
             ring.ks[nv] = k
+            ring.heading[nv] = a
             nv += 1
+    ring.count[0] = nv
     if nv == 0:
         return True
     a = net.inv_two_sigma2
@@ -220,7 +222,7 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score, ring):
     """
     radius = prm.speed * prm.learning_interval
     if ring.ex.shape[0] > 0 and ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
-        return _best_of_ring(x, y, psi, radius, prm, free, score, ring.v)
+        return _best_of_ring(x, y, psi, prm, score, ring)
     # one candidate at a time: _best_of_ring's loop with V summed as it goes (not first into
     # ring.v, which would cost a fine grid a second pass over the candidates' headings)
     best_q = 0.0
@@ -250,29 +252,28 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score, ring):
 
 
 @jit
-def _best_of_ring(x, y, psi, radius, prm, free, score, v):
-    """:func:`best_candidate`'s choice from the candidates' values ``v`` (:func:`ring_values`)."""
+def _best_of_ring(x, y, psi, prm, score, ring):
+    """:func:`best_candidate`'s choice among the candidates :func:`ring_values` valued, in
+    candidate order, from the headings, points and values it kept."""
     best_q = 0.0
     found = False
     best = psi
-    for k in range(prm.n_candidates):
-        if free[k] == 0:
-            continue
-        a, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
-        if not inside:
-            continue
+    for u in range(ring.count[0]):
+        v = ring.v[ring.ks[u]]
+        cx = ring.pos[0, u]
+        cy = ring.pos[1, u]
         if score == SCORE_VALUE:
-            q = v[k]
+            q = v
         elif score == SCORE_REWARD:
-            q = prm.gamma * v[k]
+            q = prm.gamma * v
             if _reaches_target(x, y, cx, cy, prm):
                 q += prm.reward
         elif _reaches_target(x, y, cx, cy, prm):
             q = prm.reward
         else:
-            q = prm.gamma * v[k]
+            q = prm.gamma * v
         if not found or q > best_q + TIE_TOLERANCE * abs(best_q):
             best_q = q
-            best = a
+            best = ring.heading[u]
             found = True
     return best, best_q, found

@@ -274,6 +274,10 @@ class Ring(NamedTuple):
     """(K,) V at each candidate (indexed by candidate)."""
     acc: np.ndarray
     """(3, K) each candidate's numerator, sum of x factors and sum of y factors."""
+    heading: np.ndarray
+    """(K,) the heading of block column v's candidate."""
+    count: np.ndarray
+    """(1,) int64: the block's columns at the last search (the free candidates inside the world)."""
 
 
 def new_ring(block: int, n_candidates: int) -> Ring:
@@ -292,6 +296,8 @@ def new_ring(block: int, n_candidates: int) -> Ring:
         np.zeros(k, dtype=np.int64),
         np.zeros(n_candidates),
         np.zeros((3, k)),
+        np.zeros(k),
+        np.zeros(1, dtype=np.int64),
     )
 
 
