@@ -516,6 +516,7 @@ def _body(robot: RobotProfile | None, sensor_range: float) -> PointBody | DriveB
         min(n * s.dropout, 1.0),
         s.range,
         stop_margin(robot, sensor_range),
+        robot.padding,
         *(n * n * a for a in robot.motion_noise.alphas),
         drive.LOCALISATION_CODES[loc.mode],
         n * loc.sigma_xy,

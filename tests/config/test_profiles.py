@@ -49,6 +49,7 @@ def _write(tmp_path, text):
 
 
 GOOD = """radius: 0.1
+padding: 0.01
 kinematics: {model: differential, dt: 0.1, max_speed: 0.2, max_turn_rate: 3, max_accel: 1, max_turn_accel: 5}
 sensing: {range: 2.0, beams: 36, sigma: 0.01}
 localisation: {mode: odometry}
@@ -74,6 +75,9 @@ def test_a_users_profile_file_is_read_under_its_own_name(tmp_path):
         (("sigma: 0.01", "sigma: 0.01, colour: red"), "sensing.colour"),
         (("radius: 0.1", "radius: 0"), "radius"),
         (("radius: 0.1", "wheels: 2"), "wheels"),
+        (("padding: 0.01", "padding: -0.01"), "padding"),
+        (("padding: 0.01", "padding: .inf"), "padding"),
+        (("model: differential, dt: 0.1", "model: point, dt: 0.1"), "padding"),
     ],
 )
 def test_a_bad_figure_is_one_line_naming_the_file_and_the_field(tmp_path, change, field):

@@ -164,10 +164,47 @@ def test_a_drives_ring_reads_from_its_true_body_and_maps_what_it_hits_where_it_b
     assert not np.array_equal(noisy, cells)  # the ring reads with the profile's noise
 
 
-def test_a_ring_clears_a_remembered_point_in_free_space_only_when_the_belief_can_err():
+def test_a_ring_clears_a_remembered_point_in_free_space_only_when_its_memory_can_err():
     x, y, phantom = 4.2, 5.0, (3.7, 5.0)  # half a metre behind the robot, in free space
-    kept = _ring(load_robot("turtlebot3-burger").scaled(0.0), x, y, 0.0, (0, 0, 0), True, phantom)
-    cleared = _ring(load_robot("turtlebot3-burger"), x, y, 0.0, (0, 0, 0), True, phantom)
+    tb3 = load_robot("turtlebot3-burger")
     h = Config().memory_cell
     cell = [int((phantom[1] - 0.0) / h), int((phantom[0] - 0.0) / h)]
-    assert cell in kept[1].tolist() and cell not in cleared[1].tolist()
+
+    def kept(robot):
+        return cell in _ring(robot, x, y, 0.0, (0, 0, 0), True, phantom)[1].tolist()
+
+    assert kept(tb3.scaled(0.0)) and not kept(tb3)  # exact, or a belief that errs
+    # the true pose with noisy readings (a short one puts a point in free space): it clears
+    assert not kept(_mode(tb3, "perfect"))
+    # the true pose, exact readings and a noisy motion: nothing it remembers can be wrong
+    exact = dataclasses.replace(
+        _mode(tb3, "perfect"),
+        sensing=dataclasses.replace(tb3.sensing, sigma=0.0, sigma_fraction=0.0, dropout=0.0),
+    )
+    assert kept(exact)
+
+
+def _pass_a_corner(robot):
+    """A drive commanded due east along a block's top edge, its body 5 mm above it; the least
+    clearance of its true body, and the reflexes it made."""
+    from rbfnav import Rectangle, World
+
+    world = World((0.0, 0.0, 6.0, 6.0), (5.5, 5.5), 0.3, [Rectangle((2.5, 0.0), (3.0, 2.0))])
+    prbf = TDLearner(world, Config(), seed=0).prbf.copy()
+    sim = Simulation(world, Config(), prbf, robot=robot)
+    y = 2.0 + robot.radius + 0.005
+    sim.begin((1.0, y), 0.0)
+    rng = np.random.default_rng(3)
+    for _ in range(12):
+        sim.drive(0.0, rng)
+    path = sim._track[: sim.steps + 1, :2]
+    return float((world.clearance(path[:, 0], path[:, 1]) - robot.radius).min()), sim.counters[1]
+
+
+def test_a_drives_padding_stops_it_before_it_passes_an_obstacle_within_the_padding():
+    exact = load_robot("turtlebot3-burger").scaled(0.0)
+    assert exact.padding == 0.01  # Nav2's default footprint padding
+    bare, reflexes = _pass_a_corner(dataclasses.replace(exact, padding=0.0))
+    assert reflexes == 0 and 0.0 < bare < 0.006  # it slides past the corner, 5 mm off it
+    padded, reflexes = _pass_a_corner(exact)
+    assert reflexes >= 1 and padded >= 0.01  # its grown body stops it; the reflex turns it away

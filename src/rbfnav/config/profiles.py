@@ -114,6 +114,12 @@ class RobotProfile:
     sensing: Sensing = field(default_factory=Sensing)
     motion_noise: MotionNoise = field(default_factory=MotionNoise)
     localisation: Localisation = field(default_factory=Localisation)
+    padding: float = 0.0
+    """Metres a drive's forward sensor grows its body by (a footprint padding, as Nav2's
+    costmaps pad a footprint, by 0.01 m by default): it stops the body before the grown body
+    would touch an obstacle, so a way that a lost ring reading shows free, or one that passes an
+    obstacle's corner, cannot bring the body within this of it. Where a move truly ends, and
+    every metric, is the true body's. Not scaled by ``noise``."""
     noise: float = 1.0
     """Scale of every noise (sensing, motion, localisation): 0 is a noiseless robot of the same
     drive, 1 the profile's own."""
@@ -181,6 +187,7 @@ def robot_from_mapping(data: Any, *, name: str, source: str) -> RobotProfile:
         radius=_number(data["radius"], source, "radius")
         if data.get("radius") is not None
         else None,
+        padding=_number(data.get("padding", 0.0), source, "padding"),
         noise=_number(data.get("noise", 1.0), source, "noise"),
         **parts,
     )
@@ -238,6 +245,7 @@ def check_robot(p: RobotProfile, source: str = "robot profile") -> None:
     _choice(k.turning, TURNING, source, "kinematics.turning")
     _choice(loc.mode, LOCALISATION_MODES, source, "localisation.mode")
     _at_least(p.noise, 0.0, source, "noise")
+    _at_least(p.padding, 0.0, source, "padding")
     if p.radius is not None and not (math.isfinite(p.radius) and p.radius > 0):
         raise ConfigError(
             f"must be > 0 and finite, not {p.radius:g}", source=source, field="radius"
@@ -249,6 +257,10 @@ def check_robot(p: RobotProfile, source: str = "robot profile") -> None:
     for i, a in enumerate(m.alphas):
         _at_least(a, 0.0, source, f"motion_noise.alphas[{i}]")
     if k.model == "point":
+        if p.padding:
+            raise ConfigError(
+                "the point robot's body is the Config's: no padding", source=source, field="padding"
+            )
         return
     if p.radius is None:
         raise ConfigError(

@@ -91,10 +91,10 @@ def share_error(st, kit) -> None:
 
 def clears(kit):
     """Whether the ring's free readings clear the obstacle memory's cells they cross: a drive
-    whose belief can err (localised with an error, or dead reckoning of a noisy motion), which
-    smears the points it remembers. A belief that cannot err smears nothing, and clearing
-    would only erode the walls its rays graze: the point robot's memory, and such a drive's,
-    only grows. Compiled code only."""
+    whose belief can err (localised with an error, or dead reckoning of a noisy motion) or whose
+    readings are noisy, either of which smears the points it remembers. Exact readings at a
+    belief that cannot err smear nothing, and clearing would only erode the walls their rays
+    graze: the point robot's memory, and such a drive's, only grows. Compiled code only."""
     raise TypeError("clears runs in compiled code only")
 
 
@@ -109,6 +109,12 @@ def stop_at(kit):
     """The reading at or below which the body stops: ``sensor_range``, plus a drive's margin.
     Compiled code only."""
     raise TypeError("stop_at runs in compiled code only")
+
+
+def padding(kit):
+    """Metres the forward sensor grows the body by: 0 for the point robot, a drive's
+    ``padding``. Compiled code only."""
+    raise TypeError("padding runs in compiled code only")
 
 
 def exact(kit):
@@ -266,11 +272,18 @@ def belief_errs(b):
     return False
 
 
+@jit
+def memory_errs(b):
+    """Whether a drive's ring can put an obstacle point where there is none: its belief can err,
+    or its readings are noisy (a short reading puts a point in free space)."""
+    return belief_errs(b) or b.sigma > 0.0 or b.sigma_fraction > 0.0
+
+
 @overload(clears, inline="always", jit_options=JIT_OPTIONS)
 def _clears(kit):
     if not drives(kit):
         return lambda kit: False
-    return lambda kit: belief_errs(kit.body)
+    return lambda kit: memory_errs(kit.body)
 
 
 @overload(sensor_pose, inline="always", jit_options=JIT_OPTIONS)
@@ -298,6 +311,13 @@ def _stop_at(kit):
     if not drives(kit):
         return lambda kit: kit.prm.sensor_range
     return lambda kit: kit.prm.sensor_range + kit.body.margin
+
+
+@overload(padding, inline="always", jit_options=JIT_OPTIONS)
+def _padding(kit):
+    if not drives(kit):
+        return lambda kit: 0.0
+    return lambda kit: kit.body.padding
 
 
 @overload(exact, inline="always", jit_options=JIT_OPTIONS)

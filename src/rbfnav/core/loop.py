@@ -26,6 +26,7 @@ from .drive import (
     follow,
     halt,
     moved,
+    padding,
     record,
     sensed,
     share_error,
@@ -156,6 +157,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
     elapsed = int(st[S_ELAPSED])  # simulation steps since the last learning step
     max_length = st[S_MAX_LENGTH]
     rho = prm.robot_radius
+    pad = padding(kit)  # the forward sensor casts the body grown by it (0: the point robot)
     _, reach = follow_reach(prm)
     far = reach + LOOKAHEAD_STEPS * prm.speed
     clear_at = max(prm.sensor_range, prm.speed + CONTACT_GAP) + SKIP_MARGIN
@@ -221,7 +223,7 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
                 ux = math.cos(theta)
                 uy = math.sin(theta)
                 ns, nc = gather(x, y, far, geo, near)
-                free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
+                free = cast_gathered(x, y, ux, uy, rho + pad, geo, near, ns, nc)
                 sensed_psi = theta
                 ahead = min(free, far - rho)
         if mode != BYPASS and move > 0.0 and sensed(free, rng, kit) <= stop_at(kit):
@@ -234,6 +236,9 @@ def advance(st, counters, kit, learn, rng, path, stop_when_due):
             if mode == BYPASS and prm.bypass_stops_learning:
                 prev_k = -1  # learning stops during the bypass: nothing bridges it
         else:
+            if pad > 0.0 and mode != BYPASS and free < math.inf:
+                # the grown body's way told the sensor; the true body's tells where the move ends
+                free = cast_gathered(x, y, ux, uy, rho, geo, near, ns, nc)
             d = moved(st, min(move, max(0.0, free - CONTACT_GAP)), free, theta, rng, kit)
             x += d * ux
             y += d * uy

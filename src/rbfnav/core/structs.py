@@ -359,6 +359,9 @@ class DriveBody(NamedTuple):
     margin: float
     """Metres added to ``Params.sensor_range`` before a reading stops the body, so that a noisy
     or lost reading still stops it before contact (:func:`rbfnav.sim.stop_margin`)."""
+    padding: float
+    """Metres the forward sensor grows the body by (the profile's ``padding``); a move's end and
+    the judge use the true body."""
     a1: float
     """The odometry motion model's alpha1 (rotation noise from rotation; Thrun et al. 5.4), times
     the square of the profile's noise scale, so that the scale multiplies the noise's sigma."""

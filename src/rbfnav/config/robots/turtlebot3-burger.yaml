@@ -19,6 +19,11 @@
 # to change, and the robustness benchmark scales all the noise together (docs/robots.md).
 description: ROBOTIS TurtleBot3 Burger with its LDS-01 lidar, wheel odometry and AMCL-like localisation
 radius: 0.113
+# The forward sensor grows the body by 1 cm, the default footprint_padding of Nav2's costmaps
+# (docs.nav2.org, Costmap 2D): a way a lost ring reading shows free, or one past an obstacle's
+# corner, then stops the body before it comes within 1 cm of the obstacle. Where a move truly
+# ends, and every metric, is the true body's.
+padding: 0.01
 kinematics:
   model: differential
   dt: 0.1

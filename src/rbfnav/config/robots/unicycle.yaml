@@ -4,6 +4,7 @@
 # studies of each effect in isolation (scale them with the noise factor).
 description: a generic differential drive with limits and mild noise
 radius: 0.1
+padding: 0.01          # m the forward sensor grows the body by (Nav2's default footprint padding)
 kinematics:
   model: differential
   dt: 0.1              # s per simulation step
