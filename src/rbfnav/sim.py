@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import weakref
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -216,6 +216,7 @@ class Simulation:
         self.path = self._track[:, :2]
         self.counters = np.zeros(4, dtype=np.int64)
         self._state: np.ndarray | None = None
+        self._entries: dict[Any, tuple[Kit, Any]] = {}  # compiled entry points (_compiled)
 
     # --- whole episodes -------------------------------------------------------------
     def episode(
@@ -238,11 +239,13 @@ class Simulation:
         x, y = float(start[0]), float(start[1])
         m = float(max_length)
         self.memory.plan.valid[2] = 0  # the weights may have changed since the last plan
-        outcome = run_episode(x, y, float(heading), k, learn, rng, path, counters, m, st)
+        outcome = self._compiled(
+            run_episode, x, y, float(heading), k, bool(learn), rng, path, counters, m, st
+        )
         _built(_loop_key(k))
         while outcome == UNSEEN:  # at the pose the learner believes (rbfnav.core.drive)
             self.set_weights_around(float(st[S_X] + st[S_EX]), float(st[S_Y] + st[S_EY]))
-            outcome = advance(st, counters, k, learn, rng, path, False)
+            outcome = self._compiled(advance, st, counters, k, bool(learn), rng, path, False)
         if self._lazy:
             self.listed_cells()  # refuses a list that overflowed
         n = self.counters
@@ -258,6 +261,21 @@ class Simulation:
             self.path[: steps + 1],
             self._track[: steps + 1, 2:] if self._track.shape[1] > 2 else None,
         )
+
+    def _compiled(self, dispatcher: Any, *args: Any) -> int:
+        """``dispatcher(*args)`` (:func:`~rbfnav.core.loop.run_episode` or
+        :func:`~rbfnav.core.loop.advance`, whose fourth or third argument is this Kit): through
+        numba's dispatcher the first time for this Kit, which compiles or loads it, then straight
+        through the compiled entry point of the signature it matched (:func:`entry_point`).
+        The dispatcher types every argument at every call, the Kit's dozens of arrays among
+        them: about 50 us, as long as a short episode's simulation (an evaluation's rollout that
+        starts beside the target); the entry point runs the same machine code."""
+        entry = self._entries.get(dispatcher)
+        if entry is not None and entry[0] is self.kit:
+            return entry[1](*args)
+        outcome = dispatcher(*args)
+        self._entries[dispatcher] = (self.kit, entry_point(dispatcher, self.kit) or dispatcher)
+        return outcome
 
     @property
     def _lazy(self) -> bool:
@@ -368,7 +386,9 @@ class Simulation:
         st[S_SINCE] = 0  # the agent's choice is this learning step
         st[S_PENALISED] = 0.0
         before = int(st[S_STEPS])
-        outcome = advance(st, self.counters, self.kit, False, rng, self._track, True)
+        outcome = self._compiled(
+            advance, st, self.counters, self.kit, False, rng, self._track, True
+        )
         return Drive(
             outcome == REACHED, outcome == CAPPED, bool(st[S_PENALISED]), int(st[S_STEPS]) - before
         )
@@ -543,6 +563,25 @@ def compile_notice(sim: Simulation) -> str:
 
 
 _MARKED: set[str] = set()
+
+
+def entry_point(dispatcher: Any, kit: Kit) -> Any:
+    """The compiled entry point of ``dispatcher``'s one signature whose Kit has ``kit``'s marks
+    (its loop and body classes), or None when it has none or several. Called after the
+    dispatcher has run with ``kit``, so a signature of its type exists; every Kit a Simulation
+    builds with the same marks has the same numba type (its arrays' dtypes, dimensions and
+    layouts are fixed), so one signature with those marks is kit's, and a Kit of another type
+    (several signatures) keeps the dispatcher."""
+    marks = (type(kit.loop), type(kit.body))
+    found = []
+    for sig in dispatcher.overloads:
+        for t in sig:
+            fields = getattr(t, "fields", ())
+            if "loop" in fields and "body" in fields:
+                own = tuple(t.types[fields.index(f)].instance_class for f in ("loop", "body"))
+                if own == marks:
+                    found.append(sig)
+    return dispatcher.overloads[found[0]].entry_point if len(found) == 1 else None
 
 
 def _loop_key(kit: Kit) -> str:

@@ -330,3 +330,13 @@ def test_a_value_function_of_another_map_is_refused_by_name():
     # the same bounds and target with other obstacles: a fair test of generalisation
     open_world = World(fig3.bounds, fig3.target, fig3.target_radius, [])
     assert evaluate(open_world, learner.prbf, learner.config, n_starts=2).n_starts == 2
+
+
+def test_a_rollouts_generator_gives_its_seeds_draws_every_time():
+    from rbfnav.policy.evaluation import rollout_rng
+
+    for seed, k in ((0, 3), (7, 0), (0, 3)):
+        expected = np.random.default_rng([seed, k]).random(50)
+        first = rollout_rng(seed, k).random(50)
+        assert np.array_equal(first, expected)
+        assert np.array_equal(rollout_rng(seed, k).random(50), expected)  # set back, not resumed

@@ -225,9 +225,17 @@ class Geodesic:
         self, world: World, inflate: float = 0.0, cells: tuple[int, int, int, int] | None = None
     ):
         self.distance, self.raster = world.geodesic_field(inflate, cells)
+        self._known: dict[tuple[float, float], float] = {}
+
+    #: Points whose distance a Geodesic keeps (a criterion's checks ask for the same starts every
+    #: 10 episodes, twice a rollout; each interpolation costs about as much as a short rollout).
+    KEPT = 100_000
 
     def __call__(self, x: float, y: float) -> float:
         """Geodesic distance from (x, y), bilinear between cell centres (NaN where unreachable)."""
+        known = self._known.get((x, y))
+        if known is not None:
+            return known
         r = self.raster
         v = r.sample(self.distance, x, y)
         if not math.isfinite(v):  # a masked neighbour: take the nearest cell
@@ -235,7 +243,10 @@ class Geodesic:
             i = min(max(round((x - r.x0) / r.hx - 0.5), 0), nx - 1)
             j = min(max(round((y - r.y0) / r.hy - 0.5), 0), ny - 1)
             v = self.distance[j, i]
-        return float(v)
+        v = float(v)
+        if len(self._known) < self.KEPT:
+            self._known[(x, y)] = v
+        return v
 
 
 class BandedGeodesic:
@@ -457,7 +468,7 @@ def evaluate(
 
     def run(k: int, max_length: float):
         reset()
-        rng = np.random.default_rng([seed, k])
+        rng = rollout_rng(seed, k)
         heading = 2.0 * math.pi * rng.random()  # drawn in any case: the same rollout after it
         if headings is not None:
             heading = float(headings[k])
@@ -475,6 +486,28 @@ def evaluate(
         config.robot_radius if clearance else None,
         progress_bar,
     )
+
+
+#: The generators of evaluations' rollouts kept, with their first states (a criterion's checks
+#: evaluate the same 100 starts with the same seeds every 10 episodes).
+ROLLOUT_RNGS = 4096
+_rollout_rngs: dict[tuple[int, int], tuple[np.random.Generator, dict]] = {}
+
+
+def rollout_rng(seed: int, k: int) -> np.random.Generator:
+    """``np.random.default_rng([seed, k])``, rollout k's generator under evaluation seed ``seed``:
+    the same draws, bit for bit. A generator made before is set back to its first state (a few
+    microseconds) instead of being made again from its seed sequence (about forty), so the
+    generator returned is valid until the next call for the same (seed, k)."""
+    kept = _rollout_rngs.get((seed, k))
+    if kept is None:
+        rng = np.random.default_rng([seed, k])
+        if len(_rollout_rngs) < ROLLOUT_RNGS:
+            _rollout_rngs[(seed, k)] = (rng, rng.bit_generator.state)
+        return rng
+    rng, first = kept
+    rng.bit_generator.state = first
+    return rng
 
 
 def replay_rollout(
