@@ -19,7 +19,8 @@ With ``--identity`` it instead runs the seeded snapshot of ``tests/fixtures/iden
 both revisions, in this one process, and compares them bit for bit (the SHA-256 of the weights
 included): the check that a refactoring changed no result, on one machine and one set of library
 versions (across machines only the tolerant comparison of ``tests/test_identity.py`` holds).
-It exits 1 when an entry differs.
+It exits 1 when an entry differs, and names the fields of each entry that differ
+(``evaluation.clearance`` when an evaluation's rollouts differ in their clearance alone).
 
     python benchmarks/compare_revisions.py HEAD~1 --identity
 """
@@ -85,12 +86,35 @@ def identical(old, new, rev: str) -> int:
     ref = identity.snapshot(exact=True, pkg=old)
     cur = identity.snapshot(exact=True, pkg=new)
     differ = [name for name in identity.NAMES if ref[name] != cur[name]]
+    fields = {name: _fields(ref[name], cur[name]) for name in differ}
     print(
         json.dumps(
-            {"reference": rev, "entries": len(ref), "identical": not differ, "differ": differ}
+            {
+                "reference": rev,
+                "entries": len(ref),
+                "identical": not differ,
+                "differ": differ,
+                "fields": fields,
+            }
         )
     )
     return 1 if differ else 0
+
+
+def _fields(ref: dict, cur: dict) -> list[str]:
+    """The fields of an entry that differ; an evaluation whose rollouts differ only in their
+    clearance (the fourth figure of each) is named ``evaluation.clearance``."""
+    out = []
+    for key in sorted(set(ref) | set(cur)):
+        a, b = ref.get(key), cur.get(key)
+        if a == b:
+            continue
+        if key == "evaluation" and a and b and len(a) == len(b):
+            if all(x[:3] == y[:3] for x, y in zip(a, b, strict=True)):
+                out.append("evaluation.clearance")
+                continue
+        out.append(key)
+    return out
 
 
 def main() -> None:

@@ -72,6 +72,7 @@ class FreeSpace:
         self.world = world
         self.robot_radius = float(robot_radius)
         self._windows: dict[float, StartCells] = {}
+        self._farthest: dict[str, float] = {}
 
     @cached_property
     def mask(self) -> np.ndarray:
@@ -159,9 +160,13 @@ class FreeSpace:
 
     def farthest(self, metric: str = "euclid") -> float:
         """Distance from the target to the farthest allowed cell, by ``metric`` (a cell the
-        path's march does not reach left out)."""
-        d = self.distances(metric)
-        return float(d[np.isfinite(d)].max())
+        path's march does not reach left out). Found once per metric: a gradual start asks for it
+        every episode."""
+        known = self._farthest.get(metric)
+        if known is None:
+            d = self.distances(metric)
+            known = self._farthest[metric] = float(d[np.isfinite(d)].max())
+        return known
 
     def check(self) -> None:
         """Raise :class:`ConfigError` now if no start can be drawn (the target unreachable): the
