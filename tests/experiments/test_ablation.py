@@ -152,3 +152,17 @@ def test_the_variants_preset_may_be_named_preset_and_a_variant_may_name_its_own(
     assert spec.variants["online"] == load_preset("fast-online")
     with pytest.raises(RbfnavError, match="not both"):
         load_ablation(write_spec(tmp_path, SPEC.replace("base: fast", "base: fast\npreset: fast")))
+
+
+def test_an_ablation_puts_its_variants_on_a_robot(tmp_path):
+    text = SPEC.replace("seeds: 2", "seeds: 1").replace(
+        "  fast: {}", "  fast: {}\n  tb3: {robot: turtlebot3-burger}"
+    )
+    spec = load_ablation(write_spec(tmp_path, text))
+    jobs = {j["variant"]: j for j in jobs_of(spec)}
+    assert jobs["tb3"]["config"]["robot"] == "turtlebot3-burger"
+    assert "robot" not in jobs["fast"]["config"]  # the point robot adds no key
+    ablate(spec, tmp_path / "out", "rbfnav ablate spec.yaml", n_jobs=1, progress_bar=False)
+    rows = {r["variant"]: r for r in csv.DictReader((tmp_path / "out" / "results.csv").open())}
+    assert set(rows) == {"fast", "tb3", "no-dyna"}
+    assert rows["tb3"]["learning_steps"] != rows["fast"]["learning_steps"]

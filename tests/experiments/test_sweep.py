@@ -180,3 +180,26 @@ def test_a_spec_config_may_start_from_a_preset(tmp_path):
     )
     with pytest.raises(ConfigError, match="unknown preset 'nope'"):
         load_spec(write_spec(tmp_path, SPEC.replace("max_steps: 1500", "preset: nope")))
+
+
+ROBOT_SPEC = """maps: [paper-fig3]
+seeds: 1
+episodes: 1
+grid:
+  robot_noise: [0.0, 1.0]
+config: {robot: turtlebot3-burger, max_steps: 1500}
+eval_starts: 3
+"""
+
+
+def test_a_sweep_runs_a_robot_and_its_noise_as_spec_keys(tmp_path):
+    spec = load_spec(write_spec(tmp_path, ROBOT_SPEC))
+    jobs = jobs_of(spec)
+    assert [j["point"]["robot_noise"] for j in jobs] == [0.0, 1.0]
+    assert {j["config"]["robot"] for j in jobs} == {"turtlebot3-burger"}
+    sweep(write_spec(tmp_path, ROBOT_SPEC), tmp_path / "out", n_jobs=1, progress_bar=False)
+    rows = _rows(tmp_path / "out" / "results.csv")
+    assert [float(r["robot_noise"]) for r in rows] == [0.0, 1.0]
+    # the same seed on the noiseless and the noisy TurtleBot3: the noise changes the run
+    assert rows[0]["train_steps"] != rows[1]["train_steps"]
+    assert all(float(r["min_clearance"]) > 0.0 for r in rows)  # the true body's, never in contact
