@@ -61,6 +61,7 @@ def main() -> None:
     for s in starts:
         geo(*s)  # kept from here on
     fresh_geo = Geodesic(world, Config().robot_radius)
+    fresh_geo.KEPT = 0  # keeps nothing: every call interpolates
 
     calls = {
         "dispatcher": lambda k: run_episode(*args),
@@ -68,7 +69,7 @@ def main() -> None:
         "episode": lambda k: sim.episode((tx, ty), 0.0, rng, learn=False),
         "default_rng": lambda k: np.random.default_rng([0, k]),
         "rollout_rng": lambda k: rollout_rng(0, k % 100),
-        "geodesic": lambda k: fresh_geo._known.clear() or fresh_geo(*starts[k]),
+        "geodesic": lambda k: fresh_geo(*starts[k]),
         "geodesic kept": lambda k: geo(*starts[k]),
     }
     for k in range(100):

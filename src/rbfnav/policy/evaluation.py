@@ -519,7 +519,7 @@ def replay_rollout(
     (its counts then tell what happened in that first part)."""
     sim, reset = _greedy_simulation(world, config, prbf, None)
     reset()
-    rng = np.random.default_rng([seed, k])
+    rng = rollout_rng(seed, k)
     heading = 2.0 * math.pi * rng.random()
     return sim.episode(start, heading, rng, learn=False, max_length=max_length)
 
@@ -610,6 +610,7 @@ def _judged(
     cut: list[int] = []  # rollouts stopped at cut_ratio x their geodesic, to resolve at the end
     cuts: dict[int, Rollout] = {}
     believed: dict[int, np.ndarray] = {}  # a drive's believed paths, of the kept rollouts
+    geodesics: list[float] = [math.nan] * n  # each start's, once
     failures = slow = 0
 
     def beliefs() -> list[np.ndarray]:
@@ -625,11 +626,12 @@ def _judged(
             beliefs(),
         )
 
-    def run_one(k: int, max_length: float) -> bool:
-        """Rollout k; False when it was cut (its path passed ``max_length``)."""
+    def run_one(k: int, g: float, max_length: float) -> bool:
+        """Rollout k, whose start's geodesic is ``g``; False when it was cut (its path passed
+        ``max_length``)."""
         nonlocal failures, slow
         result = run(k, max_length)
-        rollout = _rollout(world, geo, starts[k], result, result.path, radius)
+        rollout = _rollout(world, g, starts[k], result, result.path, radius)
         if not result.success and result.path_length > max_length:
             cuts[k] = replace(rollout, cut=True)
             return False
@@ -647,16 +649,17 @@ def _judged(
         )
 
     for k in bar(range(n), desc="evaluating", unit="start", disable=not progress_bar):
-        g = geo(*starts[k])
+        g = geodesics[k] = geo(*starts[k])
         cap = cut_ratio * g if cut_ratio is not None and g > 0 else math.inf
-        if not run_one(k, cap):
+        if not run_one(k, g, cap):
             cut.append(k)
         if hopeless() and k + 1 < n:
             return partial()
     # the decision needs the cut rollouts' outcomes: run them again in full (the same seeds give
     # the same rollouts, whose first part was cut)
     while cut:
-        run_one(cut.pop(0), math.inf)
+        k = cut.pop(0)
+        run_one(k, geodesics[k], math.inf)
         if hopeless() and cut:
             return partial()
     rollouts = [s[0] for s in slots]  # type: ignore[index]
@@ -666,16 +669,15 @@ def _judged(
 
 def _rollout(
     world: World,
-    geo: Geodesic | BandedGeodesic,
+    g: float,
     start,
     run,
     path: np.ndarray,
     radius: float | None,
 ) -> Rollout:
     """A :class:`Rollout` of a run with ``steps``, ``path_length``, ``success``, ``reflexes``,
-    ``bypasses`` and ``decisions``; its clearance is the body's, for a robot of ``radius`` (NaN
-    when None)."""
-    g = geo(*start)
+    ``bypasses`` and ``decisions`` from ``start``, whose geodesic is ``g``; its clearance is the
+    body's, for a robot of ``radius`` (NaN when None)."""
     ratio = run.path_length / g if run.success and g > 0 else math.nan
     clear, hits = math.nan, 0
     if radius is not None:
@@ -777,7 +779,7 @@ def evaluate_planner(
         planner = _Stateless(planner)  # type: ignore[arg-type]
 
     def run(k: int, max_length: float) -> Driven:
-        return drive_planner(sim, planner, starts[k], np.random.default_rng([seed, k]), max_length)
+        return drive_planner(sim, planner, starts[k], rollout_rng(seed, k), max_length)
 
     radius = config.robot_radius if clearance else None
     return _judged(world, geo, starts, run, max_failures, max_slow, cut_ratio, keep_paths, radius)
