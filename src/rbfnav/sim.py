@@ -206,6 +206,7 @@ class Simulation:
             new_ring(
                 ring_block(net.window, net.ghx, net.ghy, c.speed * c.learning_interval),
                 c.n_candidates,
+                net.window,
             ),
             PaperLoop(1) if variants.paper_loop(c) else FullLoop(1),
             body,

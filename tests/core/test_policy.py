@@ -97,9 +97,10 @@ def test_the_batched_search_has_the_same_bits_on_a_lazy_network():
     _same_search(Simulation(world, config, prbf), np.random.default_rng(2))
 
 
-def test_a_fine_grid_goes_one_candidate_at_a_time_and_a_forced_block_keeps_the_bits():
-    """ring_block: the bench's fine grid (spacing 0.025 m for a 0.2 m step) is not batched; a
-    block forced on it is as exact, only slower."""
+def test_a_fine_grid_sums_each_candidates_own_window_and_a_forced_block_keeps_the_bits():
+    """ring_block: the bench's fine grid (spacing 0.025 m for a 0.2 m step) has no common
+    block; its candidates' factors are made side by side and each window summed on its own,
+    with the bits of one candidate at a time. A block forced on it is as exact, only slower."""
     from rbfnav import Config, TDLearner
     from rbfnav.core.structs import new_ring
     from rbfnav.maps import load_map
@@ -108,8 +109,10 @@ def test_a_fine_grid_goes_one_candidate_at_a_time_and_a_forced_block_keeps_the_b
     assert policy.ring_block(7, 0.025, 0.025, 0.2) == 0
     config = Config(grid_spacing=0.05, sigma=0.05)
     sim = TDLearner(load_map("paper-fig3"), config, seed=0).sim
-    assert sim.kit.ring.ex.shape[0] == 0  # 0.2 m is four cells: a block of 24 against 15
     m = sim.kit.net.window
+    # 0.2 m is four cells: a block of 24 against 15, so each candidate's own window
+    assert sim.kit.ring.own[0] == 1 and sim.kit.ring.ex.shape[0] == 2 * m + 1
+    _same_search(sim, np.random.default_rng(4), n=200)
     forced = sim.kit._replace(ring=new_ring(2 * m + 1 + 9, config.n_candidates))
     sim.kit = forced
     _same_search(sim, np.random.default_rng(3), n=100)

@@ -41,8 +41,9 @@ def ring_block(window: int, hx: float, hy: float, step: float) -> int:
     lines from the robot's, so the windows (2m + 1 lines each) of all the candidates lie within
     2m + 1 + 2 ceil(step / h) + 1 lines. The block is summed once for all candidates, a
     vectorised sum across them; it pays while its area is at most twice one window's, as on
-    the paper's grid (h = 0.5 m, a 0.2 m step: 18 against 15 a side). A fine grid (the bench's
-    401 x 401, h = 0.025 m) goes one candidate at a time.
+    the paper's grid (h = 0.5 m, a 0.2 m step: 18 against 15 a side). On a finer grid (the
+    bench's 401 x 401, h = 0.025 m) the candidates' factors are still made side by side, and
+    each candidate's own window is summed on its own (:func:`_own_windows`).
     """
     side = 2 * window + 1
     block = side + 2 * math.ceil(step / min(hx, hy)) + 1
@@ -71,8 +72,12 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     rows then columns, and the zeros add exact zeros, so every V has the bits of
     :func:`rbfnav.core.value.value_into` at that candidate. Only the loops' nesting is new: the
     candidates innermost, so that one weight read serves them all and the loops vectorise.
+    A ring of the candidates' own windows (``ring.own``, a grid too fine for a common block)
+    sums each window on its own (:func:`_own_windows`), and always succeeds.
     """
     radius = prm.speed * prm.learning_interval
+    if ring.own[0] == 1:
+        return _own_windows(x, y, psi, weights, net, prm, free, scratch, ring)
     side = ring.ex.shape[0]
     m = net.window
     # the block: every candidate lies within the step of (x, y), its nearest line between those
@@ -83,23 +88,12 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     bh = j_hi - j_lo + 1
     if bw > side or bh > side:
         return False
-    nv = 0
-    for k in range(prm.n_candidates):
-        if free[k] == 0:
-            continue
-        a, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
-        if inside:
-            ring.pos[0, nv] = cx
-            ring.pos[1, nv] = cy
-            ring.ks[nv] = k
-            ring.heading[nv] = a
-            nv += 1
-    ring.count[0] = nv
+    nv = _gather_candidates(x, y, psi, prm, free, radius, ring)
     if nv == 0:
         return True
     a = net.inv_two_sigma2
-    _axis_block(ring, 0, nv, bw, net.gx0, net.ghx, net.gnx, m, a, net.qx, i_lo, ring.ex)
-    _axis_block(ring, 1, nv, bh, net.gy0, net.ghy, net.gny, m, a, net.qy, j_lo, ring.ey)
+    _axis_block(ring, 0, nv, bw, net.gx0, net.ghx, net.gnx, m, a, net.qx, i_lo, ring.ex, False)
+    _axis_block(ring, 1, nv, bh, net.gy0, net.ghy, net.gny, m, a, net.qy, j_lo, ring.ey, False)
     _block_sums(weights, net.gnx, ring, nv, bw, bh, i_lo, j_lo)
     # num_v = sum_i c_iv ex_iv, sum_x and sum_y: each in its candidate's order, candidates innermost
     num, sum_x, sum_y = ring.acc[0], ring.acc[1], ring.acc[2]
@@ -132,6 +126,77 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
 
 
 @inline
+def _gather_candidates(x, y, psi, prm, free, radius, ring):
+    """The free candidates inside the world into the ring's columns, in candidate order (their
+    points, indices and headings); returns how many."""
+    nv = 0
+    for k in range(prm.n_candidates):
+        if free[k] == 0:
+            continue
+        a, cx, cy, inside = _candidate(x, y, psi, k, radius, prm)
+        if inside:
+            ring.pos[0, nv] = cx
+            ring.pos[1, nv] = cy
+            ring.ks[nv] = k
+            ring.heading[nv] = a
+            nv += 1
+    ring.count[0] = nv
+    return nv
+
+
+@inline
+def _own_windows(x, y, psi, weights, net, prm, free, scratch, ring):
+    """:func:`ring_values` on a grid too fine for a common block: the candidates' factors side
+    by side (:func:`_axis_block`, each column its candidate's own window), then each
+    candidate's window summed as :func:`rbfnav.core.value._window_value` sums it, with the same
+    bits. What is shared is the factors' chains, which one candidate at a time waits on."""
+    radius = prm.speed * prm.learning_interval
+    nv = _gather_candidates(x, y, psi, prm, free, radius, ring)
+    if nv == 0:
+        return True
+    m = net.window
+    side = ring.ex.shape[0]
+    a = net.inv_two_sigma2
+    _axis_block(ring, 0, nv, side, net.gx0, net.ghx, net.gnx, m, a, net.qx, 0, ring.ex, True)
+    _axis_block(ring, 1, nv, side, net.gy0, net.ghy, net.gny, m, a, net.qy, 0, ring.ey, True)
+    col = scratch[2]
+    ex = ring.ex
+    ey = ring.ey
+    gnx = net.gnx
+    t = gnx * net.gny
+    for v in range(nv):
+        i0 = ring.lim[0, 1, v]
+        nxw = ring.lim[0, 2, v] - i0 + 1
+        j0 = ring.lim[1, 1, v]
+        nyw = ring.lim[1, 2, v] - j0 + 1
+        for i in range(nxw):
+            col[i] = 0.0
+        sum_y = 0.0
+        for jj in range(nyw):
+            row = (j0 + jj) * gnx + i0
+            wr = weights[row : row + nxw]  # indexed from 0 on: no wraparound test per read
+            e = ey[jj, v]
+            for i in range(nxw):
+                col[i] += e * wr[i]
+            sum_y += e
+        num = 0.0
+        sum_x = 0.0
+        for i in range(nxw):
+            num += col[i] * ex[i, v]
+            sum_x += ex[i, v]
+        den = sum_x * sum_y
+        dx = ring.pos[0, v] - net.tx
+        dy = ring.pos[1, v] - net.ty
+        z = (dx * dx + dy * dy - ring.sq[0, v] - ring.sq[1, v]) * a
+        if z > TARGET_CUTOFF:  # the target neuron's share is below 1e-13
+            ring.v[ring.ks[v]] = num / den
+        else:
+            phi_t = math.exp(-z)
+            ring.v[ring.ks[v]] = (num + weights[t] * phi_t) / (den + phi_t)
+    return True
+
+
+@inline
 def _nearest_line(u, u0, h, n):
     """The grid line nearest u (as :func:`rbfnav.core.value._axis_weights` finds it)."""
     return min(max(int(math.floor((u - u0) / h + 0.5)), 0), n - 1)
@@ -144,10 +209,16 @@ def _lines(lo, hi, u0, h, n, m):
 
 
 @inline
-def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out):
-    """Each candidate's Gaussian factors along one axis into the block's rows of ``out`` (the
-    block's line ``first`` its row 0), zeros elsewhere: :func:`rbfnav.core.value._axis_weights`'s
-    operations, candidate by candidate, run side by side (the candidates innermost)."""
+def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out, own):
+    """Each candidate's Gaussian factors along one axis into its column of ``out``: the block's
+    rows (the block's line ``first`` its row 0), zeros elsewhere; with ``own``, its own window's
+    (row 0 its window's first line; nothing else written).
+
+    :func:`rbfnav.core.value._axis_weights`'s operations for each candidate, in three passes:
+    each candidate's ratios (one exponential each); then the chains of powers, row j of
+    ``ring.chain`` the j-th factor up and down of every candidate, a loop across candidates
+    that vectorises (a chain is a run of dependent products, which one candidate at a time
+    would wait on); then each candidate's factors laid into its column."""
     pos = ring.pos[axis]
     near = ring.lim[axis, 0]
     lo = ring.lim[axis, 1]
@@ -156,9 +227,6 @@ def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out):
     g = ring.fac[1]
     up = ring.fac[2]
     down = ring.fac[3]
-    for r in range(rows):
-        for v in range(nv):
-            out[r, v] = 0.0
     reach = 0
     for v in range(nv):
         nr = _nearest_line(pos[v], u0, h, n)
@@ -171,16 +239,36 @@ def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out):
         up[v] = 1.0
         down[v] = 1.0
         ring.sq[axis, v] = dn * dn
-        out[nr - first, v] = q[m]
         reach = max(reach, hi[v] - nr, nr - lo[v])
+    above = ring.chain[0]
+    below = ring.chain[1]
     for j in range(1, reach + 1):
+        row = above[j]
+        qj = q[m + j]
         for v in range(nv):
             up[v] *= f[v]
+            row[v] = up[v] * qj
+        row = below[j]
+        qj = q[m - j]
+        for v in range(nv):
             down[v] *= g[v]
-            if near[v] + j <= hi[v]:
-                out[near[v] - first + j, v] = up[v] * q[m + j]
-            if near[v] - j >= lo[v]:
-                out[near[v] - first - j, v] = down[v] * q[m - j]
+            row[v] = down[v] * qj
+    qm = q[m]
+    for v in range(nv):
+        start = lo[v] if own else first
+        c = near[v] - start
+        r0 = lo[v] - start
+        r1 = hi[v] - start
+        if not own:
+            for r in range(r0):
+                out[r, v] = 0.0
+            for r in range(r1 + 1, rows):
+                out[r, v] = 0.0
+        out[c, v] = qm
+        for j in range(1, r1 - c + 1):
+            out[c + j, v] = above[j, v]
+        for j in range(1, c - r0 + 1):
+            out[c - j, v] = below[j, v]
 
 
 @inline
@@ -194,9 +282,10 @@ def _block_sums(weights, gnx, ring, nv, bw, bh, i_lo, j_lo):
             col[i, v] = 0.0
     for j in range(bh):
         row = (j_lo + j) * gnx + i_lo
+        wr = weights[row : row + bw]
         e = ey[j]
         for i in range(bw):
-            w = weights[row + i]
+            w = wr[i]
             c = col[i]
             for v in range(nv):
                 c[v] += e[v] * w
@@ -218,7 +307,8 @@ def best_candidate(x, y, psi, weights, net, prm, free, scratch, score, ring):
     no candidate is left (the heading is then psi).
 
     With a non-empty ``ring`` (:func:`ring_block`) the candidates' values are summed in one
-    pass over their common block (:func:`ring_values`), with the same bits.
+    pass over their common block, or window by window from factors made side by side
+    (:func:`ring_values`), with the same bits; an empty one goes one candidate at a time.
     """
     radius = prm.speed * prm.learning_interval
     if ring.ex.shape[0] > 0 and ring_values(x, y, psi, weights, net, prm, free, scratch, ring):

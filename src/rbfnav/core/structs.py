@@ -254,8 +254,10 @@ class Ring(NamedTuple):
     The K candidates of one learning step lie within one step length of the robot, so their
     windows of neurons share one block of the grid, at most ``B`` neurons a side. Each free
     candidate's Gaussian factors are laid into the block, exact zeros outside its own window,
-    and the block is summed once, across candidates. Empty arrays (``ex.shape[0] == 0``): the
-    search goes one candidate at a time (a block too wide for its shared sum to pay).
+    and the block is summed once, across candidates. Where a block is too wide for its shared
+    sum to pay (a fine grid), ``own`` is 1 and each column holds its candidate's own window
+    (B = 2m + 1), summed window by window. Empty arrays (``ex.shape[0] == 0``): the search
+    goes one candidate at a time (what the tests compare both with).
     """
 
     ex: np.ndarray
@@ -271,6 +273,9 @@ class Ring(NamedTuple):
     last lines."""
     fac: np.ndarray
     """(4, K) the factor chains' work: each candidate's ratios up and down, and their powers."""
+    chain: np.ndarray
+    """(2, B, K) row j of each chain: each candidate's factor j lines above its nearest line,
+    then j lines below (j up to the window's half-width m < B)."""
     sq: np.ndarray
     """(2, K) per axis, each candidate's squared distance to its nearest line."""
     ks: np.ndarray
@@ -283,13 +288,19 @@ class Ring(NamedTuple):
     """(K,) the heading of block column v's candidate."""
     count: np.ndarray
     """(1,) int64: the block's columns at the last search (the free candidates inside the world)."""
+    own: np.ndarray
+    """(1,) int64: 1 when each column of ``ex`` and ``ey`` holds its candidate's own window
+    (B = 2m + 1, a grid too fine for a common block), summed candidate by candidate; 0 for a
+    common block."""
 
 
-def new_ring(block: int, n_candidates: int) -> Ring:
-    """The work arrays of a batched search over blocks of ``block`` neurons a side (0: none,
-    the search goes one candidate at a time)."""
-    k = n_candidates if block > 0 else 0
-    b = block if block > 0 else 0
+def new_ring(block: int, n_candidates: int, window: int = 0) -> Ring:
+    """The work arrays of a batched search over blocks of ``block`` neurons a side; with
+    ``block`` 0, of one over each candidate's own window of half-width ``window`` (0: none, the
+    search goes one candidate at a time)."""
+    own = block == 0 and window > 0
+    b = 2 * window + 1 if own else max(block, 0)
+    k = n_candidates if b > 0 else 0
     return Ring(
         np.zeros((b, k)),
         np.zeros((b, k)),
@@ -297,12 +308,14 @@ def new_ring(block: int, n_candidates: int) -> Ring:
         np.zeros((2, k)),
         np.zeros((2, 3, k), dtype=np.int64),
         np.zeros((4, k)),
+        np.zeros((2, b, k)),
         np.zeros((2, k)),
         np.zeros(k, dtype=np.int64),
         np.zeros(n_candidates),
         np.zeros((3, k)),
         np.zeros(k),
         np.zeros(1, dtype=np.int64),
+        np.array([1 if own else 0], dtype=np.int64),
     )
 
 

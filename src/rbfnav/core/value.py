@@ -109,9 +109,10 @@ def _window_value(weights, net, scratch, i0, nxw, j0, nyw, phi_t):
     sum_y = 0.0
     for jj in range(nyw):
         row = (j0 + jj) * net.gnx + i0
+        wr = weights[row : row + nxw]  # indexed from 0 on: no wraparound test per read
         e = ey[jj]
         for i in range(nxw):
-            col[i] += e * weights[row + i]
+            col[i] += e * wr[i]
         sum_y += e
     num = 0.0
     sum_x = 0.0
