@@ -3,13 +3,16 @@
     python benchmarks/noise_components.py [--map paper-fig6] [--robot turtlebot3-burger]
         [--preset fast-online] [--episodes 3] [--seeds 3] [--starts 50]
         [--variants full perfect-pose no-sensing-noise no-motion-noise pose-only]
+        [--set KEY=VALUE ...]
 
 Each variant is the profile with some of its noise removed, written to a temporary profile file
 and given as ``Config.robot``: ``full`` (the profile), ``perfect-pose`` (localisation
 ``perfect``), ``no-sensing-noise`` (sigma, sigma_fraction and dropout 0), ``no-motion-noise``
 (alphas 0), ``pose-only`` (neither sensing nor motion noise, the pose estimate's error alone).
 Per variant and seed: the preset trained ``--episodes`` episodes, then evaluated from
-``--starts`` uniform starts of evaluation seed 0 (success, median path ratio).
+``--starts`` uniform starts of evaluation seed 0 (success, median and p90 path ratio). ``--set`` changes
+a field of the preset's configuration (a YAML value: ``--set ring_range=1.5``), for trying how a
+setting moves those figures.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import yaml
 from rbfnav import TDLearner, load_map
 from rbfnav.config import load_preset
 from rbfnav.config.profiles import ROBOTS_DIR, load_robot, robot_names
+from rbfnav.errors import RbfnavError
 from rbfnav.learning.model import planning_memory
 from rbfnav.policy.evaluation import eval_starts, evaluate
 
@@ -47,7 +51,7 @@ def variant_file(robot: str, name: str, folder: Path) -> Path:
 
 
 def main() -> None:
-    """Print one line per variant: each seed's success and median path ratio, and the time."""
+    """Print one line per variant: each seed's success, median and p90 path ratio, and the time."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--map", default="paper-fig6")
     ap.add_argument("--robot", default="turtlebot3-burger")
@@ -56,12 +60,23 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--starts", type=int, default=50)
     ap.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS))
+    ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE")
     a = ap.parse_args()
     world = load_map(a.map)
+    changes = {}
+    for item in a.set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            ap.error(f"--set {item}: expected KEY=VALUE")
+        changes[key] = yaml.safe_load(value)
+    try:  # refuse a bad field before any run
+        load_preset(a.preset).replace(**changes)
+    except (TypeError, ValueError, RbfnavError) as exc:
+        ap.error(f"--set: {exc}")
     with tempfile.TemporaryDirectory() as folder:
         for name in a.variants:
             config = load_preset(a.preset).replace(
-                robot=str(variant_file(a.robot, name, Path(folder)))
+                robot=str(variant_file(a.robot, name, Path(folder))), **changes
             )
             t0 = time.perf_counter()
             rows = []
@@ -76,9 +91,12 @@ def main() -> None:
                     starts=starts,
                     memory=planning_memory(learner),
                 )
-                rows.append(f"{ev.success_rate:.2f}/{ev.path_ratio_median:.3f}")
+                rows.append(
+                    f"{ev.success_rate:.2f}/{ev.path_ratio_median:.3f}"
+                    f"/{ev.path_ratio_quantile(0.9):.3f}"
+                )
             print(
-                f"{a.map} {name:17s} success/median by seed: {'  '.join(rows)}  ({time.perf_counter() - t0:.0f} s)",
+                f"{a.map} {name:17s} {' '.join(a.set)} success/median by seed: {'  '.join(rows)}  ({time.perf_counter() - t0:.0f} s)",
                 flush=True,
             )
 

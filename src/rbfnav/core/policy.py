@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from . import inline, jit
 from .value import TARGET_CUTOFF, value_into
 
@@ -92,8 +94,9 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     if nv == 0:
         return True
     a = net.inv_two_sigma2
-    _axis_block(ring, 0, nv, bw, net.gx0, net.ghx, net.gnx, m, a, net.qx, i_lo, ring.ex, False)
-    _axis_block(ring, 1, nv, bh, net.gy0, net.ghy, net.gny, m, a, net.qy, j_lo, ring.ey, False)
+    x_axis, y_axis = np.int64(0), np.int64(1)  # one compile for both axes
+    _axis_block(ring, x_axis, nv, bw, net.gx0, net.ghx, net.gnx, m, a, net.qx, i_lo, ring.ex, False)
+    _axis_block(ring, y_axis, nv, bh, net.gy0, net.ghy, net.gny, m, a, net.qy, j_lo, ring.ey, False)
     _block_sums(weights, net.gnx, ring, nv, bw, bh, i_lo, j_lo)
     # num_v = sum_i c_iv ex_iv, sum_x and sum_y: each in its candidate's order, candidates innermost
     num, sum_x, sum_y = ring.acc[0], ring.acc[1], ring.acc[2]
@@ -125,7 +128,7 @@ def ring_values(x, y, psi, weights, net, prm, free, scratch, ring):
     return True
 
 
-@inline
+@jit
 def _gather_candidates(x, y, psi, prm, free, radius, ring):
     """The free candidates inside the world into the ring's columns, in candidate order (their
     points, indices and headings); returns how many."""
@@ -157,8 +160,13 @@ def _own_windows(x, y, psi, weights, net, prm, free, scratch, ring):
     m = net.window
     side = ring.ex.shape[0]
     a = net.inv_two_sigma2
-    _axis_block(ring, 0, nv, side, net.gx0, net.ghx, net.gnx, m, a, net.qx, 0, ring.ex, True)
-    _axis_block(ring, 1, nv, side, net.gy0, net.ghy, net.gny, m, a, net.qy, 0, ring.ey, True)
+    x_axis, y_axis, first = np.int64(0), np.int64(1), np.int64(0)
+    _axis_block(
+        ring, x_axis, nv, side, net.gx0, net.ghx, net.gnx, m, a, net.qx, first, ring.ex, True
+    )
+    _axis_block(
+        ring, y_axis, nv, side, net.gy0, net.ghy, net.gny, m, a, net.qy, first, ring.ey, True
+    )
     col = scratch[2]
     ex = ring.ex
     ey = ring.ey
@@ -208,7 +216,7 @@ def _lines(lo, hi, u0, h, n, m):
     return max(_nearest_line(lo, u0, h, n) - m, 0), min(_nearest_line(hi, u0, h, n) + m, n - 1)
 
 
-@inline
+@jit
 def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out, own):
     """Each candidate's Gaussian factors along one axis into its column of ``out``: the block's
     rows (the block's line ``first`` its row 0), zeros elsewhere; with ``own``, its own window's
@@ -227,19 +235,23 @@ def _axis_block(ring, axis, nv, rows, u0, h, n, m, a, q, first, out, own):
     g = ring.fac[1]
     up = ring.fac[2]
     down = ring.fac[3]
+    sq = ring.sq[axis]
     reach = 0
-    for v in range(nv):
+    for v in range(nv):  # each candidate's nearest line and offset from it
         nr = _nearest_line(pos[v], u0, h, n)
         near[v] = nr
         lo[v] = max(nr - m, 0)
         hi[v] = min(nr + m, n - 1)
         dn = pos[v] - (u0 + nr * h)
-        f[v] = math.exp(2.0 * dn * h * a)
+        up[v] = dn  # for the next loop
+        sq[v] = dn * dn
+        reach = max(reach, hi[v] - nr, nr - lo[v])
+    for v in range(nv):  # the ratios, the exponentials alone in their loop
+        f[v] = math.exp(2.0 * up[v] * h * a)
+    for v in range(nv):
         g[v] = 1.0 / f[v]
         up[v] = 1.0
         down[v] = 1.0
-        ring.sq[axis, v] = dn * dn
-        reach = max(reach, hi[v] - nr, nr - lo[v])
     above = ring.chain[0]
     below = ring.chain[1]
     for j in range(1, reach + 1):
