@@ -549,7 +549,7 @@ def _body(robot: RobotProfile | None, sensor_range: float) -> PointBody | DriveB
 
 #: The cold compile of each loop, seconds on an idle 2-core machine (warm_up's part of
 #: ``python benchmarks/compile_profile.py``, docs/performance.md).
-COMPILE_SECONDS = {"PaperLoop": 25, "FullLoop": 80}
+COMPILE_SECONDS = {"PaperLoop": 28, "FullLoop": 90}
 
 
 def compile_notice(sim: Simulation) -> str:
