@@ -172,6 +172,9 @@ def _own_windows(x, y, psi, weights, net, prm, free, scratch, ring):
     ey = ring.ey
     gnx = net.gnx
     t = gnx * net.gny
+    # value._window_value's sum, kept here rather than shared: the shared one (strided column
+    # views, or the factors copied into contiguous rows) cost 3 to 5 % of both grids' learning
+    # step (docs/performance.md, "What was tried")
     for v in range(nv):
         i0 = ring.lim[0, 1, v]
         nxw = ring.lim[0, 2, v] - i0 + 1
