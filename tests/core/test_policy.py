@@ -91,10 +91,12 @@ def test_the_batched_search_has_the_same_bits_on_a_lazy_network():
     from rbfnav.sim import Simulation
 
     world = load_map("depot")
-    config = Config()
-    prbf = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=4)
-    prbf.tiles[:] = 1  # every tile set: the whole grid is read
-    _same_search(Simulation(world, config, prbf), np.random.default_rng(2))
+    for config in (Config(), Config(grid_spacing=0.05, sigma=0.05)):  # a block; own windows
+        prbf = PRBF.for_world(world, config, np.random.default_rng(0), lazy=True, tile=4)
+        prbf.tiles[:] = 1  # every tile set: the whole grid is read
+        sim = Simulation(world, config, prbf)
+        assert sim.kit.ring.own[0] == (1 if config.grid_spacing < 0.5 else 0)
+        _same_search(sim, np.random.default_rng(2))
 
 
 def test_a_fine_grid_sums_each_candidates_own_window_and_a_forced_block_keeps_the_bits():
