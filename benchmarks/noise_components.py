@@ -25,8 +25,9 @@ from pathlib import Path
 import yaml
 
 from rbfnav import TDLearner, load_map
-from rbfnav.config import load_preset
+from rbfnav.config import from_mapping, load_preset
 from rbfnav.config.profiles import ROBOTS_DIR, load_robot, robot_names
+from rbfnav.config.yamlfile import key_values
 from rbfnav.errors import RbfnavError
 from rbfnav.learning.model import planning_memory
 from rbfnav.policy.evaluation import eval_starts, evaluate
@@ -63,21 +64,15 @@ def main() -> None:
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE")
     a = ap.parse_args()
     world = load_map(a.map)
-    changes = {}
-    for item in a.set:
-        key, sep, value = item.partition("=")
-        if not sep:
-            ap.error(f"--set {item}: expected KEY=VALUE")
-        changes[key] = yaml.safe_load(value)
     try:  # refuse a bad field before any run
-        load_preset(a.preset).replace(**changes)
-    except (TypeError, ValueError, RbfnavError) as exc:
-        ap.error(f"--set: {exc}")
+        changes = key_values(a.set)
+        from_mapping(changes, load_preset(a.preset), source="--set")
+    except RbfnavError as exc:
+        ap.error(str(exc))
     with tempfile.TemporaryDirectory() as folder:
         for name in a.variants:
-            config = load_preset(a.preset).replace(
-                robot=str(variant_file(a.robot, name, Path(folder))), **changes
-            )
+            robot = str(variant_file(a.robot, name, Path(folder)))
+            config = from_mapping({**changes, "robot": robot}, load_preset(a.preset), "--set")
             t0 = time.perf_counter()
             rows = []
             for seed in range(a.seeds):

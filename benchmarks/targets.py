@@ -24,10 +24,10 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from rbfnav import load_map
 from rbfnav.config import Config, from_mapping, load_preset
+from rbfnav.config.yamlfile import key_values
 from rbfnav.errors import RbfnavError
 from rbfnav.experiments.protocol import (
     Criterion,
@@ -127,13 +127,8 @@ def main() -> int:
         help="change a field of the preset (repeatable)",
     )
     args = p.parse_args()
-    changes = {}
-    for item in args.set:
-        field, eq, value = item.partition("=")
-        if not eq:
-            p.error(f"--set {item!r}: expected FIELD=VALUE")
-        changes[field] = yaml.safe_load(value)
     try:
+        changes = key_values(args.set)
         preset(changes)
     except RbfnavError as exc:
         p.error(str(exc))

@@ -256,3 +256,17 @@ def test_presets_and_readings_are_one_overlay_with_one_error_for_a_bad_base(tmp_
     assert wide.based_on == "paper" and wide.fields == {**paper.fields, **wide.own}
     fields, chain = overlay(READINGS_DIR, "wide-rbf", "reading", lambda d, p: d["config"])
     assert fields == wide.fields and chain == ["wide-rbf", "paper"]
+
+
+def test_key_values_read_each_value_as_yaml_and_name_a_bad_item():
+    from rbfnav.config.yamlfile import key_values
+
+    assert key_values(["ring_range=1.5", "bypass=random", "robot_noise=0"]) == {
+        "ring_range": 1.5,
+        "bypass": "random",
+        "robot_noise": 0,
+    }
+    assert from_mapping(key_values(["ring_range=1.5"]), load_preset("fast")).ring_range == 1.5
+    for bad in ("ring_range", "=1.5", "eta=[1"):
+        with pytest.raises(ConfigError, match="--set"):
+            key_values([bad])
